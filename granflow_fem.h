@@ -25,6 +25,24 @@
 extern "C" {
 #endif
 
+/* =============================================================================================
+   BEGIN SECTION: LINEAR ALGEBRA declarations (dense, banded, skyline storage; RCM; export)
+   ========================================================================================== */
+
+/* ===== END SECTION: LINEAR ALGEBRA declarations ===== */
+
+/* =============================================================================================
+   BEGIN SECTION: ELEMENTS AND STATIC SILO declarations (mesh, Q4, constitutive, walls, filling)
+   ========================================================================================== */
+
+/* ===== END SECTION: ELEMENTS AND STATIC SILO declarations ===== */
+
+/* =============================================================================================
+   BEGIN SECTION: DISCHARGE declarations (dynamic viscous elasto-plastic flow)
+   ========================================================================================== */
+
+/* ===== END SECTION: DISCHARGE declarations ===== */
+
 #ifdef __cplusplus
 }
 #endif
@@ -35,6 +53,24 @@ extern "C" {
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+/* =============================================================================================
+   BEGIN SECTION: LINEAR ALGEBRA implementation
+   ========================================================================================== */
+
+/* ===== END SECTION: LINEAR ALGEBRA implementation ===== */
+
+/* =============================================================================================
+   BEGIN SECTION: ELEMENTS AND STATIC SILO implementation
+   ========================================================================================== */
+
+/* ===== END SECTION: ELEMENTS AND STATIC SILO implementation ===== */
+
+/* =============================================================================================
+   BEGIN SECTION: DISCHARGE implementation
+   ========================================================================================== */
+
+/* ===== END SECTION: DISCHARGE implementation ===== */
 
 #ifdef __cplusplus
 }
