@@ -38,6 +38,11 @@ test:
 bench: $(BENCHES)
 	@sh bench/run.sh
 
+# Long fuzzing campaigns (tests/check_fuzz.sh): FUZZ_SECONDS (default 600) per harness and real type.
+.PHONY: fuzz
+fuzz:
+	@FUZZ_SECONDS=$(if $(FUZZ_SECONDS),$(FUZZ_SECONDS),600) sh tests/check_fuzz.sh --long
+
 install:
 	mkdir -p $(DESTDIR)$(PREFIX)/include $(DESTDIR)$(PREFIX)/lib/pkgconfig
 	cp $(HEADERS) $(DESTDIR)$(PREFIX)/include/

@@ -187,7 +187,8 @@ GFDEF gf_real gf_deg(gf_real radians);
 GFDEF gf_real gf_rad(gf_real degrees);
 
 /* Solve the 2x2 system [a b; c d] x = (e, f). Returns GF_ESINGULAR when |det| is below
-   GF_REAL_EPSILON times the matrix scale. */
+   GF_REAL_EPSILON times the matrix scale, GF_ENONFINITE when the solution overflows (x, y are
+   then left untouched). */
 GFDEF gf_status gf_solve2(gf_real a, gf_real b, gf_real c, gf_real d, gf_real e, gf_real f,
                           gf_real *x, gf_real *y);
 
@@ -454,10 +455,14 @@ GFDEF gf_status gf_solve2(gf_real a, gf_real b, gf_real c, gf_real d, gf_real e,
                           gf_real *x, gf_real *y) {
     gf_real det = a * d - b * c;
     gf_real scale = (GF_FABS(a) + GF_FABS(b)) * (GF_FABS(c) + GF_FABS(d));
+    gf_real xs, ys;
     if (!GF_ISFINITE(det) || !(GF_FABS(det) > GF_REAL_EPSILON * scale) || scale == GF_R(0.0))
         return GF_ESINGULAR;
-    *x = (e * d - b * f) / det;
-    *y = (a * f - e * c) / det;
+    xs = (e * d - b * f) / det;
+    ys = (a * f - e * c) / det;
+    if (!GF_ISFINITE(xs) || !GF_ISFINITE(ys)) return GF_ENONFINITE; /* solution overflows */
+    *x = xs;
+    *y = ys;
     return GF_OK;
 }
 

@@ -1,0 +1,84 @@
+#!/bin/sh
+# Fuzzing (issue 8). Each tests/fuzz/fuzz_<name>.c is a libFuzzer harness (clang
+# -fsanitize=fuzzer,address,undefined) that decodes random bytes into a scene and calls one entry
+# point family; its oracle: no crash, no sanitizer report, no hang (> 5 s per input), statuses in
+# gf_status, outputs finite whenever the status is GF_OK. Each harness is built twice (double and
+# -DGRANFLOW_REAL_FLOAT).
+#   sh tests/check_fuzz.sh           (make test) replay every tests/fuzz/regressions/<name>/* input,
+#                                    then a short fixed-seed run (-seed=1), GF_FUZZ_BUDGET seconds
+#                                    (default 48) split over all harnesses and both real types
+#   sh tests/check_fuzz.sh --long    (make fuzz) FUZZ_SECONDS (default 600) per harness and type,
+#                                    corpus kept in build/tests/fuzz/corpus-<name>
+# A failing input is left in build/tests/fuzz/artifacts-<name>/: fix the bug, then copy the input
+# to tests/fuzz/regressions/<name>/ so it is replayed from then on. Without clang's libFuzzer the
+# regressions are still replayed (cc, ASan+UBSan if available) and the fuzz run says "skipped:".
+cd "$(dirname "$0")/.." || exit 2
+B=build/tests/fuzz
+mkdir -p $B
+LONG=0
+[ "${1:-}" = "--long" ] && LONG=1
+STRICT="-std=c99 -pedantic -Wall -Wextra -Werror -Wshadow -Wdouble-promotion -Wstrict-prototypes -Wmissing-prototypes"
+SAN="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
+
+harnesses=$(ls tests/fuzz/fuzz_*.c 2>/dev/null)
+if [ -z "$harnesses" ]; then echo "skipped: fuzz (no harnesses yet)"; exit 0; fi
+count=$(echo "$harnesses" | wc -l)
+
+have_fuzzer=0
+printf '#include <stddef.h>\n#include <stdint.h>\nint LLVMFuzzerTestOneInput(const uint8_t *d, size_t n);\nint LLVMFuzzerTestOneInput(const uint8_t *d, size_t n) { (void)d; (void)n; return 0; }\n' > $B/probe.c
+if command -v clang >/dev/null 2>&1 && clang -fsanitize=fuzzer,address,undefined $B/probe.c -o $B/probe >/dev/null 2>&1 &&
+   $B/probe -runs=1 >/dev/null 2>&1; then have_fuzzer=1; fi
+have_san=0
+if [ $have_fuzzer = 0 ]; then
+  printf 'int main(void) { return 0; }\n' > $B/probe2.c
+  ${CC:-cc} $SAN $B/probe2.c -o $B/probe2 >/dev/null 2>&1 && $B/probe2 && have_san=1
+fi
+
+if [ $LONG = 1 ]; then per=${FUZZ_SECONDS:-600}
+else per=$(( ${GF_FUZZ_BUDGET:-48} / (2 * count) )); [ $per -lt 2 ] && per=2; fi
+
+for src in $harnesses; do
+  name=$(basename "$src" .c | sed 's/^fuzz_//')
+  for real in double float; do
+    exe=$B/fuzz_$name.$real
+    rflag=""; [ $real = float ] && rflag="-DGRANFLOW_REAL_FLOAT"
+    if [ $have_fuzzer = 1 ]; then
+      cmd="clang $STRICT -g -O1 $SAN -fsanitize=fuzzer $rflag -I. -Itests/fuzz $src -o $exe -lm"
+    elif [ $have_san = 1 ]; then
+      cmd="${CC:-cc} $STRICT -g -O1 $SAN -DGFF_STANDALONE $rflag -I. -Itests/fuzz $src -o $exe -lm"
+    else
+      cmd="${CC:-cc} $STRICT -g -O1 -DGFF_STANDALONE $rflag -I. -Itests/fuzz $src -o $exe -lm"
+    fi
+    if ! $cmd > $exe.build 2>&1; then
+      head -30 $exe.build; echo "not ok - fuzz $name ($real): harness does not compile"; continue
+    fi
+    # 1. replay the saved regression inputs (each must pass the oracle within 5 s)
+    nreg=0; bad=""
+    for f in tests/fuzz/regressions/$name/*; do
+      [ -f "$f" ] || continue
+      nreg=$((nreg+1))
+      if [ $have_fuzzer = 1 ]; then timeout 60 $exe -timeout=5 "$f" > $exe.replay 2>&1 || bad="$bad $f"
+      else timeout 60 $exe "$f" > $exe.replay 2>&1 || bad="$bad $f"; fi
+    done
+    if [ -n "$bad" ]; then tail -25 $exe.replay; echo "not ok - fuzz $name ($real): regression inputs fail:$bad"
+    elif [ $nreg -gt 0 ]; then echo "ok - fuzz $name ($real): $nreg regression inputs replayed clean"; fi
+    # 2. the fuzz run
+    if [ $have_fuzzer = 0 ]; then echo "skipped: fuzz run $name ($real) (clang -fsanitize=fuzzer not available)"; continue; fi
+    corpus=$B/corpus-$name.$real
+    [ $LONG = 0 ] && rm -rf $corpus
+    mkdir -p $corpus $B/artifacts-$name.$real tests/fuzz/corpus/$name
+    seeds=tests/fuzz/corpus/$name
+    [ -d tests/fuzz/regressions/$name ] && seeds="$seeds tests/fuzz/regressions/$name"
+    if timeout $((per + 120)) $exe -seed=1 -max_total_time=$per -timeout=5 -rss_limit_mb=2048 -max_len=1024 \
+         -print_final_stats=1 -artifact_prefix=$B/artifacts-$name.$real/ $corpus $seeds > $exe.log 2>&1; then
+      runs=$(sed -n 's/^stat::number_of_executed_units: *//p' $exe.log)
+      echo "ok - fuzz $name ($real): ${runs:-?} inputs in ${per} s (-seed=1), no crash, hang or non-finite output"
+    else
+      grep -E 'ERROR|oracle|runtime error|Test unit written|SUMMARY|timeout' $exe.log | head -20
+      echo "not ok - fuzz $name ($real): failure, see $exe.log and $B/artifacts-$name.$real/"
+    fi
+  done
+done
+exit 0
