@@ -216,7 +216,9 @@ GFDEF gf_status gf_wall_psi_bar(gf_real phi, gf_real phi_w, int passive, gf_real
 typedef struct gf_rsf_params {
     gf_real theta_w; /* hopper half-angle, 0 < theta_w < pi/2 (rad) */
     gf_real phi;     /* internal (effective) angle of friction, 0 < phi < pi/2 (rad) */
-    gf_real phi_w;   /* wall friction angle, 0 <= phi_w <= phi (rad) */
+    gf_real phi_w;   /* wall friction angle, 0 <= phi_w < phi (rad); phi_w > phi has no wall
+                        solution (2.25), phi_w = phi makes the wall a characteristic where (4.51)
+                        is singular: both GF_ENOSOLUTION */
 } gf_rsf_params;
 
 /* Thesis case 1: theta_w = 23 deg, phi = 30 deg, phi_w = 11.5 deg. */
@@ -227,15 +229,35 @@ typedef enum gf_rsf_method {
     GF_RSF_RK4 = 1     /* classical fixed-step Runge-Kutta, `steps` equal steps on [0, theta_w] */
 } gf_rsf_method;
 
-/* Zero in any field means its default. */
+/* Numerical options. Zero in any field means its default; the defaults are applied in one place
+   (gf__rsf_config_resolve) and are:
+     field            default (double)         default (float)   meaning
+     method           GF_RSF_DOPRI5            same              integrator
+     steps            RK4: 256                 same              RK4: number of equal steps;
+                      DOPRI5: 4096             same              DOPRI5: max accepted steps
+     rtol, atol       1e-13, 1e-15             1e-6, 1e-7        DOPRI5 local error per step
+     shoot_tol        1e-14                    1e-6              |psi_bar(theta_w) - psi_bar_w|
+     max_shoot_iter   200                      same              Brent iterations after the scan
+     scan_points      200                      same              gamma(0) values of the scan
+     scan_gamma_min   1e-4                     same              scan range of gamma(0),
+     scan_gamma_max   1e4                      same              log-spaced, upward
+     max_step         theta_w / 16             same              DOPRI5 step limit (rad)
+   The knot arrays hold steps + 1 knots (workspace = 5 (steps + 1) sizeof(gf_real) + slack).
+   DOPRI5 needing more than `steps` accepted steps fails with GF_ENOCONV (raise steps or loosen
+   rtol); a buffer smaller than gf_rsf_workspace_size gives GF_ETOOSMALL. When it stores the knots,
+   DOPRI5 also limits its steps so that the cubic Hermite dense output meets rtol/atol (its
+   missing quartic term, Hairer's continuous extension, is estimated at mid-step); RK4 dense
+   output is 4th order in steps like the solution itself. Negative values, NaN/Inf, an unknown
+   method, scan_points = 1 or scan_gamma_min >= scan_gamma_max: GF_EINVAL. */
 typedef struct gf_rsf_config {
-    int method;          /* gf_rsf_method; default GF_RSF_DOPRI5 */
-    int steps;           /* RK4: number of steps (default 256); DOPRI5: max accepted steps
-                            (default 4096) */
-    gf_real rtol, atol;  /* DOPRI5 tolerances (default 1e-13, 1e-15; float: 1e-6, 1e-7) */
-    gf_real shoot_tol;   /* target |psi_bar(theta_w) - psi_bar_w| (default 1e-14; float 1e-6) */
-    int max_shoot_iter;  /* secant/bisection iterations (default 200) */
-    int scan_points;     /* gamma(0) values tried in the bracketing scan (default 200) */
+    int method;          /* gf_rsf_method */
+    int steps;           /* RK4: number of steps; DOPRI5: max accepted steps */
+    gf_real rtol, atol;  /* DOPRI5 tolerances */
+    gf_real shoot_tol;   /* target |psi_bar(theta_w) - psi_bar_w| */
+    int max_shoot_iter;  /* Brent (secant / inverse quadratic / bisection) iterations */
+    int scan_points;     /* gamma(0) values tried in the bracketing scan */
+    gf_real scan_gamma_min, scan_gamma_max; /* scan range of gamma(0) (log-spaced) */
+    gf_real max_step;    /* DOPRI5 largest step (rad) */
 } gf_rsf_config;
 
 typedef struct gf_rsf {
@@ -255,8 +277,10 @@ typedef struct gf_rsf {
     char why[128];         /* reason of the last failure ("" on success) */
 } gf_rsf;
 
-/* Right-hand sides (4.51), (4.52): d psi_bar/d theta and d gamma/d theta. */
-GFDEF void gf_rsf_rhs(const gf_rsf_params *par, gf_real theta, gf_real psi_bar, gf_real gamma,
+/* Right-hand sides (4.51), (4.52): d psi_bar/d theta and d gamma/d theta (only par->phi is
+   used). GF_EDOMAIN (both outputs 0) outside the admissible set gamma > 0,
+   sin phi + cos 2 psi_bar > 0; GF_EINVAL for NULL pointers, NaN/Inf or phi outside (0, pi/2). */
+GFDEF gf_status gf_rsf_rhs(const gf_rsf_params *par, gf_real theta, gf_real psi_bar, gf_real gamma,
                       gf_real *dpsi_bar, gf_real *dgamma);
 
 /* Ask, then fill: bytes needed for the knot arrays under cfg; then solve into caller memory. */
@@ -269,7 +293,9 @@ GFDEF gf_status gf_rsf_create(const gf_rsf_params *par, const gf_rsf_config *cfg
                               const gf_allocator *alloc, gf_rsf *rsf);
 GFDEF void gf_rsf_destroy(gf_rsf *rsf);
 
-/* Dense output at 0 <= theta <= theta_w (cubic Hermite on the accepted steps). */
+/* Dense output at 0 <= theta <= theta_w (cubic Hermite on the accepted steps; theta up to
+   64 ulps outside is clamped). GF_EDOMAIN outside, GF_EINVAL for an unsolved rsf. Output
+   pointers may be NULL. The functions below share these rules for theta. */
 GFDEF gf_status gf_rsf_eval(const gf_rsf *rsf, gf_real theta, gf_real *psi_bar, gf_real *gamma);
 
 /* Polar stresses (4.47)-(4.50) at (r, theta) for unit weight rho_g = rho*g (tension positive). */
@@ -283,13 +309,16 @@ GFDEF gf_status gf_rsf_point(const gf_rsf *rsf, gf_real r, gf_real theta, gf_rea
 
 /* The beta-characteristic (4.55) from the axis point r0 (theta = 0) to the wall at the n+1 angles
    theta_i = i theta_w / n (n >= 1): r_i by composite Simpson with `panels` (even; 0 = 8) panels
-   per node gap. theta and r have n+1 entries. */
+   per node gap. theta and r have n+1 entries. GF_EINVAL for r0 <= 0, n < 1, odd/negative
+   panels, NULL arrays. */
 GFDEF gf_status gf_rsf_beta_line(const gf_rsf *rsf, gf_real r0, int n, int panels,
                                  gf_real *theta, gf_real *r);
 
 /* Radial velocity (4.72), v_r = h(theta)/r, v_theta = 0, normalised so that h(0) = -1 (C = -1),
-   at the m given angles (any order), by composite Simpson with `panels` (even; 0 = 8) panels per
-   unit interval [0, theta] split evenly. Exact for dilatancy nu = 0 only. */
+   at the m given angles (any order, each in [0, theta_w]): [0, theta] is split at the
+   dense-output knots and each piece integrated by composite Simpson with `panels` (even; 0 = 8)
+   panels (the Hermite cubic is smooth on each piece). Cost O(m * knots * panels). Exact for
+   dilatancy nu = 0 only. GF_EINVAL for odd/negative panels, m < 0. */
 GFDEF gf_status gf_rsf_velocity_h(const gf_rsf *rsf, int m, const gf_real *theta, int panels,
                                   gf_real *h);
 
@@ -488,6 +517,803 @@ GFDEF gf_status gf_wall_psi_bar(gf_real phi, gf_real phi_w, int passive, gf_real
 /* =============================================================================================
    BEGIN SECTION: RADIAL STRESS FIELD implementation
    ========================================================================================== */
+
+/* DOPRI5's default step limit is theta_w / GF__RSF_MAX_STEP_DIV. */
+#ifndef GF__RSF_MAX_STEP_DIV
+#define GF__RSF_MAX_STEP_DIV 16
+#endif
+
+/* --- Numerical options: the ONE place where the zero-means-default rule of gf_rsf_config is
+   applied (the table is repeated in the declaration of gf_rsf_config). ------------------------ */
+typedef struct gf__rsf_num {
+    int method, steps, max_shoot_iter, scan_points;
+    gf_real rtol, atol, shoot_tol, scan_gamma_min, scan_gamma_max, max_step;
+} gf__rsf_num;
+
+GF__PRIVATE gf_status gf__rsf_config_resolve(const gf_rsf_config *cfg, gf_real theta_w,
+                                             gf__rsf_num *nm, char *why) {
+    gf_rsf_config z;
+    if (!cfg) {
+        memset(&z, 0, sizeof z);
+        cfg = &z;
+    }
+    if (cfg->method != GF_RSF_DOPRI5 && cfg->method != GF_RSF_RK4) {
+        gf__why(why, "cfg.method = %d is neither GF_RSF_DOPRI5 (0) nor GF_RSF_RK4 (1)",
+                cfg->method);
+        return GF_EINVAL;
+    }
+    if (cfg->steps < 0 || cfg->max_shoot_iter < 0 || cfg->scan_points < 0 ||
+        cfg->scan_points == 1) {
+        gf__why(why, "cfg.steps/max_shoot_iter/scan_points must be >= 0 (scan_points != 1)");
+        return GF_EINVAL;
+    }
+    if (!GF_ISFINITE(cfg->rtol) || !GF_ISFINITE(cfg->atol) || !GF_ISFINITE(cfg->shoot_tol) ||
+        !GF_ISFINITE(cfg->scan_gamma_min) || !GF_ISFINITE(cfg->scan_gamma_max) ||
+        !GF_ISFINITE(cfg->max_step) || cfg->rtol < GF_R(0.0) || cfg->atol < GF_R(0.0) ||
+        cfg->shoot_tol < GF_R(0.0) || cfg->scan_gamma_min < GF_R(0.0) ||
+        cfg->scan_gamma_max < GF_R(0.0) || cfg->max_step < GF_R(0.0)) {
+        gf__why(why, "cfg tolerances, scan bounds and max_step must be finite and >= 0");
+        return GF_EINVAL;
+    }
+    nm->method = cfg->method;
+    nm->steps = cfg->steps ? cfg->steps : (cfg->method == GF_RSF_RK4 ? 256 : 4096);
+    nm->max_shoot_iter = cfg->max_shoot_iter ? cfg->max_shoot_iter : 200;
+    nm->scan_points = cfg->scan_points ? cfg->scan_points : 200;
+#ifdef GRANFLOW_REAL_FLOAT
+    nm->rtol = cfg->rtol > GF_R(0.0) ? cfg->rtol : GF_R(1e-6);
+    nm->atol = cfg->atol > GF_R(0.0) ? cfg->atol : GF_R(1e-7);
+    nm->shoot_tol = cfg->shoot_tol > GF_R(0.0) ? cfg->shoot_tol : GF_R(1e-6);
+#else
+    nm->rtol = cfg->rtol > GF_R(0.0) ? cfg->rtol : GF_R(1e-13);
+    nm->atol = cfg->atol > GF_R(0.0) ? cfg->atol : GF_R(1e-15);
+    nm->shoot_tol = cfg->shoot_tol > GF_R(0.0) ? cfg->shoot_tol : GF_R(1e-14);
+#endif
+    nm->scan_gamma_min = cfg->scan_gamma_min > GF_R(0.0) ? cfg->scan_gamma_min : GF_R(1e-4);
+    nm->scan_gamma_max = cfg->scan_gamma_max > GF_R(0.0) ? cfg->scan_gamma_max : GF_R(1e4);
+    nm->max_step =
+        cfg->max_step > GF_R(0.0) ? cfg->max_step : theta_w / (gf_real)GF__RSF_MAX_STEP_DIV;
+    if (!(nm->scan_gamma_min < nm->scan_gamma_max)) {
+        gf__why(why, "cfg.scan_gamma_min = %g must be below cfg.scan_gamma_max = %g",
+                (double)nm->scan_gamma_min, (double)nm->scan_gamma_max);
+        return GF_EINVAL;
+    }
+    if (nm->steps >= 0x7ffffffe) {
+        gf__why(why, "cfg.steps = %d too large", nm->steps);
+        return GF_EINVAL;
+    }
+    return GF_OK;
+}
+
+/* Constants of one field: angles and sin/csc phi, computed once. */
+typedef struct gf__rsf_phys {
+    gf_real theta_w, phi, sphi, csc, psi_bar_w;
+} gf__rsf_phys;
+
+GF__PRIVATE gf_status gf__rsf_params_check(const gf_rsf_params *par, gf__rsf_phys *c,
+                                           char *why) {
+    const gf_real half_pi = GF_PI / GF_R(2.0);
+    if (!par) {
+        gf__why(why, "par is NULL");
+        return GF_EINVAL;
+    }
+    if (!GF_ISFINITE(par->theta_w) || !(par->theta_w > GF_R(0.0)) ||
+        !(par->theta_w < half_pi)) {
+        gf__why(why, "theta_w = %g rad must be finite and in (0, pi/2)", (double)par->theta_w);
+        return GF_EINVAL;
+    }
+    if (!GF_ISFINITE(par->phi) || !(par->phi > GF_R(0.0)) || !(par->phi < half_pi)) {
+        gf__why(why, "phi = %g rad must be finite and in (0, pi/2)", (double)par->phi);
+        return GF_EINVAL;
+    }
+    if (!GF_ISFINITE(par->phi_w) || !(par->phi_w >= GF_R(0.0))) {
+        gf__why(why, "phi_w = %g rad must be finite and >= 0", (double)par->phi_w);
+        return GF_EINVAL;
+    }
+    if (par->phi_w > par->phi) {
+        gf__why(why, "phi_w = %g > phi = %g rad: (2.25) has no wall solution",
+                (double)par->phi_w, (double)par->phi);
+        return GF_ENOSOLUTION;
+    }
+    if (par->phi_w == par->phi) {
+        /* psi_bar_w = pi/4 + phi/2: sin phi + cos 2 psi_bar_w = 0, (4.51) is singular there */
+        gf__why(why, "phi_w = phi = %g rad: the wall is a characteristic, (4.51) is singular",
+                (double)par->phi);
+        return GF_ENOSOLUTION;
+    }
+    c->theta_w = par->theta_w;
+    c->phi = par->phi;
+    c->sphi = GF_SIN(par->phi);
+    c->csc = GF_R(1.0) / c->sphi;
+    if (gf_wall_psi_bar(par->phi, par->phi_w, 1, &c->psi_bar_w) != GF_OK) {
+        gf__why(why, "wall condition (2.26) failed for phi = %g, phi_w = %g rad",
+                (double)par->phi, (double)par->phi_w);
+        return GF_ENOSOLUTION;
+    }
+    return GF_OK;
+}
+
+/* (4.51), (4.52). Returns 0 outside the admissible set (gamma <= 0 or sin phi + cos 2 psi_bar
+   <= 0, where q would be negative or the theta-equation singular), else 1. */
+GF__PRIVATE int gf__rsf_f(const gf__rsf_phys *c, gf_real theta, gf_real psi_bar, gf_real gamma,
+                          gf_real *dpsi_bar, gf_real *dgamma) {
+    gf_real c2 = GF_COS(GF_R(2.0) * psi_bar), s2 = GF_SIN(GF_R(2.0) * psi_bar);
+    gf_real ct = GF_COS(theta), st = GF_SIN(theta);
+    gf_real den = c->sphi + c2;
+    gf_real cos2t = c2 * ct - s2 * st; /* cos(2 psi_bar + theta) */
+    gf_real sin2t = s2 * ct + c2 * st; /* sin(2 psi_bar + theta) */
+    if (!(gamma > GF_R(0.0)) || !(den > GF_R(0.0))) return 0;
+    *dpsi_bar = ((c->csc - GF_R(2.0) * c2 - GF_R(3.0) * c->sphi) * gamma + ct + c->sphi * cos2t) /
+                (GF_R(2.0) * den * gamma);                   /* (4.51) */
+    *dgamma = (s2 * gamma + c->sphi * sin2t) / den;          /* (4.52) */
+    return GF_ISFINITE(*dpsi_bar) && GF_ISFINITE(*dgamma);
+}
+
+GFDEF gf_status gf_rsf_rhs(const gf_rsf_params *par, gf_real theta, gf_real psi_bar,
+                           gf_real gamma, gf_real *dpsi_bar, gf_real *dgamma) {
+    gf__rsf_phys c;
+    gf_real d1 = GF_R(0.0), d2 = GF_R(0.0);
+    gf_status st = GF_EDOMAIN;
+    if (dpsi_bar) *dpsi_bar = GF_R(0.0);
+    if (dgamma) *dgamma = GF_R(0.0);
+    if (!par || !dpsi_bar || !dgamma || !GF_ISFINITE(theta) || !GF_ISFINITE(psi_bar) ||
+        !GF_ISFINITE(gamma) || !GF_ISFINITE(par->phi) || !(par->phi > GF_R(0.0)) ||
+        !(par->phi < GF_PI / GF_R(2.0)))
+        return GF_EINVAL;
+    c.phi = par->phi;
+    c.sphi = GF_SIN(par->phi);
+    c.csc = GF_R(1.0) / c.sphi;
+    c.theta_w = par->theta_w;
+    c.psi_bar_w = GF_R(0.0);
+    if (gf__rsf_f(&c, theta, psi_bar, gamma, &d1, &d2)) {
+        *dpsi_bar = d1;
+        *dgamma = d2;
+        st = GF_OK;
+    }
+    return st;
+}
+
+/* Knot storage of one integration (NULL = do not store). */
+GF__PRIVATE void gf__rsf_store(gf_rsf *s, int k, gf_real t, const gf_real *y, const gf_real *dy) {
+    if (!s) return;
+    s->theta[k] = t;
+    s->psi_bar[k] = y[0];
+    s->gamma[k] = y[1];
+    s->dpsi_bar[k] = dy[0];
+    s->dgamma[k] = dy[1];
+    s->nknots = k + 1;
+}
+
+/* Classical RK4 with nm->steps equal steps on [0, theta_w] from (psi_bar, gamma) = (0, gamma0).
+   GF_EDOMAIN when a stage leaves the admissible set. */
+GF__PRIVATE gf_status gf__rsf_rk4(const gf__rsf_phys *c, const gf__rsf_num *nm, gf_real gamma0,
+                                  gf_rsf *s, gf_real *yend) {
+    gf_real y[2], yt[2], k1[2], k2[2], k3[2], k4[2];
+    int i, n = nm->steps;
+    y[0] = GF_R(0.0);
+    y[1] = gamma0;
+    if (!gf__rsf_f(c, GF_R(0.0), y[0], y[1], &k1[0], &k1[1])) return GF_EDOMAIN;
+    gf__rsf_store(s, 0, GF_R(0.0), y, k1);
+    for (i = 0; i < n; ++i) {
+        gf_real t0 = c->theta_w * (gf_real)i / (gf_real)n;
+        gf_real t1 = (i + 1 == n) ? c->theta_w : c->theta_w * (gf_real)(i + 1) / (gf_real)n;
+        gf_real h = t1 - t0, hh = GF_R(0.5) * h;
+        yt[0] = y[0] + hh * k1[0];
+        yt[1] = y[1] + hh * k1[1];
+        if (!gf__rsf_f(c, t0 + hh, yt[0], yt[1], &k2[0], &k2[1])) return GF_EDOMAIN;
+        yt[0] = y[0] + hh * k2[0];
+        yt[1] = y[1] + hh * k2[1];
+        if (!gf__rsf_f(c, t0 + hh, yt[0], yt[1], &k3[0], &k3[1])) return GF_EDOMAIN;
+        yt[0] = y[0] + h * k3[0];
+        yt[1] = y[1] + h * k3[1];
+        if (!gf__rsf_f(c, t1, yt[0], yt[1], &k4[0], &k4[1])) return GF_EDOMAIN;
+        y[0] += h / GF_R(6.0) * (k1[0] + GF_R(2.0) * (k2[0] + k3[0]) + k4[0]);
+        y[1] += h / GF_R(6.0) * (k1[1] + GF_R(2.0) * (k2[1] + k3[1]) + k4[1]);
+        /* the slope at the new knot: dense output now, first stage of the next step */
+        if (!gf__rsf_f(c, t1, y[0], y[1], &k1[0], &k1[1])) return GF_EDOMAIN;
+        gf__rsf_store(s, i + 1, t1, y, k1);
+    }
+    yend[0] = y[0];
+    yend[1] = y[1];
+    return GF_OK;
+}
+
+/* Dormand-Prince 5(4) (Hairer, Norsett, Wanner, Solving ODEs I, table 5.2), FSAL, local
+   extrapolation, standard step control. When storing knots (s != NULL) the step is also limited
+   so that the cubic Hermite dense output meets rtol/atol. A stage outside the admissible set rejects the step
+   (the true solution may still be admissible); a step below 1000 eps theta_w means the solution
+   runs into the singular set: GF_EDOMAIN. More than nm->steps accepted steps: GF_ENOCONV. */
+GF__PRIVATE gf_status gf__rsf_dopri5(const gf__rsf_phys *c, const gf__rsf_num *nm,
+                                     gf_real gamma0, gf_rsf *s, gf_real *yend) {
+    const gf_real a21 = GF_R(1.0) / GF_R(5.0);
+    const gf_real a31 = GF_R(3.0) / GF_R(40.0), a32 = GF_R(9.0) / GF_R(40.0);
+    const gf_real a41 = GF_R(44.0) / GF_R(45.0), a42 = GF_R(-56.0) / GF_R(15.0),
+                         a43 = GF_R(32.0) / GF_R(9.0);
+    const gf_real a51 = GF_R(19372.0) / GF_R(6561.0), a52 = GF_R(-25360.0) / GF_R(2187.0),
+                         a53 = GF_R(64448.0) / GF_R(6561.0), a54 = GF_R(-212.0) / GF_R(729.0);
+    const gf_real a61 = GF_R(9017.0) / GF_R(3168.0), a62 = GF_R(-355.0) / GF_R(33.0),
+                         a63 = GF_R(46732.0) / GF_R(5247.0), a64 = GF_R(49.0) / GF_R(176.0),
+                         a65 = GF_R(-5103.0) / GF_R(18656.0);
+    const gf_real b1 = GF_R(35.0) / GF_R(384.0), b3 = GF_R(500.0) / GF_R(1113.0),
+                         b4 = GF_R(125.0) / GF_R(192.0), b5 = GF_R(-2187.0) / GF_R(6784.0),
+                         b6 = GF_R(11.0) / GF_R(84.0);
+    const gf_real e1 = GF_R(71.0) / GF_R(57600.0), e3 = GF_R(-71.0) / GF_R(16695.0),
+                         e4 = GF_R(71.0) / GF_R(1920.0), e5 = GF_R(-17253.0) / GF_R(339200.0),
+                         e6 = GF_R(22.0) / GF_R(525.0), e7 = GF_R(-1.0) / GF_R(40.0);
+    /* quartic term of the continuous extension (Hairer's contd5): dense = Hermite + s^2(1-s)^2 r5 */
+    const gf_real d1 = GF_R(-12715105075.0) / GF_R(11282082432.0),
+                  d3 = GF_R(87487479700.0) / GF_R(32700410799.0),
+                  d4 = GF_R(-10690763975.0) / GF_R(1880347072.0),
+                  d5 = GF_R(701980252875.0) / GF_R(199316789632.0),
+                  d6 = GF_R(-1453857185.0) / GF_R(822651844.0),
+                  d7 = GF_R(69997945.0) / GF_R(29380423.0);
+    gf_real y[2], yt[2], yn[2], k1[2], k2[2], k3[2], k4[2], k5[2], k6[2], k7[2];
+    gf_real t = GF_R(0.0), tw = c->theta_w, h, hmin = GF_R(1000.0) * GF_REAL_EPSILON * tw;
+    gf_real facmax = GF_R(5.0);
+    int accepted = 0, tries = 0, i, last, dense = s != NULL;
+    y[0] = GF_R(0.0);
+    y[1] = gamma0;
+    if (!gf__rsf_f(c, t, y[0], y[1], &k1[0], &k1[1])) return GF_EDOMAIN;
+    gf__rsf_store(s, 0, t, y, k1);
+    h = nm->max_step < tw / GF_R(64.0) ? nm->max_step : tw / GF_R(64.0);
+    while (t < tw) {
+        gf_real err = GF_R(0.0), errd = GF_R(0.0), fac, facd;
+        int ok = 1;
+        if (++tries > 8 * nm->steps + 100) return GF_ENOCONV;
+        last = 0;
+        if (t + GF_R(1.0001) * h >= tw) {
+            h = tw - t;
+            last = 1;
+        }
+        for (i = 0; i < 2; ++i) yt[i] = y[i] + h * a21 * k1[i];
+        ok = ok && gf__rsf_f(c, t + h / GF_R(5.0), yt[0], yt[1], &k2[0], &k2[1]);
+        if (ok) {
+            for (i = 0; i < 2; ++i) yt[i] = y[i] + h * (a31 * k1[i] + a32 * k2[i]);
+            ok = gf__rsf_f(c, t + GF_R(0.3) * h, yt[0], yt[1], &k3[0], &k3[1]);
+        }
+        if (ok) {
+            for (i = 0; i < 2; ++i) yt[i] = y[i] + h * (a41 * k1[i] + a42 * k2[i] + a43 * k3[i]);
+            ok = gf__rsf_f(c, t + GF_R(0.8) * h, yt[0], yt[1], &k4[0], &k4[1]);
+        }
+        if (ok) {
+            for (i = 0; i < 2; ++i)
+                yt[i] = y[i] + h * (a51 * k1[i] + a52 * k2[i] + a53 * k3[i] + a54 * k4[i]);
+            ok = gf__rsf_f(c, t + h * (GF_R(8.0) / GF_R(9.0)), yt[0], yt[1], &k5[0], &k5[1]);
+        }
+        if (ok) {
+            for (i = 0; i < 2; ++i)
+                yt[i] = y[i] + h * (a61 * k1[i] + a62 * k2[i] + a63 * k3[i] + a64 * k4[i] +
+                                    a65 * k5[i]);
+            ok = gf__rsf_f(c, t + h, yt[0], yt[1], &k6[0], &k6[1]);
+        }
+        if (ok) {
+            for (i = 0; i < 2; ++i)
+                yn[i] = y[i] + h * (b1 * k1[i] + b3 * k3[i] + b4 * k4[i] + b5 * k5[i] + b6 * k6[i]);
+            ok = gf__rsf_f(c, last ? tw : t + h, yn[0], yn[1], &k7[0], &k7[1]);
+        }
+        if (!ok) { /* a stage left the admissible set: shorter step */
+            h *= GF_R(0.25);
+            facmax = GF_R(1.0);
+            if (h < hmin) return GF_EDOMAIN;
+            continue;
+        }
+        for (i = 0; i < 2; ++i) {
+            gf_real ei = h * (e1 * k1[i] + e3 * k3[i] + e4 * k4[i] + e5 * k5[i] + e6 * k6[i] +
+                              e7 * k7[i]);
+            gf_real ay = GF_FABS(y[i]) > GF_FABS(yn[i]) ? GF_FABS(y[i]) : GF_FABS(yn[i]);
+            gf_real sc = nm->atol + nm->rtol * ay;
+            /* the cubic Hermite dense output misses the quartic term, largest (1/16 r5) at
+               mid-step: control it with the same tolerances, so eval meets rtol/atol */
+            gf_real ed = h * (d1 * k1[i] + d3 * k3[i] + d4 * k4[i] + d5 * k5[i] + d6 * k6[i] +
+                              d7 * k7[i]) / GF_R(16.0);
+            err += (ei / sc) * (ei / sc);
+            errd += (ed / sc) * (ed / sc);
+        }
+        err = GF_SQRT(GF_R(0.5) * err);
+        errd = dense ? GF_SQRT(GF_R(0.5) * errd) : GF_R(0.0);
+        fac = err > GF_R(1e-30) ? GF_R(0.9) * GF_POW(err, GF_R(-0.2)) : facmax;
+        facd = errd > GF_R(1e-30) ? GF_R(0.9) * GF_POW(errd, GF_R(-0.25)) : facmax;
+        if (facd < fac) fac = facd;
+        if (fac > facmax) fac = facmax;
+        if (fac < GF_R(0.2)) fac = GF_R(0.2);
+        if (err <= GF_R(1.0) && errd <= GF_R(1.0)) {
+            t = last ? tw : t + h;
+            y[0] = yn[0];
+            y[1] = yn[1];
+            k1[0] = k7[0];
+            k1[1] = k7[1];
+            if (++accepted > nm->steps) return GF_ENOCONV;
+            gf__rsf_store(s, accepted, t, y, k1);
+            facmax = GF_R(5.0);
+        } else {
+            facmax = GF_R(1.0);
+        }
+        h *= fac;
+        if (h > nm->max_step) h = nm->max_step;
+        if (t < tw && h < hmin) return GF_EDOMAIN;
+    }
+    yend[0] = y[0];
+    yend[1] = y[1];
+    return GF_OK;
+}
+
+GF__PRIVATE gf_status gf__rsf_integrate(const gf__rsf_phys *c, const gf__rsf_num *nm,
+                                        gf_real gamma0, gf_rsf *s, gf_real *yend) {
+    gf_status st = nm->method == GF_RSF_RK4 ? gf__rsf_rk4(c, nm, gamma0, s, yend)
+                                            : gf__rsf_dopri5(c, nm, gamma0, s, yend);
+    if (st == GF_OK && (!GF_ISFINITE(yend[0]) || !GF_ISFINITE(yend[1]))) st = GF_ENONFINITE;
+    return st;
+}
+
+/* The shooting residual F(gamma0) = psi_bar(theta_w) - psi_bar_w; GF_OK when it has a value. */
+GF__PRIVATE gf_status gf__rsf_residual(const gf__rsf_phys *c, const gf__rsf_num *nm,
+                                       gf_real gamma0, int *count, gf_real *F) {
+    gf_real yend[2] = {GF_R(0.0), GF_R(0.0)};
+    gf_status st = gf__rsf_integrate(c, nm, gamma0, NULL, yend);
+    ++*count;
+    *F = yend[0] - c->psi_bar_w;
+    return st;
+}
+
+/* Shooting on gamma(0): log-spaced upward scan for the first sign change between two
+   neighbouring admissible integrations, then Brent's zeroin (inverse quadratic / secant steps
+   kept inside the bracket, bisection fallback). */
+GF__PRIVATE gf_status gf__rsf_shoot(const gf__rsf_phys *c, const gf__rsf_num *nm, gf_rsf *rsf,
+                                    gf_real *root, gf_real *slope) {
+    gf_real ga = GF_R(0.0), fa = GF_R(0.0), gb = GF_R(0.0), fb = GF_R(0.0), gc, fc, d, e;
+    gf_real ratio = GF_LOG(nm->scan_gamma_max / nm->scan_gamma_min);
+    int k, have_prev = 0, found = 0, iter;
+    for (k = 0; k < nm->scan_points && !found; ++k) {
+        gf_real g = nm->scan_gamma_min *
+                    GF_EXP(ratio * (gf_real)k / (gf_real)(nm->scan_points - 1));
+        gf_real F;
+        if (gf__rsf_residual(c, nm, g, &rsf->integrations, &F) != GF_OK) {
+            have_prev = 0; /* no value: a bracket must not straddle it */
+            continue;
+        }
+        if (have_prev && (fb > GF_R(0.0)) != (F > GF_R(0.0))) {
+            ga = gb;
+            fa = fb;
+            found = 1;
+        }
+        gb = g;
+        fb = F;
+        have_prev = 1;
+    }
+    if (!found) {
+        gf__why(rsf->why,
+                "no sign change of psi_bar(theta_w) - psi_bar_w for gamma(0) in [%g, %g] "
+                "(%d points)",
+                (double)nm->scan_gamma_min, (double)nm->scan_gamma_max, nm->scan_points);
+        return GF_ENOSOLUTION;
+    }
+    /* Brent: b is the best estimate, [b, c] brackets the root, a the previous b. */
+    gc = ga;
+    fc = fa;
+    d = e = gb - ga;
+    for (iter = 0; iter < nm->max_shoot_iter; ++iter) {
+        gf_real tol1, xm, gnew, fnew = GF_R(0.0);
+        if ((fb > GF_R(0.0)) == (fc > GF_R(0.0))) {
+            gc = ga;
+            fc = fa;
+            d = e = gb - ga;
+        }
+        if (GF_FABS(fc) < GF_FABS(fb)) {
+            ga = gb; gb = gc; gc = ga;
+            fa = fb; fb = fc; fc = fa;
+        }
+        tol1 = GF_R(2.0) * GF_REAL_EPSILON * GF_FABS(gb);
+        xm = GF_R(0.5) * (gc - gb);
+        if (GF_FABS(fb) <= nm->shoot_tol || fb == GF_R(0.0) || GF_FABS(xm) <= tol1) break;
+        if (GF_FABS(e) >= tol1 && GF_FABS(fa) > GF_FABS(fb)) {
+            gf_real p, q, r, sr = fb / fa;
+            if (ga == gc) { /* secant */
+                p = GF_R(2.0) * xm * sr;
+                q = GF_R(1.0) - sr;
+            } else { /* inverse quadratic interpolation */
+                q = fa / fc;
+                r = fb / fc;
+                p = sr * (GF_R(2.0) * xm * q * (q - r) - (gb - ga) * (r - GF_R(1.0)));
+                q = (q - GF_R(1.0)) * (r - GF_R(1.0)) * (sr - GF_R(1.0));
+            }
+            if (p > GF_R(0.0)) q = -q;
+            p = GF_FABS(p);
+            {
+                gf_real m1 = GF_R(3.0) * xm * q - GF_FABS(tol1 * q), m2 = GF_FABS(e * q);
+                if (GF_R(2.0) * p < (m1 < m2 ? m1 : m2)) {
+                    e = d;
+                    d = p / q;
+                } else {
+                    d = xm;
+                    e = d;
+                }
+            }
+        } else {
+            d = xm;
+            e = d;
+        }
+        ga = gb;
+        fa = fb;
+        gnew = gb + (GF_FABS(d) > tol1 ? d : (xm > GF_R(0.0) ? tol1 : -tol1));
+        if (gf__rsf_residual(c, nm, gnew, &rsf->integrations, &fnew) != GF_OK) {
+            /* no value inside the bracket: fall back to its midpoint */
+            gnew = gb + xm;
+            d = e = xm;
+            if (gf__rsf_residual(c, nm, gnew, &rsf->integrations, &fnew) != GF_OK) {
+                gf__why(rsf->why, "integration left the admissible set inside the bracket "
+                                  "at gamma(0) = %.17g",
+                        (double)gnew);
+                return GF_ENOCONV;
+            }
+        }
+        gb = gnew;
+        fb = fnew;
+        rsf->shoot_iterations = iter + 1;
+    }
+    if (iter >= nm->max_shoot_iter) {
+        gf__why(rsf->why, "shooting: %d iterations, |residual| = %g > shoot_tol = %g",
+                nm->max_shoot_iter, (double)GF_FABS(fb), (double)nm->shoot_tol);
+        return GF_ENOCONV;
+    }
+    {
+        /* The bracket collapsed to rounding: accept only a residual near rounding level; a
+           larger one is a jump of F (changed step sequence), not a root. */
+        gf_real lim = GF_R(100.0) * nm->shoot_tol;
+        if (lim < GF_R(1000.0) * GF_REAL_EPSILON) lim = GF_R(1000.0) * GF_REAL_EPSILON;
+        if (GF_FABS(fb) > lim) {
+            gf__why(rsf->why, "shooting: bracket collapsed at gamma(0) = %.17g with residual %g",
+                    (double)gb, (double)fb);
+            return GF_ENOCONV;
+        }
+    }
+    *root = gb;
+    {
+        /* dF/dgamma(0) by a forward difference, for the polishing secant steps in init */
+        gf_real dg = GF_SQRT(GF_REAL_EPSILON) * gb, F2 = GF_R(0.0);
+        *slope = GF_R(0.0);
+        if (gf__rsf_residual(c, nm, gb + dg, &rsf->integrations, &F2) == GF_OK)
+            *slope = (F2 - fb) / dg;
+    }
+    return GF_OK;
+}
+
+GFDEF gf_rsf_params gf_rsf_params_defaults(void) {
+    gf_rsf_params p;
+    p.theta_w = gf_rad(GF_R(23.0));
+    p.phi = gf_rad(GF_R(30.0));
+    p.phi_w = gf_rad(GF_R(11.5));
+    return p;
+}
+
+/* Bytes of the five knot arrays plus alignment slack. */
+GF__PRIVATE gf_status gf__rsf_bytes(const gf__rsf_num *nm, size_t *bytes) {
+    size_t n;
+    if (!gf_size_mul((size_t)nm->steps + 1, 5 * sizeof(gf_real), &n) ||
+        !gf_size_add(n, sizeof(gf_real), &n))
+        return GF_EINVAL;
+    *bytes = n;
+    return GF_OK;
+}
+
+GFDEF gf_status gf_rsf_workspace_size(const gf_rsf_params *par, const gf_rsf_config *cfg,
+                                      size_t *bytes) {
+    gf__rsf_num nm;
+    gf_real tw = GF_R(0.4);
+    gf_status st;
+    if (!bytes) return GF_EINVAL;
+    *bytes = 0;
+    if (par && GF_ISFINITE(par->theta_w) && par->theta_w > GF_R(0.0)) tw = par->theta_w;
+    st = gf__rsf_config_resolve(cfg, tw, &nm, NULL);
+    if (st != GF_OK) return st;
+    return gf__rsf_bytes(&nm, bytes);
+}
+
+GF__PRIVATE void gf__rsf_clear(gf_rsf *rsf) {
+    gf_allocator a = rsf->alloc_;
+    void *mem = rsf->mem_;
+    memset(rsf, 0, sizeof *rsf);
+    rsf->alloc_ = a;
+    rsf->mem_ = mem;
+}
+
+GFDEF gf_status gf_rsf_init(const gf_rsf_params *par, const gf_rsf_config *cfg, void *buf,
+                            size_t bytes, gf_rsf *rsf) {
+    gf__rsf_phys c;
+    gf__rsf_num nm;
+    gf_status st;
+    size_t need, off, cap;
+    char *p;
+    gf_real yend[2], root = GF_R(0.0), slope = GF_R(0.0);
+    int polish;
+    if (!rsf) return GF_EINVAL;
+    gf__rsf_clear(rsf);
+    st = gf__rsf_params_check(par, &c, rsf->why);
+    if (st != GF_OK) return st;
+    st = gf__rsf_config_resolve(cfg, c.theta_w, &nm, rsf->why);
+    if (st != GF_OK) return st;
+    if (gf__rsf_bytes(&nm, &need) != GF_OK) {
+        gf__why(rsf->why, "cfg.steps = %d: workspace size overflows", nm.steps);
+        return GF_EINVAL;
+    }
+    if (!buf || bytes < need) {
+        gf__why(rsf->why, "workspace of %lu bytes is smaller than the %lu asked for",
+                (unsigned long)bytes, (unsigned long)need);
+        return GF_ETOOSMALL;
+    }
+    p = (char *)buf;
+    off = (size_t)p % sizeof(gf_real); /* align the knot arrays for gf_real */
+    if (off) p += sizeof(gf_real) - off;
+    cap = (size_t)nm.steps + 1;
+    rsf->theta = (gf_real *)(void *)p;
+    rsf->psi_bar = rsf->theta + cap;
+    rsf->gamma = rsf->psi_bar + cap;
+    rsf->dpsi_bar = rsf->gamma + cap;
+    rsf->dgamma = rsf->dpsi_bar + cap;
+    rsf->max_knots = (int)cap;
+    rsf->par = *par;
+    rsf->psi_bar_w = c.psi_bar_w;
+    st = gf__rsf_shoot(&c, &nm, rsf, &root, &slope);
+    /* The final integration stores the knots. With DOPRI5 its steps also control the dense
+       output, so its step sequence (and F) differs slightly from the shooting's: polish with
+       up to 4 secant steps of the known slope. */
+    for (polish = 0; st == GF_OK && polish < 5; ++polish) {
+        gf_real F;
+        st = gf__rsf_integrate(&c, &nm, root, rsf, yend);
+        ++rsf->integrations;
+        if (st != GF_OK) {
+            gf__why(rsf->why, "final integration at gamma(0) = %.17g failed (%s)", (double)root,
+                    gf_status_name(st));
+            break;
+        }
+        F = yend[0] - c.psi_bar_w;
+        if (GF_FABS(F) <= nm.shoot_tol || polish == 4 || !(slope < GF_R(0.0) || slope > GF_R(0.0)))
+            break;
+        root -= F / slope;
+    }
+    if (st == GF_OK) {
+        gf_real lim = GF_R(100.0) * nm.shoot_tol;
+        if (lim < GF_R(1000.0) * GF_REAL_EPSILON) lim = GF_R(1000.0) * GF_REAL_EPSILON;
+        if (!(GF_FABS(yend[0] - c.psi_bar_w) <= lim)) {
+            gf__why(rsf->why, "final residual %g at gamma(0) = %.17g above %g",
+                    (double)(yend[0] - c.psi_bar_w), (double)root, (double)lim);
+            st = GF_ENOCONV;
+        }
+    }
+    if (st == GF_OK) {
+        rsf->gamma0 = root;
+        rsf->gamma_w = yend[1];
+        rsf->residual = yend[0] - c.psi_bar_w;
+        if (!GF_ISFINITE(rsf->gamma_w) || !GF_ISFINITE(rsf->residual)) st = GF_ENONFINITE;
+    }
+    if (st == GF_ENOCONV && nm.method == GF_RSF_DOPRI5 && rsf->why[0] == '\0')
+        gf__why(rsf->why, "DOPRI5 needs more than cfg.steps = %d accepted steps at rtol %g",
+                nm.steps, (double)nm.rtol);
+    if (st != GF_OK) {
+        char why[128];
+        memcpy(why, rsf->why, sizeof why);
+        if (why[0] == '\0') gf__why(why, "radial stress field failed (%s)", gf_status_name(st));
+        gf__rsf_clear(rsf);
+        memcpy(rsf->why, why, sizeof why);
+        return st;
+    }
+    rsf->why[0] = '\0';
+    return GF_OK;
+}
+
+GFDEF gf_status gf_rsf_create(const gf_rsf_params *par, const gf_rsf_config *cfg,
+                              const gf_allocator *alloc, gf_rsf *rsf) {
+    size_t bytes = 0;
+    void *mem;
+    gf_status st;
+    gf__rsf_num nm;
+    gf__rsf_phys c;
+    if (!rsf) return GF_EINVAL;
+    memset(rsf, 0, sizeof *rsf);
+    st = gf__rsf_params_check(par, &c, rsf->why);
+    if (st != GF_OK) return st;
+    st = gf__rsf_config_resolve(cfg, c.theta_w, &nm, rsf->why);
+    if (st != GF_OK) return st;
+    if (gf__rsf_bytes(&nm, &bytes) != GF_OK) {
+        gf__why(rsf->why, "cfg.steps = %d: workspace size overflows", nm.steps);
+        return GF_EINVAL;
+    }
+    mem = gf_alloc(alloc, bytes);
+    if (!mem) {
+        gf__why(rsf->why, "allocating %lu bytes of knot arrays failed", (unsigned long)bytes);
+        return GF_ENOMEM;
+    }
+    if (alloc) rsf->alloc_ = *alloc;
+    rsf->mem_ = NULL;
+    st = gf_rsf_init(par, cfg, mem, bytes, rsf);
+    if (st != GF_OK) {
+        gf_free(alloc, mem);
+        rsf->mem_ = NULL;
+        return st;
+    }
+    rsf->mem_ = mem;
+    return GF_OK;
+}
+
+GFDEF void gf_rsf_destroy(gf_rsf *rsf) {
+    gf_allocator a;
+    if (!rsf) return;
+    a = rsf->alloc_;
+    if (rsf->mem_) gf_free(&a, rsf->mem_);
+    memset(rsf, 0, sizeof *rsf);
+}
+
+/* theta inside [0, theta_w] up to a few ulps (clamped), else 0. */
+GF__PRIVATE int gf__rsf_in_range(const gf_rsf *rsf, gf_real *theta) {
+    gf_real tw = rsf->par.theta_w, slack = GF_R(64.0) * GF_REAL_EPSILON * tw;
+    if (!GF_ISFINITE(*theta) || *theta < -slack || *theta > tw + slack) return 0;
+    if (*theta < GF_R(0.0)) *theta = GF_R(0.0);
+    if (*theta > tw) *theta = tw;
+    return 1;
+}
+
+/* Knot interval holding theta (binary search). */
+GF__PRIVATE int gf__rsf_interval(const gf_rsf *rsf, gf_real theta) {
+    int lo = 0, hi = rsf->nknots - 1;
+    while (hi - lo > 1) {
+        int mid = lo + (hi - lo) / 2;
+        if (rsf->theta[mid] <= theta) lo = mid;
+        else hi = mid;
+    }
+    return lo;
+}
+
+/* Cubic Hermite on knot interval k: values and RHS slopes at both ends. */
+GF__PRIVATE void gf__rsf_hermite(const gf_rsf *rsf, int k, gf_real theta, gf_real *psi_bar,
+                                 gf_real *gamma) {
+    gf_real t0 = rsf->theta[k], h = rsf->theta[k + 1] - t0, s = (theta - t0) / h;
+    gf_real u = GF_R(1.0) - s;
+    gf_real h00 = (GF_R(1.0) + GF_R(2.0) * s) * u * u, h10 = s * u * u * h;
+    gf_real h01 = s * s * (GF_R(3.0) - GF_R(2.0) * s), h11 = -s * s * u * h;
+    *psi_bar = h00 * rsf->psi_bar[k] + h10 * rsf->dpsi_bar[k] + h01 * rsf->psi_bar[k + 1] +
+               h11 * rsf->dpsi_bar[k + 1];
+    *gamma = h00 * rsf->gamma[k] + h10 * rsf->dgamma[k] + h01 * rsf->gamma[k + 1] +
+             h11 * rsf->dgamma[k + 1];
+}
+
+GFDEF gf_status gf_rsf_eval(const gf_rsf *rsf, gf_real theta, gf_real *psi_bar, gf_real *gamma) {
+    gf_real pb, g;
+    if (!rsf || rsf->nknots < 2 || !rsf->theta) return GF_EINVAL;
+    if (!gf__rsf_in_range(rsf, &theta)) return GF_EDOMAIN;
+    gf__rsf_hermite(rsf, gf__rsf_interval(rsf, theta), theta, &pb, &g);
+    if (!GF_ISFINITE(pb) || !GF_ISFINITE(g)) return GF_ENONFINITE;
+    if (psi_bar) *psi_bar = pb;
+    if (gamma) *gamma = g;
+    return GF_OK;
+}
+
+GFDEF gf_status gf_rsf_polar_stress(const gf_rsf *rsf, gf_real r, gf_real theta, gf_real rho_g,
+                                    gf_real *s_rr, gf_real *s_tt, gf_real *s_rt) {
+    gf_real pb = GF_R(0.0), g = GF_R(0.0), q, c2, csc;
+    gf_status st;
+    if (!GF_ISFINITE(r) || r < GF_R(0.0) || !GF_ISFINITE(rho_g) || rho_g < GF_R(0.0))
+        return GF_EINVAL;
+    st = gf_rsf_eval(rsf, theta, &pb, &g);
+    if (st != GF_OK) return st;
+    q = r * rho_g * g; /* (4.50) */
+    c2 = GF_COS(GF_R(2.0) * pb);
+    csc = GF_R(1.0) / GF_SIN(rsf->par.phi);
+    if (s_rr) *s_rr = -q * (csc - c2);                /* (4.47) */
+    if (s_tt) *s_tt = -q * (csc + c2);                /* (4.48) */
+    if (s_rt) *s_rt = q * GF_SIN(GF_R(2.0) * pb);     /* (4.49) */
+    return GF_OK;
+}
+
+GFDEF gf_status gf_rsf_point(const gf_rsf *rsf, gf_real r, gf_real theta, gf_real rho_g,
+                             gf_real *x, gf_real *y, gf_real *p, gf_real *psi) {
+    gf_real pb = GF_R(0.0), g = GF_R(0.0);
+    gf_status st;
+    if (!GF_ISFINITE(r) || r < GF_R(0.0) || !GF_ISFINITE(rho_g) || rho_g < GF_R(0.0))
+        return GF_EINVAL;
+    st = gf_rsf_eval(rsf, theta, &pb, &g);
+    if (st != GF_OK) return st;
+    if (!gf__rsf_in_range(rsf, &theta)) return GF_EDOMAIN;
+    /* (4.56) */
+    if (x) *x = r * GF_COS(theta);
+    if (y) *y = r * GF_SIN(theta);
+    if (p) *p = r * rho_g * g / GF_SIN(rsf->par.phi);
+    if (psi) *psi = pb + theta;
+    return GF_OK;
+}
+
+/* Integrand of (4.55): d ln r / d theta along a beta-line, cot(psi_bar + pi/4 + phi/2). */
+GF__PRIVATE gf_real gf__rsf_beta_slope(const gf_rsf *rsf, gf_real theta) {
+    gf_real pb, g, a;
+    gf__rsf_hermite(rsf, gf__rsf_interval(rsf, theta), theta, &pb, &g);
+    a = pb + GF_PI / GF_R(4.0) + GF_R(0.5) * rsf->par.phi;
+    return GF_COS(a) / GF_SIN(a);
+}
+
+GFDEF gf_status gf_rsf_beta_line(const gf_rsf *rsf, gf_real r0, int n, int panels,
+                                 gf_real *theta, gf_real *r) {
+    gf_real tw, lnr = GF_R(0.0);
+    int i, j;
+    if (!rsf || rsf->nknots < 2 || !theta || !r || n < 1 || panels < 0 || panels % 2 != 0 ||
+        !GF_ISFINITE(r0) || !(r0 > GF_R(0.0)))
+        return GF_EINVAL;
+    if (panels == 0) panels = 8;
+    tw = rsf->par.theta_w;
+    theta[0] = GF_R(0.0);
+    r[0] = r0;
+    for (i = 0; i < n; ++i) {
+        gf_real a = tw * (gf_real)i / (gf_real)n;
+        gf_real b = (i + 1 == n) ? tw : tw * (gf_real)(i + 1) / (gf_real)n;
+        gf_real hp = (b - a) / (gf_real)panels, sum;
+        /* composite Simpson on [a, b] with `panels` panels, (4.55) */
+        sum = gf__rsf_beta_slope(rsf, a) + gf__rsf_beta_slope(rsf, b);
+        for (j = 1; j < panels; ++j)
+            sum += (j % 2 ? GF_R(4.0) : GF_R(2.0)) *
+                   gf__rsf_beta_slope(rsf, a + hp * (gf_real)j);
+        lnr += sum * hp / GF_R(3.0);
+        theta[i + 1] = b;
+        r[i + 1] = r0 * GF_EXP(lnr);
+        if (!GF_ISFINITE(r[i + 1])) return GF_ENONFINITE;
+    }
+    return GF_OK;
+}
+
+/* Integrand of (4.72): d ln|h| / d theta = -2 sin 2psi_bar / (cos 2psi_bar + sin phi). */
+GF__PRIVATE gf_real gf__rsf_h_slope(const gf_rsf *rsf, int k, gf_real theta) {
+    gf_real pb, g;
+    gf__rsf_hermite(rsf, k, theta, &pb, &g);
+    return GF_R(-2.0) * GF_SIN(GF_R(2.0) * pb) /
+           (GF_COS(GF_R(2.0) * pb) + GF_SIN(rsf->par.phi));
+}
+
+/* Composite Simpson of the (4.72) integrand on [a, b] inside knot interval k. */
+GF__PRIVATE gf_real gf__rsf_h_simpson(const gf_rsf *rsf, int k, gf_real a, gf_real b,
+                                      int panels) {
+    gf_real hp = (b - a) / (gf_real)panels, sum;
+    int j;
+    if (!(b > a)) return GF_R(0.0);
+    sum = gf__rsf_h_slope(rsf, k, a) + gf__rsf_h_slope(rsf, k, b);
+    for (j = 1; j < panels; ++j)
+        sum += (j % 2 ? GF_R(4.0) : GF_R(2.0)) * gf__rsf_h_slope(rsf, k, a + hp * (gf_real)j);
+    return sum * hp / GF_R(3.0);
+}
+
+GFDEF gf_status gf_rsf_velocity_h(const gf_rsf *rsf, int m, const gf_real *theta, int panels,
+                                  gf_real *h) {
+    int j, k;
+    if (!rsf || rsf->nknots < 2 || m < 0 || (m > 0 && (!theta || !h)) || panels < 0 ||
+        panels % 2 != 0)
+        return GF_EINVAL;
+    if (panels == 0) panels = 8;
+    for (j = 0; j < m; ++j) {
+        gf_real t = theta[j], integral = GF_R(0.0);
+        int kt;
+        if (!gf__rsf_in_range(rsf, &t)) return GF_EDOMAIN;
+        kt = gf__rsf_interval(rsf, t);
+        /* [0, t] split at the dense-output knots: the integrand is smooth on each piece */
+        for (k = 0; k < kt; ++k)
+            integral += gf__rsf_h_simpson(rsf, k, rsf->theta[k], rsf->theta[k + 1], panels);
+        integral += gf__rsf_h_simpson(rsf, kt, rsf->theta[kt], t, panels);
+        h[j] = -GF_EXP(integral); /* (4.72) with C = -1 */
+        if (!GF_ISFINITE(h[j])) return GF_ENONFINITE;
+    }
+    return GF_OK;
+}
+
+GFDEF gf_status gf_rsf_wall_ratios(const gf_rsf *rsf, gf_real *tau_over_sigma_n,
+                                   gf_real *sigma_n_over_rho_g_r) {
+    gf_real pb, g, s_tt, s_rt, csc;
+    int k;
+    if (!rsf || rsf->nknots < 2 || !rsf->theta) return GF_EINVAL;
+    k = rsf->nknots - 1; /* the wall knot: the integrated values, not the target */
+    pb = rsf->psi_bar[k];
+    g = rsf->gamma[k];
+    csc = GF_R(1.0) / GF_SIN(rsf->par.phi);
+    s_tt = -g * (csc + GF_COS(GF_R(2.0) * pb)); /* (4.48) per unit rho g r */
+    s_rt = g * GF_SIN(GF_R(2.0) * pb);          /* (4.49) */
+    if (!(s_tt < GF_R(0.0))) return GF_EDOMAIN;  /* sigma_tt must be compressive */
+    if (tau_over_sigma_n) *tau_over_sigma_n = GF_FABS(s_rt / s_tt);
+    if (sigma_n_over_rho_g_r) *sigma_n_over_rho_g_r = -s_tt;
+    return GF_OK;
+}
+
 
 /* END SECTION: RADIAL STRESS FIELD implementation */
 
