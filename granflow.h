@@ -80,9 +80,33 @@
 
    EQUATION INDEX (thesis equation -> function; corrections of misprints noted)
    -----------------------------------------------------------------------------
-     (2.1)-(2.5)   gf_stress_from_pqpsi, gf_stress_to_pqpsi
-     (2.7)         gf_mc_yield, gf_mc_gradient
+     (2.1)-(2.5)   gf_stress_from_pqpsi, gf_stress_to_pqpsi, gf_stress_principal
+     (2.7)         gf_mc_yield, gf_mc_yield_checked, gf_mc_gradient (cohesionless, c = 0),
+                   gf_mc_return (drift correction at fixed p, psi)
+     (2.12)        gf_stress_spin            (w_xy = (vx,y - vy,x)/2)
+     (2.18),(2.19) gf_ds_velocity_residuals at nu = 0 (Spencer; the same code path)
+     (2.23)-(2.25) gf_wall_traction          (tau = sigma_n tan phi_w at a fully rough wall)
      (2.26),(2.27) gf_wall_psi_bar
+     (3.4)-(3.9)   (derivation only) misprints: (3.4) 2nd term is dv_eta/deta sin th_a cos th_b;
+                   after (3.6) cos(phi - eta) is cos(phi - nu)
+     (3.10),(3.11) gf_ds_flow_residuals      (coded as sin nu [..] = cos(phi-nu) tr d, regular
+                                              at nu = 0; w_xy + Omega from (3.46))
+     (3.12),(3.13) gf_ds_velocity_residuals  (same; Butterfield-Harkness check in the tests)
+     (3.14)-(3.19) gf_ds_char_angles, gf_ds_char_velocity
+     (3.28)-(3.31) gf_ds_char_residuals, gf_ds_char_coefficients (right as printed, incl. the
+                                              dphi/ds terms: r28 = -(r12+r13)/2, r29 = -(r12-r13)/2)
+     (3.42)        gf_stress_spin            (yy entry is s_yy_dot + 2 s_xy w_xy: sign)
+     (3.43)-(3.46) gf_ds_flow_residuals      ((3.43)_2 and (3.44) are one relation,
+                                              sr_xx - sr_yy = s_xx_dot - s_yy_dot - 4 s_xy w)
+     (3.52),(5.46) gf_elastic_matrix         (plane strain, engineering shear, D33 = G)
+     (3.53)-(3.61) gf_ds_tangent at nu = 0   (closed form H = K u m^T + Gs b b^T; the printed
+                                              (3.59) matrix is D^ of the notation list and
+                                              (3.61) H = (D^)^-1 D^lambda)
+     (3.63)-(3.67) not used: (3.63) is trace-free and the rigid-plastic h_ij is singular for all
+                   parameters (tests/test_tangent.c); gf_ds_tangent is the dilatant
+                   elastic-plastic H = Kn u w^T + Gn b b^T, gf_ds_loading its loading test
+     (4.36)        gf_wall_psi               (psi_w = theta_w + psi_bar_w, passive and active)
+     (4.73),(4.74) gf_stress_traction
      (4.47)-(4.49) gf_rsf_polar_stress
      (4.51),(4.52) gf_rsf_rhs                (right as printed; re-derived from polar equilibrium)
      (4.55)        gf_rsf_beta_line          (composite Simpson, even panel count per node gap)
@@ -196,10 +220,174 @@ GFDEF gf_status gf_solve2(gf_real a, gf_real b, gf_real c, gf_real d, gf_real e,
    BEGIN SECTION: CONSTITUTIVE (stresses, Mohr-Coulomb, wall conditions, kinematics, tangents)
    ========================================================================================== */
 
+/* MANUAL OF THIS SECTION
+   Stress vectors s = (s_xx, s_yy, s_xy), tension positive; strain-rate vectors
+   e = (d_xx, d_yy, 2 d_xy) (engineering shear); 3x3 matrices row-major, M[3*i + j].
+   Angles in radians. phi (internal friction) must lie in (0, pi/2), the dilatancy nu in
+   [0, phi] (nu = 0 is Spencer's incompressible double shearing, nu = phi the associated
+   Mohr-Coulomb flow rule), Poisson's ratio `poisson` in (-1, 1/2), Young's modulus E > 0.
+   Every function that returns gf_status checks its input (NaN/Inf -> GF_EINVAL) and never
+   writes NaN/Inf; the outputs are left untouched when the status is not GF_OK unless the
+   function's comment says otherwise (the tangents write D with GF_ESINGULAR). */
+
+/* (2.1)-(2.5): s <-> (p, q, psi). p = -(s1+s2)/2, q = (s1-s2)/2 >= 0, psi the angle from +x to
+   s1 (the algebraically greatest principal stress) in (-pi/2, pi/2]. At q = 0 (isotropic
+   state) psi is undefined and returned as 0. from_pqpsi: GF_EINVAL for q < 0 or NaN/Inf. */
+GFDEF gf_status gf_stress_to_pqpsi(const gf_real s[3], gf_real *p, gf_real *q, gf_real *psi);
+GFDEF gf_status gf_stress_from_pqpsi(gf_real p, gf_real q, gf_real psi, gf_real s[3]);
+
+/* Principal stresses s1 >= s2 (in-plane; tension positive). */
+GFDEF gf_status gf_stress_principal(const gf_real s[3], gf_real *s1, gf_real *s2);
+
+/* Tractions on a plane whose unit normal n makes the angle eta with +x, (4.73)-(4.74):
+   sigma_nn = n.s.n (tension positive), sigma_nt = t.s.n with t = n turned by +90 degrees. */
+GFDEF gf_status gf_stress_traction(const gf_real s[3], gf_real eta, gf_real *sigma_nn,
+                                   gf_real *sigma_nt);
+
+/* The Jaumann (co-rotational) rate convention of sec. 3.3: sigma_ring = sigma_dot + s w - w s,
+   w the spin tensor with w_xy = (dv_x/dy - dv_y/dx)/2 (2.12). Writes sw = s w - w s in Voigt
+   form, = (-2 s_xy w_xy, 2 s_xy w_xy, (s_xx - s_yy) w_xy), so sigma_ring = sigma_dot + sw. */
+GFDEF gf_status gf_stress_spin(const gf_real s[3], gf_real w_xy, gf_real sw[3]);
+
+/* Mohr-Coulomb yield function of a cohesionless material, (2.7) with c = 0:
+   f = 2q - 2p sin(phi) (f < 0 inside the cone, 0 on it; units of stress).
+   gf_mc_yield is the fast unchecked form for valid input; for invalid input (NaN/Inf in s,
+   phi outside (0, pi/2)) it returns GF_R(1e30), a value no valid state reaches, so that a
+   caller's "f <= tol" test sends the point into a status-returning path. gf_mc_yield_checked
+   returns the status instead. */
+GFDEF gf_real gf_mc_yield(const gf_real s[3], gf_real phi);
+GFDEF gf_status gf_mc_yield_checked(const gf_real s[3], gf_real phi, gf_real *f);
+
+/* Gradient a = df/ds of (2.7) (DESIGN sec. 4), s_xy counted once:
+   a = (C + sin phi, -C + sin phi, 2S), C = cos 2psi = (s_xx - s_yy)/(2q), S = sin 2psi = s_xy/q.
+   f is not differentiable at the apex q = 0: GF_ESINGULAR there (a not written). */
+GFDEF gf_status gf_mc_gradient(const gf_real s[3], gf_real phi, gf_real a[3]);
+
+/* Drift correction: put s back on the yield surface f = 0 keeping p and psi (q := p sin phi).
+   Rules: p <= 0 (tension or zero mean stress; a cohesionless material carries none) -> s is set
+   to the stress-free apex (0, 0, 0); q = 0 with p > 0 (psi undefined) -> psi = 0 is used.
+   gf_mc_return_ex also reports *at_apex = 1 for the first rule (NULL allowed). Both return
+   GF_OK when s was corrected, GF_EINVAL for NaN/Inf or a bad phi (s untouched). */
+GFDEF gf_status gf_mc_return(gf_real s[3], gf_real phi);
+GFDEF gf_status gf_mc_return_ex(gf_real s[3], gf_real phi, int *at_apex);
+
 /* Wall condition of a wedge hopper (2.25)-(2.27): psi_bar_w, the angle from the radial direction
    to s1 at the wall, with fully mobilised Coulomb friction. passive != 0: (2.26), else (2.27).
    GF_ENOSOLUTION when phi_w > phi; GF_EINVAL for phi outside (0, pi/2), phi_w < 0, NaN/Inf. */
 GFDEF gf_status gf_wall_psi_bar(gf_real phi, gf_real phi_w, int passive, gf_real *psi_bar_w);
+
+/* The same in hopper (x, y) coordinates, (4.36): psi_w = theta_w + psi_bar_w for the wall
+   y = x tan(theta_w), 0 <= theta_w < pi/2 (theta_w = 0: a vertical bin wall). The value is not
+   reduced modulo pi (the active one exceeds pi/2), so it is continuous with psi = 0 (passive)
+   or pi/2 (active) on the axis. Errors as gf_wall_psi_bar, plus GF_EINVAL for theta_w. */
+GFDEF gf_status gf_wall_psi(gf_real theta_w, gf_real phi, gf_real phi_w, int passive,
+                            gf_real *psi_w);
+
+/* Tractions of the state s on the wall y = x tan(theta_w) (any finite theta_w): the wall
+   pressure sigma_n = -s_thth (compression positive) and tau = s_rth, the shear traction the
+   wall exerts on the material along +e_r (up the wall, away from the apex; positive when it
+   opposes flow towards the outlet). With fully mobilised friction (2.24): tau = sigma_n tan phi_w. */
+GFDEF gf_status gf_wall_traction(const gf_real s[3], gf_real theta_w, gf_real *sigma_n,
+                                 gf_real *tau);
+
+/* Double-shearing kinematics with dilatancy nu (3.12)/(3.13) (Mehrabadi & Cowin, Harris), in the
+   coded form that stays regular at nu = 0 (DESIGN sec. 4):
+     r[0] = sin nu [(vx,x - vy,y) C + (vy,x + vx,y) S] - cos(phi - nu)(vx,x + vy,y)   (3.12)
+     r[1] = cos nu [(vx,x - vy,y) S - (vy,x + vx,y) C] - sin(phi - nu)(vx,y - vy,x + 2 Omega)
+                                                                                      (3.13)
+   grad_v = (dvx/dx, dvx/dy, dvy/dx, dvy/dy) (row-major L_ij = dv_i/dx_j), C = cos 2psi,
+   S = sin 2psi, Omega = D psi/Dt the rate of rotation of the principal axes. At nu = 0,
+   r[0] = -cos(phi) div v (2.18) and r[1] = -(2.19) (Spencer): the same code path. */
+GFDEF gf_status gf_ds_velocity_residuals(const gf_real grad_v[4], gf_real psi, gf_real omega,
+                                         gf_real phi, gf_real nu, gf_real r[2]);
+
+/* The same relations (3.10)/(3.11) on a plastic strain rate ep = (d_xx, d_yy, 2 d_xy) at the
+   stress s, with w_xy + Omega taken from the Jaumann stress rate by (3.46):
+   w_xy + Omega = [(s_xx - s_yy) sr_xy - s_xy (sr_xx - sr_yy)] / (4 q^2).
+     r[0] = sin nu [(d_xx - d_yy) C + 2 d_xy S] - cos(phi - nu)(d_xx + d_yy)          (3.10)
+     r[1] = cos nu [(d_xx - d_yy) S - 2 d_xy C] - 2 sin(phi - nu)(w_xy + Omega)       (3.11)
+   GF_ESINGULAR at q = 0. Used by the tests and by a FEM to check a plastic point. */
+GFDEF gf_status gf_ds_flow_residuals(const gf_real s[3], const gf_real sigma_ring[3],
+                                     const gf_real ep[3], gf_real phi, gf_real nu, gf_real r[2]);
+
+/* Characteristic form (3.14)-(3.19), (3.28)-(3.31). The alpha- and beta-lines make the angles
+   theta_alpha = psi - eps and theta_beta = psi + eps with +x, eps = pi/4 + phi/2 (3.14)/(3.15);
+   velocities split as v = v_alpha t_alpha + v_beta t_beta (3.18)/(3.19) (not orthogonal:
+   det = sin 2eps = cos phi > 0). */
+GFDEF gf_status gf_ds_char_angles(gf_real psi, gf_real phi, gf_real *theta_alpha,
+                                  gf_real *theta_beta);
+GFDEF gf_status gf_ds_char_velocity(gf_real vx, gf_real vy, gf_real psi, gf_real phi,
+                                    gf_real *v_alpha, gf_real *v_beta);
+
+/* Coefficients of the velocity equations (3.28)-(3.31) for constant phi, nu:
+     (3.30) along beta: c_phi_nu dv_b/ds_b - s_nu dv_a/ds_b
+                        + v_a [c_nu dpsi/ds_b + s_phi_nu dpsi/ds_a] = 0
+     (3.31) along alpha: c_phi_nu dv_a/ds_a - s_nu dv_b/ds_a
+                        - v_b [c_nu dpsi/ds_a + s_phi_nu dpsi/ds_b] = 0 */
+typedef struct gf_ds_char_coef {
+    gf_real c_phi_nu; /* cos(phi - nu) */
+    gf_real s_phi_nu; /* sin(phi - nu) */
+    gf_real c_nu;     /* cos nu */
+    gf_real s_nu;     /* sin nu */
+    gf_real eps;      /* pi/4 + phi/2 */
+} gf_ds_char_coef;
+GFDEF gf_status gf_ds_char_coefficients(gf_real phi, gf_real nu, gf_ds_char_coef *c);
+
+/* Local values along the characteristics at a point for the residuals of (3.28)/(3.29): the
+   velocity components, their derivatives along s_alpha/s_beta, those of psi (and dpsi/dt) and
+   of phi (zero for constant phi; (3.30)/(3.31) are the steady constant-phi case). */
+typedef struct gf_ds_char_point {
+    gf_real v_alpha, v_beta;
+    gf_real dva_dsa, dva_dsb, dvb_dsa, dvb_dsb;
+    gf_real dpsi_dsa, dpsi_dsb, dpsi_dt;
+    gf_real dphi_dsa, dphi_dsb;
+} gf_ds_char_point;
+/* r[0] = residual of (3.28) (beta-line equation), r[1] = of (3.29) (alpha-line equation). They
+   are exact combinations of the Cartesian residuals of gf_ds_velocity_residuals:
+   r28 = -(r12 + r13)/2, r29 = -(r12 - r13)/2 (checked in tests/test_kinematics.c). */
+GFDEF gf_status gf_ds_char_residuals(const gf_ds_char_point *pt, gf_real phi, gf_real nu,
+                                     gf_real r[2]);
+
+/* Plane-strain isotropic elasticity (thesis (3.52), (5.46) convention): s_rate = D e with
+   D = [K+G, K-G, 0; K-G, K+G, 0; 0, 0, G], G = E/(2(1+poisson)),
+   K = E/(2(1+poisson)(1-2poisson)) (the plane-strain bulk modulus lambda + G).
+   GF_EINVAL for E <= 0, poisson outside (-1, 1/2), NaN/Inf. */
+GFDEF gf_status gf_elastic_matrix(gf_real E, gf_real poisson, gf_real D[9]);
+
+/* Elastic-plastic double-shearing tangent: sigma_ring = H e on the yield surface, loading.
+   Closed form (derived in the principal frame, checked against a 6x6 first-principles solve):
+     t = sin nu / cos(phi - nu),  beta = sin(phi - nu) / (2 q cos nu),
+     Kn = K G / (G + K t sin phi),  Gn = G / (1 - 2 G beta),
+     u = (1 - sin phi C, 1 + sin phi C, -sin phi S),  w = (1 - t C, 1 + t C, -t S),
+     b = (-S, S, C),      H = Kn u w^T + Gn b b^T.
+   nu = 0 is sec. 3.3 (H = K u m^T + Gs b b^T, m = (1,1,0), Gs = G q/(q - G sin phi)); nu = phi is
+   the associated Mohr-Coulomb tangent D - D a a^T D / (a^T D a).
+   WARNINGS: H is not symmetric (nu < phi); it has rank 2 (null vector (C, -C, 2S) ~ the plastic
+   deviatoric strain); it is singular at q cos nu = G sin(phi - nu) (q = G sin phi at nu = 0);
+   for q cos nu < G sin(phi - nu) -- every realistic state (E = 50 MPa, p ~ 10 kPa) -- Gn < 0:
+   the rotation mode has negative stiffness and H is indefinite (the theory's non-coaxial
+   instability, not a bug): never factor a stiffness built from H blindly.
+   Status: GF_OK; GF_ESINGULAR with H := D written when q is at the apex (q <= 64 eps |p| or
+   q = 0: psi undefined) or |1 - 2 G beta| < sqrt(eps) (Gn unbounded); GF_EINVAL for bad input
+   (H untouched). The state s need not be exactly on the yield surface (only q, psi enter). */
+GFDEF gf_status gf_ds_tangent(const gf_real s[3], gf_real E, gf_real poisson, gf_real phi,
+                              gf_real nu, gf_real H[9]);
+
+/* Loading test (DESIGN sec. 4; the thesis gives no criterion): returns 1 (plastic: use H) when
+   p > 0, q is off the apex, f >= -yield_tol * 2p (on the cone within the tolerance; states
+   outside it count as on it: the drift correction brings them back) and the plastic multiplier
+   lambda_dot = a^T D e / (4 (G + K t sin phi)) > 0; 0 otherwise (use D). yield_tol is relative
+   (f / 2p, i.e. q/p - sin phi); 0 means the default 1e-6 (float: 1e-4). Returns a negative
+   gf_status (GF_EINVAL) for bad input, so `== 1` tests are safe. */
+GFDEF int gf_ds_loading(const gf_real s[3], const gf_real d[3], gf_real E, gf_real poisson,
+                        gf_real phi, gf_real nu, gf_real yield_tol);
+
+/* Convenience: the Jaumann stress rate for the strain rate e: H e where gf_ds_loading says 1,
+   D e otherwise; *plastic (NULL allowed) = 1 or 0. GF_EINVAL for bad input, GF_ESINGULAR
+   when H is singular at a loading state (sigma_ring then = D e). */
+GFDEF gf_status gf_ds_stress_rate(const gf_real s[3], const gf_real e[3], gf_real E,
+                                  gf_real poisson, gf_real phi, gf_real nu, gf_real yield_tol,
+                                  gf_real sigma_ring[3], int *plastic);
 
 /* ===== END SECTION: CONSTITUTIVE declarations ===== */
 
@@ -499,6 +687,172 @@ GFDEF gf_status gf_solve2(gf_real a, gf_real b, gf_real c, gf_real d, gf_real e,
    BEGIN SECTION: CONSTITUTIVE implementation
    ========================================================================================== */
 
+/* ---- private helpers ---- */
+GF__PRIVATE int gf__finite3(const gf_real v[3]) {
+    return GF_ISFINITE(v[0]) && GF_ISFINITE(v[1]) && GF_ISFINITE(v[2]);
+}
+GF__PRIVATE int gf__phi_ok(gf_real phi) {
+    return GF_ISFINITE(phi) && phi > GF_R(0.0) && phi < GF_PI / GF_R(2.0);
+}
+GF__PRIVATE int gf__nu_ok(gf_real phi, gf_real nu) {
+    return GF_ISFINITE(nu) && nu >= GF_R(0.0) && nu <= phi;
+}
+GF__PRIVATE int gf__elastic_ok(gf_real E, gf_real poisson) {
+    return GF_ISFINITE(E) && GF_ISFINITE(poisson) && E > GF_R(0.0) && poisson > GF_R(-1.0) &&
+           poisson < GF_R(0.5);
+}
+/* Radius of Mohr's circle q = sqrt(((s_xx - s_yy)/2)^2 + s_xy^2) (2.5), scaled so that it neither
+   overflows nor underflows for any finite s. */
+GF__PRIVATE gf_real gf__mohr_radius(gf_real half_diff, gf_real sxy) {
+    gf_real a = GF_FABS(half_diff), b = GF_FABS(sxy), m = a > b ? a : b, r;
+    if (m == GF_R(0.0)) return GF_R(0.0);
+    a /= m;
+    b /= m;
+    r = m * GF_SQRT(a * a + b * b);
+    return r;
+}
+/* p, q and (C, S) = (cos 2psi, sin 2psi) of s, (3.37); C = 1, S = 0 when q = 0. */
+GF__PRIVATE void gf__pq_cs(const gf_real s[3], gf_real *p, gf_real *q, gf_real *C, gf_real *S) {
+    gf_real hd = GF_R(0.5) * (s[0] - s[1]);
+    *p = -GF_R(0.5) * (s[0] + s[1]);                 /* (2.4) */
+    *q = gf__mohr_radius(hd, s[2]);                  /* (2.5) */
+    if (*q > GF_R(0.0)) {
+        *C = hd / *q;                                /* (3.37)_2 */
+        *S = s[2] / *q;                              /* (3.37)_1 */
+    } else {
+        *C = GF_R(1.0);
+        *S = GF_R(0.0);
+    }
+}
+/* The moduli of gf_elastic_matrix: G and the plane-strain bulk modulus K = lambda + G. */
+GF__PRIVATE void gf__moduli(gf_real E, gf_real poisson, gf_real *K, gf_real *G) {
+    *G = E / (GF_R(2.0) * (GF_R(1.0) + poisson));
+    *K = *G / (GF_R(1.0) - GF_R(2.0) * poisson);
+}
+
+/* ---- stresses (2.1)-(2.5), (4.73)-(4.74) ---- */
+GFDEF gf_status gf_stress_to_pqpsi(const gf_real s[3], gf_real *p, gf_real *q, gf_real *psi) {
+    gf_real pp, qq, hd, ang;
+    if (!s || !p || !q || !psi || !gf__finite3(s)) return GF_EINVAL;
+    hd = GF_R(0.5) * (s[0] - s[1]);
+    pp = -GF_R(0.5) * (s[0] + s[1]); /* (2.4) */
+    qq = gf__mohr_radius(hd, s[2]);  /* (2.5) */
+    if (!GF_ISFINITE(pp) || !GF_ISFINITE(qq)) return GF_ENONFINITE; /* |s| near overflow */
+    /* tan 2psi = 2 s_xy/(s_xx - s_yy) (3.37)_3, quadrant from (2.1)-(2.3): atan2 in (-pi, pi] */
+    ang = (qq > GF_R(0.0)) ? GF_R(0.5) * GF_ATAN2(s[2], hd) : GF_R(0.0);
+    if (ang <= -GF_PI / GF_R(2.0)) ang += GF_PI; /* atan2(-0, x<0) = -pi: keep (-pi/2, pi/2] */
+    *p = pp;
+    *q = qq;
+    *psi = ang;
+    return GF_OK;
+}
+
+GFDEF gf_status gf_stress_from_pqpsi(gf_real p, gf_real q, gf_real psi, gf_real s[3]) {
+    gf_real c2, s2, r[3];
+    if (!s || !GF_ISFINITE(p) || !GF_ISFINITE(q) || !GF_ISFINITE(psi) || q < GF_R(0.0))
+        return GF_EINVAL;
+    c2 = GF_COS(GF_R(2.0) * psi);
+    s2 = GF_SIN(GF_R(2.0) * psi);
+    r[0] = -p + q * c2; /* (2.1) */
+    r[1] = -p - q * c2; /* (2.2) */
+    r[2] = q * s2;      /* (2.3) */
+    if (!gf__finite3(r)) return GF_ENONFINITE;
+    s[0] = r[0];
+    s[1] = r[1];
+    s[2] = r[2];
+    return GF_OK;
+}
+
+GFDEF gf_status gf_stress_principal(const gf_real s[3], gf_real *s1, gf_real *s2) {
+    gf_real p, q, C, S;
+    if (!s || !s1 || !s2 || !gf__finite3(s)) return GF_EINVAL;
+    gf__pq_cs(s, &p, &q, &C, &S);
+    if (!GF_ISFINITE(p - q) || !GF_ISFINITE(p + q)) return GF_ENONFINITE;
+    *s1 = -p + q; /* (2.4), (2.5) solved for s1, s2 */
+    *s2 = -p - q;
+    return GF_OK;
+}
+
+GFDEF gf_status gf_stress_traction(const gf_real s[3], gf_real eta, gf_real *sigma_nn,
+                                   gf_real *sigma_nt) {
+    gf_real c2, s2, m, hd, nn, nt;
+    if (!s || !sigma_nn || !sigma_nt || !gf__finite3(s) || !GF_ISFINITE(eta)) return GF_EINVAL;
+    c2 = GF_COS(GF_R(2.0) * eta);
+    s2 = GF_SIN(GF_R(2.0) * eta);
+    m = GF_R(0.5) * (s[0] + s[1]);
+    hd = GF_R(0.5) * (s[0] - s[1]);
+    nn = m + hd * c2 + s[2] * s2; /* (4.73) */
+    nt = s[2] * c2 - hd * s2;     /* (4.74) */
+    if (!GF_ISFINITE(nn) || !GF_ISFINITE(nt)) return GF_ENONFINITE;
+    *sigma_nn = nn;
+    *sigma_nt = nt;
+    return GF_OK;
+}
+
+GFDEF gf_status gf_stress_spin(const gf_real s[3], gf_real w_xy, gf_real sw[3]) {
+    gf_real r[3];
+    if (!s || !sw || !gf__finite3(s) || !GF_ISFINITE(w_xy)) return GF_EINVAL;
+    /* (s w - w s) with w = [0 w_xy; -w_xy 0]: the corrected (3.42) (yy entry +2 s_xy w_xy) */
+    r[0] = -GF_R(2.0) * s[2] * w_xy;
+    r[1] = GF_R(2.0) * s[2] * w_xy;
+    r[2] = (s[0] - s[1]) * w_xy;
+    if (!gf__finite3(r)) return GF_ENONFINITE;
+    sw[0] = r[0];
+    sw[1] = r[1];
+    sw[2] = r[2];
+    return GF_OK;
+}
+
+/* ---- Mohr-Coulomb (2.7) ---- */
+GFDEF gf_status gf_mc_yield_checked(const gf_real s[3], gf_real phi, gf_real *f) {
+    gf_real p, q, C, S, ff;
+    if (!s || !f || !gf__finite3(s) || !gf__phi_ok(phi)) return GF_EINVAL;
+    gf__pq_cs(s, &p, &q, &C, &S);
+    ff = GF_R(2.0) * q - GF_R(2.0) * p * GF_SIN(phi); /* (2.7), c = 0 */
+    if (!GF_ISFINITE(ff)) return GF_ENONFINITE;
+    *f = ff;
+    return GF_OK;
+}
+
+GFDEF gf_real gf_mc_yield(const gf_real s[3], gf_real phi) {
+    gf_real f = GF_R(0.0);
+    if (gf_mc_yield_checked(s, phi, &f) != GF_OK) return GF_R(1e30);
+    return f;
+}
+
+GFDEF gf_status gf_mc_gradient(const gf_real s[3], gf_real phi, gf_real a[3]) {
+    gf_real p, q, C, S, sp;
+    if (!s || !a || !gf__finite3(s) || !gf__phi_ok(phi)) return GF_EINVAL;
+    gf__pq_cs(s, &p, &q, &C, &S);
+    if (!(q > GF_R(0.0))) return GF_ESINGULAR; /* apex: dq/ds undefined */
+    sp = GF_SIN(phi);
+    /* df/ds_xx = 2 dq/ds_xx - 2 sin(phi) dp/ds_xx = C + sin(phi), ...; dq/ds_xy = S */
+    a[0] = C + sp;
+    a[1] = -C + sp;
+    a[2] = GF_R(2.0) * S;
+    return GF_OK;
+}
+
+GFDEF gf_status gf_mc_return_ex(gf_real s[3], gf_real phi, int *at_apex) {
+    gf_real p, q, C, S, qn;
+    if (!s || !gf__finite3(s) || !gf__phi_ok(phi)) return GF_EINVAL;
+    gf__pq_cs(s, &p, &q, &C, &S);
+    if (at_apex) *at_apex = 0;
+    if (!(p > GF_R(0.0))) { /* no tension in a cohesionless material: the apex */
+        s[0] = s[1] = s[2] = GF_R(0.0);
+        if (at_apex) *at_apex = 1;
+        return GF_OK;
+    }
+    qn = p * GF_SIN(phi); /* f = 0 at the same p; (C, S) keep psi (C = 1, S = 0 if q = 0) */
+    s[0] = -p + qn * C;   /* (2.1)-(2.3) without recomputing cos/sin of psi */
+    s[1] = -p - qn * C;
+    s[2] = qn * S;
+    return GF_OK;
+}
+
+GFDEF gf_status gf_mc_return(gf_real s[3], gf_real phi) { return gf_mc_return_ex(s, phi, NULL); }
+
+/* ---- wall conditions (2.25)-(2.27), (4.36) ---- */
 GFDEF gf_status gf_wall_psi_bar(gf_real phi, gf_real phi_w, int passive, gf_real *psi_bar_w) {
     gf_real omega;
     if (!psi_bar_w) return GF_EINVAL;
@@ -510,6 +864,250 @@ GFDEF gf_status gf_wall_psi_bar(gf_real phi, gf_real phi_w, int passive, gf_real
     *psi_bar_w = passive ? GF_R(0.5) * (phi_w + omega)           /* (2.26) */
                          : GF_R(0.5) * (phi_w + GF_PI - omega); /* (2.27) */
     return GF_OK;
+}
+
+GFDEF gf_status gf_wall_psi(gf_real theta_w, gf_real phi, gf_real phi_w, int passive,
+                            gf_real *psi_w) {
+    gf_real pb = GF_R(0.0);
+    gf_status st;
+    if (!psi_w || !GF_ISFINITE(theta_w) || theta_w < GF_R(0.0) || !(theta_w < GF_PI / GF_R(2.0)))
+        return GF_EINVAL;
+    st = gf_wall_psi_bar(phi, phi_w, passive, &pb);
+    if (st != GF_OK) return st;
+    *psi_w = theta_w + pb; /* (4.36): psi measured from +x, psi_bar from the radial direction */
+    return GF_OK;
+}
+
+GFDEF gf_status gf_wall_traction(const gf_real s[3], gf_real theta_w, gf_real *sigma_n,
+                                 gf_real *tau) {
+    gf_real nn, nt;
+    gf_status st;
+    if (!sigma_n || !tau || !GF_ISFINITE(theta_w)) return GF_EINVAL;
+    /* The wall normal e_theta makes the angle theta_w + pi/2 with +x; (4.74)'s tangent (normal
+       turned by +90 deg) is then -e_r, so s_rth = -sigma_nt. */
+    st = gf_stress_traction(s, theta_w + GF_PI / GF_R(2.0), &nn, &nt);
+    if (st != GF_OK) return st;
+    *sigma_n = -nn;
+    *tau = -nt;
+    return GF_OK;
+}
+
+/* ---- double-shearing kinematics (3.10)-(3.13), (3.14)-(3.19), (3.28)-(3.31) ---- */
+GFDEF gf_status gf_ds_velocity_residuals(const gf_real grad_v[4], gf_real psi, gf_real omega,
+                                         gf_real phi, gf_real nu, gf_real r[2]) {
+    gf_real C, S, sn, cn, cpn, spn, ext, shr, div, spin, r0, r1;
+    int i;
+    if (!grad_v || !r || !GF_ISFINITE(psi) || !GF_ISFINITE(omega) || !gf__phi_ok(phi) ||
+        !gf__nu_ok(phi, nu))
+        return GF_EINVAL;
+    for (i = 0; i < 4; ++i)
+        if (!GF_ISFINITE(grad_v[i])) return GF_EINVAL;
+    C = GF_COS(GF_R(2.0) * psi);
+    S = GF_SIN(GF_R(2.0) * psi);
+    sn = GF_SIN(nu);
+    cn = GF_COS(nu);
+    cpn = GF_COS(phi - nu);
+    spn = GF_SIN(phi - nu);
+    ext = grad_v[0] - grad_v[3];  /* vx,x - vy,y */
+    shr = grad_v[2] + grad_v[1];  /* vy,x + vx,y */
+    div = grad_v[0] + grad_v[3];  /* vx,x + vy,y */
+    spin = grad_v[1] - grad_v[2]; /* vx,y - vy,x = 2 w_xy */
+    r0 = sn * (ext * C + shr * S) - cpn * div;                         /* (3.12) x sin nu */
+    r1 = cn * (ext * S - shr * C) - spn * (spin + GF_R(2.0) * omega); /* (3.13) x cos nu */
+    if (!GF_ISFINITE(r0) || !GF_ISFINITE(r1)) return GF_ENONFINITE;
+    r[0] = r0;
+    r[1] = r1;
+    return GF_OK;
+}
+
+GFDEF gf_status gf_ds_flow_residuals(const gf_real s[3], const gf_real sigma_ring[3],
+                                     const gf_real ep[3], gf_real phi, gf_real nu, gf_real r[2]) {
+    gf_real p, q, C, S, rot, r0, r1;
+    if (!s || !sigma_ring || !ep || !r || !gf__finite3(s) || !gf__finite3(sigma_ring) ||
+        !gf__finite3(ep) || !gf__phi_ok(phi) || !gf__nu_ok(phi, nu))
+        return GF_EINVAL;
+    gf__pq_cs(s, &p, &q, &C, &S);
+    if (!(q > GF_R(0.0))) return GF_ESINGULAR;
+    /* (3.46) with s_xx - s_yy = 2qC, s_xy = qS: w_xy + Omega = (2C sr_xy - S (sr_xx - sr_yy))/(4q) */
+    rot = (GF_R(2.0) * C * sigma_ring[2] - S * (sigma_ring[0] - sigma_ring[1])) / (GF_R(4.0) * q);
+    r0 = GF_SIN(nu) * ((ep[0] - ep[1]) * C + ep[2] * S) - GF_COS(phi - nu) * (ep[0] + ep[1]);
+    r1 = GF_COS(nu) * ((ep[0] - ep[1]) * S - ep[2] * C) - GF_R(2.0) * GF_SIN(phi - nu) * rot;
+    if (!GF_ISFINITE(r0) || !GF_ISFINITE(r1)) return GF_ENONFINITE;
+    r[0] = r0; /* (3.10) x sin nu */
+    r[1] = r1; /* (3.11) x cos nu */
+    return GF_OK;
+}
+
+GFDEF gf_status gf_ds_char_angles(gf_real psi, gf_real phi, gf_real *theta_alpha,
+                                  gf_real *theta_beta) {
+    gf_real eps;
+    if (!theta_alpha || !theta_beta || !GF_ISFINITE(psi) || !gf__phi_ok(phi)) return GF_EINVAL;
+    eps = GF_PI / GF_R(4.0) + GF_R(0.5) * phi;
+    *theta_alpha = psi - eps; /* (3.14) */
+    *theta_beta = psi + eps;  /* (3.15) */
+    return GF_OK;
+}
+
+GFDEF gf_status gf_ds_char_velocity(gf_real vx, gf_real vy, gf_real psi, gf_real phi,
+                                    gf_real *v_alpha, gf_real *v_beta) {
+    gf_real ta, tb, ca, sa, cb, sb, det, va, vb;
+    if (!v_alpha || !v_beta || !GF_ISFINITE(vx) || !GF_ISFINITE(vy)) return GF_EINVAL;
+    if (gf_ds_char_angles(psi, phi, &ta, &tb) != GF_OK) return GF_EINVAL;
+    ca = GF_COS(ta);
+    sa = GF_SIN(ta);
+    cb = GF_COS(tb);
+    sb = GF_SIN(tb);
+    /* (3.18)/(3.19): [ca cb; sa sb] (va, vb) = (vx, vy); det = sin(tb - ta) = cos phi */
+    det = GF_COS(phi);
+    va = (vx * sb - vy * cb) / det;
+    vb = (vy * ca - vx * sa) / det;
+    if (!GF_ISFINITE(va) || !GF_ISFINITE(vb)) return GF_ENONFINITE;
+    *v_alpha = va;
+    *v_beta = vb;
+    return GF_OK;
+}
+
+GFDEF gf_status gf_ds_char_coefficients(gf_real phi, gf_real nu, gf_ds_char_coef *c) {
+    if (!c || !gf__phi_ok(phi) || !gf__nu_ok(phi, nu)) return GF_EINVAL;
+    c->c_phi_nu = GF_COS(phi - nu);
+    c->s_phi_nu = GF_SIN(phi - nu);
+    c->c_nu = GF_COS(nu);
+    c->s_nu = GF_SIN(nu);
+    c->eps = GF_PI / GF_R(4.0) + GF_R(0.5) * phi;
+    return GF_OK;
+}
+
+GFDEF gf_status gf_ds_char_residuals(const gf_ds_char_point *pt, gf_real phi, gf_real nu,
+                                     gf_real r[2]) {
+    gf_ds_char_coef c;
+    gf_real r28, r29;
+    if (!pt || !r || gf_ds_char_coefficients(phi, nu, &c) != GF_OK) return GF_EINVAL;
+    r28 = pt->dvb_dsb * c.c_phi_nu - pt->dva_dsb * c.s_nu +
+          pt->v_alpha * (pt->dpsi_dsb * c.c_nu + pt->dpsi_dsa * c.s_phi_nu) +
+          pt->dpsi_dt * c.s_phi_nu -
+          GF_R(0.5) * (pt->v_alpha * c.c_nu + pt->v_beta * c.s_phi_nu) * pt->dphi_dsb; /* (3.28) */
+    r29 = pt->dva_dsa * c.c_phi_nu - pt->dvb_dsa * c.s_nu -
+          pt->v_beta * (pt->dpsi_dsa * c.c_nu + pt->dpsi_dsb * c.s_phi_nu) -
+          pt->dpsi_dt * c.s_phi_nu -
+          GF_R(0.5) * (pt->v_alpha * c.s_phi_nu + pt->v_beta * c.c_nu) * pt->dphi_dsa; /* (3.29) */
+    if (!GF_ISFINITE(r28) || !GF_ISFINITE(r29)) return GF_EINVAL; /* non-finite input */
+    r[0] = r28;
+    r[1] = r29;
+    return GF_OK;
+}
+
+/* ---- elasticity and tangents (sec. 3.3, dilatant form of DESIGN sec. 4) ---- */
+GFDEF gf_status gf_elastic_matrix(gf_real E, gf_real poisson, gf_real D[9]) {
+    gf_real K, G;
+    int i;
+    if (!D || !gf__elastic_ok(E, poisson)) return GF_EINVAL;
+    gf__moduli(E, poisson, &K, &G);
+    if (!GF_ISFINITE(K) || !GF_ISFINITE(G)) return GF_ENONFINITE;
+    for (i = 0; i < 9; ++i) D[i] = GF_R(0.0);
+    D[0] = D[4] = K + G; /* lambda + 2G = E(1-nu)/((1+nu)(1-2nu)) */
+    D[1] = D[3] = K - G; /* lambda */
+    D[8] = G;            /* engineering shear: s_xy = G (2 d_xy) */
+    return GF_OK;
+}
+
+/* The pieces of the dilatant tangent shared by gf_ds_tangent and gf_ds_loading. */
+typedef struct gf__ds_parts {
+    gf_real p, q, C, S, K, G, sp, t, kt; /* kt = G + K t sin phi (> 0 for 0 <= nu <= phi) */
+} gf__ds_parts;
+
+GF__PRIVATE void gf__ds_prepare(const gf_real s[3], gf_real E, gf_real poisson, gf_real phi,
+                                gf_real nu, gf__ds_parts *d) {
+    gf__pq_cs(s, &d->p, &d->q, &d->C, &d->S);
+    gf__moduli(E, poisson, &d->K, &d->G);
+    d->sp = GF_SIN(phi);
+    d->t = GF_SIN(nu) / GF_COS(phi - nu); /* (3.10) on d^p: tr d^p = t (d^p_1 - d^p_2) */
+    d->kt = d->G + d->K * d->t * d->sp;
+}
+
+/* Apex: psi (hence C, S) is rounding noise when q is below a few ulps of |p|. */
+GF__PRIVATE int gf__ds_at_apex(const gf__ds_parts *d) {
+    return !(d->q > GF_R(64.0) * GF_REAL_EPSILON * GF_FABS(d->p)) || !(d->q > GF_R(0.0));
+}
+
+GFDEF gf_status gf_ds_tangent(const gf_real s[3], gf_real E, gf_real poisson, gf_real phi,
+                              gf_real nu, gf_real H[9]) {
+    gf__ds_parts d;
+    gf_real u[3], w[3], b[3], Kn, Gn, qc, gsn, R[9];
+    int i, j;
+    if (!s || !H || !gf__finite3(s) || !gf__phi_ok(phi) || !gf__nu_ok(phi, nu) ||
+        !gf__elastic_ok(E, poisson))
+        return GF_EINVAL;
+    gf__ds_prepare(s, E, poisson, phi, nu, &d);
+    qc = d.q * GF_COS(nu);
+    gsn = d.G * GF_SIN(phi - nu);
+    /* 1 - 2 G beta = (q cos nu - G sin(phi - nu)) / (q cos nu) */
+    if (gf__ds_at_apex(&d) ||
+        !(GF_FABS(qc - gsn) >= GF_SQRT(GF_REAL_EPSILON) * (qc + gsn))) {
+        if (gf_elastic_matrix(E, poisson, H) != GF_OK) return GF_ENONFINITE;
+        return GF_ESINGULAR;
+    }
+    Kn = d.K * d.G / d.kt; /* volumetric stiffness with the dilatant plastic flow */
+    Gn = d.G * qc / (qc - gsn); /* = G/(1 - 2G beta), beta = sin(phi-nu)/(2q cos nu) (3.66) */
+    u[0] = GF_R(1.0) - d.sp * d.C; /* stress-rate direction tangent to the cone, fixed psi */
+    u[1] = GF_R(1.0) + d.sp * d.C;
+    u[2] = -d.sp * d.S;
+    w[0] = GF_R(1.0) - d.t * d.C; /* tr e - t (e_1 - e_2): volumetric part not taken by d^p */
+    w[1] = GF_R(1.0) + d.t * d.C;
+    w[2] = -d.t * d.S;
+    b[0] = -d.S; /* rotation of the principal axes (stress) / shear in them (strain) */
+    b[1] = d.S;
+    b[2] = d.C;
+    for (i = 0; i < 3; ++i)
+        for (j = 0; j < 3; ++j) R[3 * i + j] = Kn * u[i] * w[j] + Gn * b[i] * b[j];
+    for (i = 0; i < 9; ++i)
+        if (!GF_ISFINITE(R[i])) return GF_ENONFINITE;
+    for (i = 0; i < 9; ++i) H[i] = R[i];
+    return GF_OK;
+}
+
+GFDEF int gf_ds_loading(const gf_real s[3], const gf_real d[3], gf_real E, gf_real poisson,
+                        gf_real phi, gf_real nu, gf_real yield_tol) {
+    gf__ds_parts c;
+    gf_real f, aDe, tol = yield_tol;
+    if (!s || !d || !gf__finite3(s) || !gf__finite3(d) || !gf__phi_ok(phi) ||
+        !gf__nu_ok(phi, nu) || !gf__elastic_ok(E, poisson) || !GF_ISFINITE(yield_tol) ||
+        yield_tol < GF_R(0.0))
+        return (int)GF_EINVAL;
+#ifdef GRANFLOW_REAL_FLOAT
+    if (tol == GF_R(0.0)) tol = GF_R(1e-4);
+#else
+    if (tol == GF_R(0.0)) tol = GF_R(1e-6);
+#endif
+    gf__ds_prepare(s, E, poisson, phi, nu, &c);
+    if (!(c.p > GF_R(0.0)) || gf__ds_at_apex(&c)) return 0;
+    f = GF_R(2.0) * c.q - GF_R(2.0) * c.p * c.sp; /* (2.7) */
+    if (f < -tol * GF_R(2.0) * c.p) return 0;      /* inside the cone: elastic */
+    /* a^T D e with a = (C+sp, -C+sp, 2S): D a = 2 (K sp + G C, K sp - G C, G S) */
+    aDe = GF_R(2.0) * (c.K * c.sp * (d[0] + d[1]) + c.G * (c.C * (d[0] - d[1]) + c.S * d[2]));
+    /* lambda_dot = aDe / (4 kt), kt > 0: the sign of aDe decides */
+    return aDe / (GF_R(4.0) * c.kt) > GF_R(0.0) ? 1 : 0;
+}
+
+GFDEF gf_status gf_ds_stress_rate(const gf_real s[3], const gf_real e[3], gf_real E,
+                                  gf_real poisson, gf_real phi, gf_real nu, gf_real yield_tol,
+                                  gf_real sigma_ring[3], int *plastic) {
+    gf_real M[9], r[3];
+    gf_status st = GF_OK;
+    int load, i;
+    if (!sigma_ring) return GF_EINVAL;
+    load = gf_ds_loading(s, e, E, poisson, phi, nu, yield_tol);
+    if (load < 0) return (gf_status)load;
+    if (load == 1) {
+        st = gf_ds_tangent(s, E, poisson, phi, nu, M); /* M = D when GF_ESINGULAR */
+        if (st != GF_OK && st != GF_ESINGULAR) return st;
+    } else if (gf_elastic_matrix(E, poisson, M) != GF_OK) {
+        return GF_EINVAL;
+    }
+    for (i = 0; i < 3; ++i) r[i] = M[3 * i] * e[0] + M[3 * i + 1] * e[1] + M[3 * i + 2] * e[2];
+    if (!gf__finite3(r)) return GF_ENONFINITE;
+    for (i = 0; i < 3; ++i) sigma_ring[i] = r[i];
+    if (plastic) *plastic = (load == 1 && st == GF_OK) ? 1 : 0;
+    return st;
 }
 
 /* ===== END SECTION: CONSTITUTIVE implementation ===== */
