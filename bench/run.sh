@@ -10,4 +10,5 @@ for src in bench/*.c; do
   echo "== $name"
   ./build/$name --out-dir bench/out || status=1
 done
+sh bench/report.sh bench/out || status=1
 exit $status
