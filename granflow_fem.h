@@ -233,6 +233,266 @@ GFDEF gf_status gf_fem_rcm_profile(const gf_fem_rcm_desc *d, const int *new_of_o
    BEGIN SECTION: ELEMENTS AND STATIC SILO declarations (mesh, Q4, constitutive, walls, filling)
    ========================================================================================== */
 
+/* ---- overview --------------------------------------------------------------------------------
+   The element machinery of thesis sec. 5.5 and the static (filling) state of a half silo, sec.
+   5.2-5.4 and 5.6 (static case). Reusable pieces, in the order a dynamic code needs them:
+     mesh            gf_fem_mesh (nodes, CCW 4-node quads, node tags, boundary edges), the half
+                     silo generator gf_fem_mesh_silo_*, a caller-filled mesh checked by
+                     gf_fem_mesh_check (inverted/degenerate element -> GF_EMESH naming it).
+     Q4 element      gf_fem_gauss3 (Table 5.1), gf_fem_q4_shape, gf_fem_q4_jacobian (5.47)-(5.48)
+                     with the det > 0 check, gf_fem_q4_b (5.46), gf_fem_q4_stiffness (5.53) for
+                     any 3x3 constitutive matrix (non-symmetric H allowed), gf_fem_q4_internal_force
+                     (5.54), gf_fem_q4_body_force (5.55), gf_fem_edge_load (5.60),
+                     gf_fem_q4_strains (strains at the 9 Gauss points).
+     walls           gf_fem_node_frames: the boundary condition of every node and, at wall nodes,
+                     the outward normal n and tangent t of the rotated DOFs (un, ut) of (5.22)
+                     plus the tributary wall length used to turn nodal reactions into stresses.
+     static filling  gf_fem_static_*: load steps, modified Newton-Raphson with the elastic K as
+                     the iteration matrix (constant stiffness, Smith & Griffiths), elastic
+                     predictor + double-shearing H (granflow.h) + return to the yield surface,
+                     Coulomb wall friction by stick/slip iteration with the slip friction force
+                     in the matrix.
+
+   Gauss point order everywhere: gp = 3*j + i, xi = g[i], eta = g[j], g = (-sqrt(3/5), 0,
+   +sqrt(3/5)); gp 4 is the centroid (xi = eta = 0), so "centroid stress" = Gauss point 4.
+   Element DOF order (5.41): (u1x, u1y, u2x, u2y, u3x, u3y, u4x, u4y), nodes counter-clockwise.
+   B (3x8) rows are (d_xx, d_yy, 2 d_xy) (5.46), row-major b[r*8 + c].
+
+   WALL CONVENTIONS. At a wall node n = outward unit normal (out of the material), t = the unit
+   tangent pointing up the wall (t = (-n_y, n_x) turned so that t_y > 0). Rotated DOFs
+   un = n.u (= 0: no penetration, (5.7)/(5.22)) and ut = t.u. The nodal reaction of the wall on
+   the material R = f_int - f_ext (the residual of the eliminated rows), R_n = n.R, R_t = t.R.
+   Reported wall stresses (wall.csv and gf_fem_static.wall_*):
+     sigma_n = -R_n / L  >= 0 for compression: the normal PRESSURE on the wall (compression
+                          positive here, unlike the kit's stresses; a negative value = tension),
+     sigma_t =  R_t / L  the upward friction on the material = the downward drag on the wall,
+   with L the tributary wall length (half of each adjacent wall edge). Coulomb (5.5)/(5.14): at a
+   slipping node R_t = s mu_w R_n exactly (s = sign(ut), so |sigma_t| = mu_w sigma_n); at an
+   adhesion (stick) node dut = 0 in the load step and |R_t| <= mu_w |R_n|; a node whose wall
+   reaction is tensile (R_n > 0, pulls on the wall) carries no friction.
+   The closed outlet of static filling (and the flat floor of a flat-bottomed bin) is a
+   FRICTIONLESS floor: v_y = 0 only. Corners floor/axis and floor/wall are fixed (u = 0). */
+
+/* Node tags (bit flags; a corner node carries two). */
+#define GF_FEM_TAG_AXIS 1u        /* x = 0, axis of symmetry: v_x = 0, sigma_xy = 0 */
+#define GF_FEM_TAG_BIN_WALL 2u    /* vertical bin wall x = b */
+#define GF_FEM_TAG_HOPPER_WALL 4u /* inclined hopper wall */
+#define GF_FEM_TAG_TOP 8u         /* top surface (traction: surcharge pressure) */
+#define GF_FEM_TAG_OUTLET 16u     /* outlet (closed in static filling: floor v_y = 0) */
+#define GF_FEM_TAG_FLOOR 32u      /* flat bottom of a flat-bottomed bin outside the outlet */
+#define GF_FEM_TAG_WALL (GF_FEM_TAG_BIN_WALL | GF_FEM_TAG_HOPPER_WALL)
+
+/* A mesh. The generator fills one in memory it owns; a caller may instead point the arrays at
+   its own data (mem_ = NULL, nothing is freed) and call gf_fem_mesh_check. */
+typedef struct gf_fem_mesh {
+    int nnodes, nelems, nedges;
+    gf_real *x, *y;      /* node coordinates, nnodes each (m) */
+    int *elem;           /* 4 * nelems node indices, counter-clockwise */
+    unsigned *tag;       /* nnodes: GF_FEM_TAG_* bits */
+    int *edge;           /* 2 * nedges boundary edges (a, b), material to the LEFT of a -> b */
+    unsigned *edge_tag;  /* nedges: one GF_FEM_TAG_* bit (the side it belongs to) */
+    /* structured meshes from the generator (0 otherwise): node (i, j) = j*(nx+1) + i,
+       i = 0 on the axis, j = 0 at the bottom (outlet), elements row-major the same way */
+    int nx, nrows;       /* nrows = element rows (node lines 0..nrows) */
+    int transition_row;  /* node line of the bin-hopper transition (0: flat bottom) */
+    void *mem_;          /* internal */
+    gf_allocator alloc_;
+    char why[128];
+} gf_fem_mesh;
+
+/* The half silo of thesis Fig. 5.1/5.8: a bin of half-width b and height bin_height standing on
+   a symmetric wedge hopper of half-angle hopper_angle (from the vertical; 0 = flat-bottomed bin)
+   down to the outlet half-width. The bin-hopper transition is at y = h_hopper =
+   (b - outlet)/tan(hopper_angle), the outlet at y = 0. Nodes lie on lines x = s_i w(y), s_i in
+   [0, 1] (graded towards the wall by grade_x), w(y) the half-width at height y. */
+typedef struct gf_fem_silo_geometry {
+    gf_real half_width;        /* b > 0 (m) */
+    gf_real bin_height;        /* > 0 (m) */
+    gf_real hopper_angle;      /* [0, pi/2) rad, from the vertical; 0 = flat bottom */
+    gf_real outlet_half_width; /* [0, b) (m); hopper: > 0 */
+    int nx;                    /* elements across (>= 1) */
+    int ny;                    /* element rows in the bin (>= 1) */
+    int nh;                    /* element rows in the hopper; 0 = as tall as the bin rows
+                                  (rounded, >= 1); ignored for a flat bottom */
+    gf_real grade_x;           /* width of the wall column / width of the axis column; 0 = 1
+                                  (uniform); < 1 refines towards the wall */
+} gf_fem_silo_geometry;
+
+/* Thesis Fig. 5.8 / issue defaults: b = 2, bin 8 m, 30 deg hopper, outlet 0.25, 8 x 40, nh 0. */
+GFDEF gf_fem_silo_geometry gf_fem_silo_geometry_defaults(void);
+GFDEF gf_status gf_fem_mesh_silo_workspace_size(const gf_fem_silo_geometry *g, size_t *bytes,
+                                                char *why);
+GFDEF gf_status gf_fem_mesh_silo_init(const gf_fem_silo_geometry *g, void *buf, size_t bytes,
+                                      gf_fem_mesh *m);
+GFDEF gf_status gf_fem_mesh_silo_create(const gf_fem_silo_geometry *g, const gf_allocator *alloc,
+                                        gf_fem_mesh *m);
+GFDEF void gf_fem_mesh_destroy(gf_fem_mesh *m);
+/* Node/element indices in range, finite coordinates, every element convex-positive: det J > 0
+   at the 4 corners and the 9 Gauss points (GF_EMESH naming the element), edges valid. */
+GFDEF gf_status gf_fem_mesh_check(const gf_fem_mesh *m, char *why);
+
+/* ---- Q4 element (sec. 5.5) ------------------------------------------------------------------ */
+/* Gauss-Legendre 3-point rule (Table 5.1): point and weight i = 0, 1, 2. */
+GFDEF void gf_fem_gauss3(int i, gf_real *point, gf_real *weight);
+/* Shape functions phi_1..4 and their local derivatives at (xi, eta) (sec. 5.5); NULL allowed. */
+GFDEF void gf_fem_q4_shape(gf_real xi, gf_real eta, gf_real n[4], gf_real dn_dxi[4],
+                           gf_real dn_deta[4]);
+/* Jacobian (5.47), its determinant and the global derivatives (5.48) at (xi, eta) of the element
+   with corner coordinates xe, ye (CCW). GF_EMESH when det J <= 0 (or not finite). j, dndx,
+   dndy may be NULL. */
+GFDEF gf_status gf_fem_q4_jacobian(const gf_real xe[4], const gf_real ye[4], gf_real xi,
+                                   gf_real eta, gf_real j[4], gf_real *det_j, gf_real dndx[4],
+                                   gf_real dndy[4]);
+/* Strain-displacement matrix B (5.46), 3 x 8 row-major, from the global derivatives. */
+GFDEF void gf_fem_q4_b(const gf_real dndx[4], const gf_real dndy[4], gf_real b[24]);
+/* K_e = sum_gp B^T C B |J| w (5.53), 8 x 8 row-major, for any 3x3 row-major C (D or H). */
+GFDEF gf_status gf_fem_q4_stiffness(const gf_real xe[4], const gf_real ye[4], const gf_real c[9],
+                                    gf_real ke[64]);
+/* r_e = sum_gp B^T sigma_gp |J| w (5.54); sigma holds 9 Gauss points x (xx, yy, xy). */
+GFDEF gf_status gf_fem_q4_internal_force(const gf_real xe[4], const gf_real ye[4],
+                                         const gf_real sigma[27], gf_real re[8]);
+/* Consistent body force (5.55) of a constant force per volume (bx, by) (N/m^3), e.g. (0, -rho g),
+   and the element area (NULL allowed). */
+GFDEF gf_status gf_fem_q4_body_force(const gf_real xe[4], const gf_real ye[4], gf_real bx,
+                                     gf_real by, gf_real fe[8], gf_real *area);
+/* Strains (d_xx, d_yy, 2 d_xy) at the 9 Gauss points from element displacements ue[8]. */
+GFDEF gf_status gf_fem_q4_strains(const gf_real xe[4], const gf_real ye[4], const gf_real ue[8],
+                                  gf_real eps[27]);
+/* Consistent nodal forces of a linearly varying traction on the edge j -> k (5.57)-(5.60):
+   f = (fxj, fyj, fxk, fyk) nodal traction values (Pa), out = (Fxj, Fyj, Fxk, Fyk) (N/m). */
+GFDEF void gf_fem_edge_load(gf_real xj, gf_real yj, gf_real xk, gf_real yk, const gf_real f[4],
+                            gf_real out[4]);
+
+/* ---- boundary conditions per node --------------------------------------------------------- */
+typedef enum gf_fem_node_kind {
+    GF_FEM_NODE_FREE = 0,  /* both DOFs free (interior, top) */
+    GF_FEM_NODE_AXIS = 1,  /* u_x = 0 */
+    GF_FEM_NODE_FLOOR = 2, /* u_y = 0 (closed outlet / flat floor, frictionless) */
+    GF_FEM_NODE_WALL = 3,  /* rotated (un, ut): un = 0, ut free or stuck */
+    GF_FEM_NODE_FIXED = 4  /* u = 0 (corner of floor with axis or wall) */
+} gf_fem_node_kind;
+
+/* Per node: kind[n], and for WALL nodes the outward normal (nrm[2n], nrm[2n+1]) (averaged over
+   the two wall edges at a corner such as the bin-hopper transition) and the tributary wall
+   length len[n] (half of each adjacent wall edge); zero elsewhere. outlet_closed: outlet nodes
+   are floor nodes (static filling); 0: outlet nodes are free (discharge). Wall edges = edges
+   tagged BIN_WALL/HOPPER_WALL. nwall (NULL allowed) = number of WALL nodes. */
+GFDEF gf_status gf_fem_node_frames(const gf_fem_mesh *m, int outlet_closed, int *kind,
+                                   gf_real *nrm, gf_real *len, int *nwall);
+
+/* ---- static filling ----------------------------------------------------------------------- */
+/* Physical parameters: no silent defaults; gf_fem_static_params_defaults() = Table 5.2. */
+typedef struct gf_fem_static_params {
+    gf_real rho;          /* density (kg/m^3) > 0 */
+    gf_real g;            /* gravity (m/s^2) >= 0, acting along -y */
+    gf_real E;            /* Young's modulus (Pa) > 0 */
+    gf_real poisson;      /* Poisson's ratio nu_P, [0, 0.5) */
+    gf_real phi;          /* internal friction angle (rad), (0, pi/2) */
+    gf_real dilatancy;    /* dilatancy angle nu (rad), [0, phi]; 0 = Spencer's double shearing */
+    gf_real mu_w;         /* wall friction coefficient tan(phi_w) >= 0 (0 = frictionless) */
+    gf_real top_pressure; /* surcharge on the top surface (Pa, compression positive) >= 0 */
+    int elastic;          /* nonzero: linear elastic (no yield check) */
+} gf_fem_static_params;
+
+/* Table 5.2: rho 1800, E 50 MPa, Poisson 0.3, phi 30 deg, dilatancy 0, mu_w 0.25, g 9.81,
+   no surcharge, elastic-plastic. */
+GFDEF gf_fem_static_params gf_fem_static_params_defaults(void);
+
+/* Numerical options: zero = default (applied in gf__fem_static_config_resolve only):
+     storage      GF_FEM_BANDED (dense, banded, skyline; skyline factors LDL^T when mu_w = 0)
+     node_order   NULL = natural; else new_of_old[nnodes] (e.g. from gf_fem_rcm); the RCM
+                  itself is computed by gf_fem_static_create when rcm != 0
+     load_steps   1 for elastic, 10 elastic-plastic (gravity and surcharge ramped linearly)
+     max_iter     2000 modified Newton-Raphson iterations per load step and contact pass
+     rtol         1e-10 (float 1e-5): converged when ||residual||_inf <= rtol * ||f_ext||_inf
+     max_passes   20 stick/slip passes per load step
+     substeps     8 sub-increments of the H integration in a plastic stress update
+     yield_tol    1e-9 (float 1e-4): f(sigma) <= yield_tol * p counts as inside the cone */
+typedef struct gf_fem_static_config {
+    int storage;
+    int rcm;
+    const int *node_order;
+    int load_steps;
+    int max_iter;
+    gf_real rtol;
+    int max_passes;
+    int substeps;
+    gf_real yield_tol;
+} gf_fem_static_config;
+
+/* Wall node contact states. */
+#define GF_FEM_WALL_SLIP 0     /* friction fully mobilised: R_t = s mu_w R_n */
+#define GF_FEM_WALL_STICK 1    /* adhesion: dut = 0 */
+#define GF_FEM_WALL_TENSION 2  /* R_n > 0 (pulls on the wall): no friction */
+
+typedef struct gf_fem_static {
+    const gf_fem_mesh *mesh;  /* not owned; must outlive the solver */
+    gf_fem_static_params par;
+    gf_fem_static_config cfg; /* resolved */
+    int ndof;                 /* equations of the iteration matrix */
+    /* results (valid after gf_fem_static_solve) */
+    gf_real *u;               /* 2 * nnodes displacements (ux, uy) in x, y (m) */
+    gf_real *sigma;           /* 27 * nelems Gauss-point stresses (xx, yy, xy), Pa, tension + */
+    unsigned char *plastic;   /* 9 * nelems: 1 where the point is on the yield surface */
+    gf_real *reaction;        /* 2 * nnodes: R = f_int - f_ext in x, y (N/m; zero at free DOFs
+                                 up to the residual) */
+    int nwall;                /* wall nodes, sorted by the node index */
+    int *wall_node;           /* nwall node indices */
+    gf_real *wall_sigma_n;    /* nwall: normal pressure, compression positive (Pa) */
+    gf_real *wall_sigma_t;    /* nwall: upward friction on the material (Pa) */
+    int *wall_state;          /* nwall: GF_FEM_WALL_* */
+    int iterations;           /* modified NR iterations in all (one per linear solve) */
+    int factorizations;       /* factorizations of the iteration matrix */
+    int contact_passes;       /* stick/slip passes in all */
+    int plastic_points;       /* Gauss points on the yield surface at the end */
+    gf_real residual;         /* final ||residual||_inf / ||f_ext||_inf */
+    gf_real weight;           /* total external vertical load (N/m): rho g area + surcharge */
+    /* internal */
+    int *kind_;               /* nnodes gf_fem_node_kind */
+    gf_real *nrm_, *len_;     /* wall frames */
+    int *eq_;                 /* 2 * nnodes equation numbers (negative = constrained) */
+    int *wall_of_node_;       /* nnodes: index into wall arrays or -1 */
+    int *slip_sign_;          /* nwall: s = +-1 for SLIP nodes */
+    gf_real *fext_, *fint_, *du_, *rhs_, *u0_, *sigma0_, *work_;
+    unsigned char *plastic0_;
+    gf_fem_pattern pattern_;
+    gf_fem_matrix a_;
+    void *mem_;
+    gf_allocator alloc_;
+    char why[128];
+} gf_fem_static;
+
+/* Ask, then fill. The size covers the matrix for the chosen storage (skyline: bounded by the
+   band of the numbering). Bad parameters -> GF_EINVAL with why (NULL allowed) naming them. */
+GFDEF gf_status gf_fem_static_workspace_size(const gf_fem_mesh *m, const gf_fem_static_params *par,
+                                             const gf_fem_static_config *cfg, size_t *bytes,
+                                             char *why);
+GFDEF gf_status gf_fem_static_init(const gf_fem_mesh *m, const gf_fem_static_params *par,
+                                   const gf_fem_static_config *cfg, void *buf, size_t bytes,
+                                   gf_fem_static *s);
+/* Convenience: allocate with alloc (NULL = malloc); cfg->rcm computes an RCM node order first. */
+GFDEF gf_status gf_fem_static_create(const gf_fem_mesh *m, const gf_fem_static_params *par,
+                                     const gf_fem_static_config *cfg, const gf_allocator *alloc,
+                                     gf_fem_static *s);
+GFDEF void gf_fem_static_destroy(gf_fem_static *s);
+/* The static filling state (sec. 5.6, static case: A = K): load steps, contact passes, modified
+   NR. GF_ENOCONV (why says which step/pass) when an iteration limit is hit; the fields then hold
+   the last iterate. Frictionless walls (mu_w = 0) run no contact iteration. */
+GFDEF gf_status gf_fem_static_solve(gf_fem_static *s);
+/* Vertical force balance on the node line j of a generated (structured) mesh, 0 <= j < nrows:
+   load_above = external vertical load of the elements above the line (rho g area + surcharge),
+   wall_above = upward wall force on the nodes strictly above the line (friction and, on the
+   hopper, the vertical part of the normal reaction), section = the consistent nodal section
+   force of the elements above the line on its nodes (the discrete "integral of -sigma_yy"
+   carried by the section). Equilibrium: section + wall_above = load_above (identity with
+   consistent nodal forces up to the solver residual). GF_EUNSUPPORTED for a non-generated
+   mesh. */
+GFDEF gf_status gf_fem_static_section(const gf_fem_static *s, int j, gf_real *section,
+                                      gf_real *wall_above, gf_real *load_above);
+/* sigma_yy integrated across the node line j from the centroid stresses of the element rows
+   below and above (their mean; one row at j = 0 or j = nrows), compression positive (N/m). */
+GFDEF gf_status gf_fem_static_section_centroids(const gf_fem_static *s, int j, gf_real *force);
+
 /* ===== END SECTION: ELEMENTS AND STATIC SILO declarations ===== */
 
 /* =============================================================================================
@@ -1679,6 +1939,1454 @@ GFDEF gf_status gf_fem_rcm_profile(const gf_fem_rcm_desc *d, const int *new_of_o
 /* =============================================================================================
    BEGIN SECTION: ELEMENTS AND STATIC SILO implementation
    ========================================================================================== */
+
+/* ---- small private helpers ------------------------------------------------------------------ */
+
+/* Carve `count` items of `size` bytes (aligned to 16) from a buffer; with base == NULL only the
+   size is accumulated (the same code sizes and fills a workspace, so they cannot disagree). */
+GF__PRIVATE void *gf__fem_carve(unsigned char *base, size_t *used, size_t count, size_t size,
+                                int *overflow) {
+    size_t bytes, start = (*used + 15u) & ~(size_t)15u;
+    if (start < *used || !gf_size_mul(count, size, &bytes) || !gf_size_add(start, bytes, used)) {
+        *overflow = 1;
+        return NULL;
+    }
+    return base ? (void *)(base + start) : NULL;
+}
+
+GF__PRIVATE int gf__fem_finite(gf_real v) { return GF_ISFINITE(v); }
+
+/* ---- mesh generator --------------------------------------------------------------------------- */
+
+GFDEF gf_fem_silo_geometry gf_fem_silo_geometry_defaults(void) {
+    gf_fem_silo_geometry g;
+    g.half_width = GF_R(2.0);
+    g.bin_height = GF_R(8.0);
+    g.hopper_angle = GF_PI / GF_R(6.0);
+    g.outlet_half_width = GF_R(0.25);
+    g.nx = 8;
+    g.ny = 40;
+    g.nh = 0;
+    g.grade_x = GF_R(0.0);
+    return g;
+}
+
+GF__PRIVATE gf_status gf__fem_silo_check(const gf_fem_silo_geometry *g, char *why) {
+    if (!g) {
+        gf__why(why, "geometry is NULL");
+        return GF_EINVAL;
+    }
+    if (!gf__fem_finite(g->half_width) || !(g->half_width > GF_R(0.0))) {
+        gf__why(why, "half_width must be finite and > 0 (got %g)", (double)g->half_width);
+        return GF_EINVAL;
+    }
+    if (!gf__fem_finite(g->bin_height) || !(g->bin_height > GF_R(0.0))) {
+        gf__why(why, "bin_height must be finite and > 0 (got %g)", (double)g->bin_height);
+        return GF_EINVAL;
+    }
+    if (!gf__fem_finite(g->hopper_angle) || g->hopper_angle < GF_R(0.0) ||
+        !(g->hopper_angle < GF_R(0.5) * GF_PI * GF_R(0.999))) {
+        gf__why(why, "hopper_angle must be in [0, 90) deg (got %g rad)", (double)g->hopper_angle);
+        return GF_EINVAL;
+    }
+    if (!gf__fem_finite(g->outlet_half_width) || g->outlet_half_width < GF_R(0.0) ||
+        !(g->outlet_half_width < g->half_width)) {
+        gf__why(why, "outlet_half_width must be in [0, half_width = %g) (got %g)",
+                (double)g->half_width, (double)g->outlet_half_width);
+        return GF_EINVAL;
+    }
+    if (g->hopper_angle > GF_R(0.0) && !(g->outlet_half_width > GF_R(0.0))) {
+        gf__why(why, "a hopper needs outlet_half_width > 0 (the apex row would be degenerate)");
+        return GF_EINVAL;
+    }
+    if (g->nx < 1 || g->ny < 1 || g->nh < 0) {
+        gf__why(why, "element counts must be nx >= 1, ny >= 1, nh >= 0 (got %d, %d, %d)", g->nx,
+                g->ny, g->nh);
+        return GF_EINVAL;
+    }
+    if (!gf__fem_finite(g->grade_x) || g->grade_x < GF_R(0.0)) {
+        gf__why(why, "grade_x must be finite and >= 0 (got %g)", (double)g->grade_x);
+        return GF_EINVAL;
+    }
+    if (g->nx > 100000 || g->ny > 1000000 || g->nh > 1000000) {
+        gf__why(why, "element counts too large");
+        return GF_EINVAL;
+    }
+    return GF_OK;
+}
+
+GF__PRIVATE gf_real gf__fem_hopper_height(const gf_fem_silo_geometry *g) {
+    if (!(g->hopper_angle > GF_R(0.0))) return GF_R(0.0);
+    return (g->half_width - g->outlet_half_width) / GF_TAN(g->hopper_angle);
+}
+
+GF__PRIVATE int gf__fem_hopper_rows(const gf_fem_silo_geometry *g) {
+    gf_real hh = gf__fem_hopper_height(g), dy;
+    long n;
+    if (!(hh > GF_R(0.0))) return 0;
+    if (g->nh > 0) return g->nh;
+    dy = g->bin_height / (gf_real)g->ny;
+    n = (long)(hh / dy + GF_R(0.5));
+    if (n < 1) n = 1;
+    if (n > 1000000) n = 1000000;
+    return (int)n;
+}
+
+/* Sizes of the generated mesh; 0 on overflow. */
+GF__PRIVATE int gf__fem_silo_counts(const gf_fem_silo_geometry *g, int *nn, int *ne, int *ned) {
+    long nx = g->nx, nr = (long)g->ny + gf__fem_hopper_rows(g);
+    long n1 = (nx + 1) * (nr + 1), e1 = nx * nr, d1 = 2 * nx + 2 * nr;
+    if (n1 > 100000000L || e1 > 100000000L) return 0;
+    *nn = (int)n1;
+    *ne = (int)e1;
+    *ned = (int)d1;
+    return 1;
+}
+
+GF__PRIVATE gf_status gf__fem_mesh_layout(unsigned char *base, int nn, int ne, int ned,
+                                          size_t *used, gf_fem_mesh *m) {
+    int of = 0;
+    gf_real *x, *y;
+    int *elem, *edge;
+    unsigned *tag, *etag;
+    *used = 0;
+    x = (gf_real *)gf__fem_carve(base, used, (size_t)nn, sizeof(gf_real), &of);
+    y = (gf_real *)gf__fem_carve(base, used, (size_t)nn, sizeof(gf_real), &of);
+    elem = (int *)gf__fem_carve(base, used, (size_t)ne * 4u, sizeof(int), &of);
+    tag = (unsigned *)gf__fem_carve(base, used, (size_t)nn, sizeof(unsigned), &of);
+    edge = (int *)gf__fem_carve(base, used, (size_t)ned * 2u, sizeof(int), &of);
+    etag = (unsigned *)gf__fem_carve(base, used, (size_t)ned, sizeof(unsigned), &of);
+    if (of) return GF_ENOMEM;
+    if (m) {
+        m->x = x;
+        m->y = y;
+        m->elem = elem;
+        m->tag = tag;
+        m->edge = edge;
+        m->edge_tag = etag;
+    }
+    return GF_OK;
+}
+
+GFDEF gf_status gf_fem_mesh_silo_workspace_size(const gf_fem_silo_geometry *g, size_t *bytes,
+                                                char *why) {
+    int nn, ne, ned;
+    gf_status st;
+    if (!bytes) return GF_EINVAL;
+    *bytes = 0;
+    st = gf__fem_silo_check(g, why);
+    if (st != GF_OK) return st;
+    if (!gf__fem_silo_counts(g, &nn, &ne, &ned)) {
+        gf__why(why, "mesh too large");
+        return GF_ENOMEM;
+    }
+    st = gf__fem_mesh_layout(NULL, nn, ne, ned, bytes, NULL);
+    if (st != GF_OK) gf__why(why, "mesh size overflows size_t");
+    return st;
+}
+
+GFDEF gf_status gf_fem_mesh_silo_init(const gf_fem_silo_geometry *g, void *buf, size_t bytes,
+                                      gf_fem_mesh *m) {
+    int nn = 0, ne = 0, ned = 0, nx, nr, nh, i, j, k;
+    size_t need;
+    gf_real hh, wsum, w, q, tan_t;
+    gf_status st;
+    if (!m) return GF_EINVAL;
+    memset(m, 0, sizeof(*m));
+    st = gf_fem_mesh_silo_workspace_size(g, &need, m->why);
+    if (st != GF_OK) return st;
+    if (!buf || bytes < need) {
+        gf__why(m->why, "buffer of %lu bytes, need %lu", (unsigned long)bytes,
+                (unsigned long)need);
+        return GF_ETOOSMALL;
+    }
+    gf__fem_silo_counts(g, &nn, &ne, &ned);
+    gf__fem_mesh_layout((unsigned char *)buf, nn, ne, ned, &need, m);
+    nx = g->nx;
+    nh = gf__fem_hopper_rows(g);
+    nr = g->ny + nh;
+    hh = gf__fem_hopper_height(g);
+    tan_t = nh > 0 ? GF_TAN(g->hopper_angle) : GF_R(0.0);
+    m->nnodes = nn;
+    m->nelems = ne;
+    m->nedges = ned;
+    m->nx = nx;
+    m->nrows = nr;
+    m->transition_row = nh;
+    /* column fractions s_i: geometric widths, last/first = grade_x (1 = uniform) */
+    q = (g->grade_x > GF_R(0.0) && nx > 1) ? GF_POW(g->grade_x, GF_R(1.0) / (gf_real)(nx - 1))
+                                           : GF_R(1.0);
+    wsum = GF_R(0.0);
+    w = GF_R(1.0);
+    for (i = 0; i < nx; i++) {
+        wsum += w;
+        w *= q;
+    }
+    for (j = 0; j <= nr; j++) {
+        gf_real yj, half, s = GF_R(0.0);
+        if (j <= nh && nh > 0)
+            yj = hh * (gf_real)j / (gf_real)nh;
+        else
+            yj = hh + g->bin_height * (gf_real)(j - nh) / (gf_real)g->ny;
+        if (j == nr) yj = hh + g->bin_height;
+        half = (nh > 0 && j < nh) ? g->outlet_half_width + yj * tan_t : g->half_width;
+        w = GF_R(1.0);
+        for (i = 0; i <= nx; i++) {
+            int n = j * (nx + 1) + i;
+            unsigned t = 0u;
+            m->x[n] = (i == nx) ? half : half * s / wsum;
+            m->y[n] = yj;
+            s += w;
+            w *= q;
+            if (i == 0) t |= GF_FEM_TAG_AXIS;
+            if (i == nx) {
+                if (nh > 0 && j <= nh) t |= GF_FEM_TAG_HOPPER_WALL;
+                if (nh == 0 || j >= nh) t |= GF_FEM_TAG_BIN_WALL;
+            }
+            if (j == nr) t |= GF_FEM_TAG_TOP;
+            if (j == 0) {
+                if (nh > 0 || m->x[n] <= g->outlet_half_width * (GF_R(1.0) + GF_REAL_EPSILON))
+                    t |= GF_FEM_TAG_OUTLET;
+                else
+                    t |= GF_FEM_TAG_FLOOR;
+            }
+            m->tag[n] = t;
+        }
+    }
+    for (j = 0; j < nr; j++)
+        for (i = 0; i < nx; i++) {
+            int e = j * nx + i, n0 = j * (nx + 1) + i;
+            m->elem[4 * e + 0] = n0;
+            m->elem[4 * e + 1] = n0 + 1;
+            m->elem[4 * e + 2] = n0 + nx + 2;
+            m->elem[4 * e + 3] = n0 + nx + 1;
+        }
+    /* boundary edges, material on the left: bottom left->right, wall upward, top right->left,
+       axis downward */
+    k = 0;
+    for (i = 0; i < nx; i++) {
+        int a = i, b = i + 1;
+        m->edge[2 * k] = a;
+        m->edge[2 * k + 1] = b;
+        m->edge_tag[k++] = (m->tag[a] & GF_FEM_TAG_FLOOR) || (m->tag[b] & GF_FEM_TAG_FLOOR)
+                               ? GF_FEM_TAG_FLOOR
+                               : GF_FEM_TAG_OUTLET;
+    }
+    for (j = 0; j < nr; j++) {
+        m->edge[2 * k] = j * (nx + 1) + nx;
+        m->edge[2 * k + 1] = (j + 1) * (nx + 1) + nx;
+        m->edge_tag[k++] = j < nh ? GF_FEM_TAG_HOPPER_WALL : GF_FEM_TAG_BIN_WALL;
+    }
+    for (i = nx; i > 0; i--) {
+        m->edge[2 * k] = nr * (nx + 1) + i;
+        m->edge[2 * k + 1] = nr * (nx + 1) + i - 1;
+        m->edge_tag[k++] = GF_FEM_TAG_TOP;
+    }
+    for (j = nr; j > 0; j--) {
+        m->edge[2 * k] = j * (nx + 1);
+        m->edge[2 * k + 1] = (j - 1) * (nx + 1);
+        m->edge_tag[k++] = GF_FEM_TAG_AXIS;
+    }
+    m->why[0] = '\0';
+    return gf_fem_mesh_check(m, m->why);
+}
+
+GFDEF gf_status gf_fem_mesh_silo_create(const gf_fem_silo_geometry *g, const gf_allocator *alloc,
+                                        gf_fem_mesh *m) {
+    size_t bytes;
+    void *buf;
+    gf_status st;
+    if (!m) return GF_EINVAL;
+    memset(m, 0, sizeof(*m));
+    st = gf_fem_mesh_silo_workspace_size(g, &bytes, m->why);
+    if (st != GF_OK) return st;
+    buf = gf_alloc(alloc, bytes);
+    if (!buf) {
+        gf__why(m->why, "allocation of %lu bytes failed", (unsigned long)bytes);
+        return GF_ENOMEM;
+    }
+    st = gf_fem_mesh_silo_init(g, buf, bytes, m);
+    m->mem_ = buf;
+    if (alloc) m->alloc_ = *alloc;
+    if (st != GF_OK) {
+        char why[128];
+        memcpy(why, m->why, sizeof(why));
+        gf_fem_mesh_destroy(m);
+        memcpy(m->why, why, sizeof(why));
+    }
+    return st;
+}
+
+GFDEF void gf_fem_mesh_destroy(gf_fem_mesh *m) {
+    gf_allocator a;
+    if (!m) return;
+    a = m->alloc_;
+    if (m->mem_) gf_free(&a, m->mem_);
+    memset(m, 0, sizeof(*m));
+}
+
+/* ---- Q4 element -------------------------------------------------------------------------------- */
+
+GFDEF void gf_fem_gauss3(int i, gf_real *point, gf_real *weight) {
+    /* Table 5.1: +-sqrt(3/5) with 5/9, 0 with 8/9 */
+    static const double pt[3] = {-0.77459666924148337704, 0.0, 0.77459666924148337704};
+    static const double wt[3] = {0.55555555555555555556, 0.88888888888888888889,
+                                 0.55555555555555555556};
+    if (i < 0) i = 0;
+    if (i > 2) i = 2;
+    if (point) *point = (gf_real)pt[i];
+    if (weight) *weight = (gf_real)wt[i];
+}
+
+GFDEF void gf_fem_q4_shape(gf_real xi, gf_real eta, gf_real n[4], gf_real dn_dxi[4],
+                           gf_real dn_deta[4]) {
+    /* sec. 5.5: phi_a = (1 + xi xi_a)(1 + eta eta_a)/4, corners (-1,-1),(1,-1),(1,1),(-1,1) */
+    const gf_real q = GF_R(0.25);
+    if (n) {
+        n[0] = q * (GF_R(1.0) - xi) * (GF_R(1.0) - eta);
+        n[1] = q * (GF_R(1.0) + xi) * (GF_R(1.0) - eta);
+        n[2] = q * (GF_R(1.0) + xi) * (GF_R(1.0) + eta);
+        n[3] = q * (GF_R(1.0) - xi) * (GF_R(1.0) + eta);
+    }
+    if (dn_dxi) {
+        dn_dxi[0] = -q * (GF_R(1.0) - eta);
+        dn_dxi[1] = q * (GF_R(1.0) - eta);
+        dn_dxi[2] = q * (GF_R(1.0) + eta);
+        dn_dxi[3] = -q * (GF_R(1.0) + eta);
+    }
+    if (dn_deta) {
+        dn_deta[0] = -q * (GF_R(1.0) - xi);
+        dn_deta[1] = -q * (GF_R(1.0) + xi);
+        dn_deta[2] = q * (GF_R(1.0) + xi);
+        dn_deta[3] = q * (GF_R(1.0) - xi);
+    }
+}
+
+GFDEF gf_status gf_fem_q4_jacobian(const gf_real xe[4], const gf_real ye[4], gf_real xi,
+                                   gf_real eta, gf_real j[4], gf_real *det_j, gf_real dndx[4],
+                                   gf_real dndy[4]) {
+    gf_real dxi[4], deta[4], j11 = 0, j12 = 0, j21 = 0, j22 = 0, det, scale;
+    int a;
+    gf_fem_q4_shape(xi, eta, NULL, dxi, deta);
+    for (a = 0; a < 4; a++) { /* (5.47) */
+        j11 += dxi[a] * xe[a];
+        j12 += dxi[a] * ye[a];
+        j21 += deta[a] * xe[a];
+        j22 += deta[a] * ye[a];
+    }
+    det = j11 * j22 - j21 * j12;
+    if (j) {
+        j[0] = j11;
+        j[1] = j12;
+        j[2] = j21;
+        j[3] = j22;
+    }
+    if (det_j) *det_j = det;
+    /* degenerate = det below rounding of the element's own scale, not an absolute number */
+    scale = (GF_FABS(j11) + GF_FABS(j12)) * (GF_FABS(j21) + GF_FABS(j22));
+    if (!GF_ISFINITE(det) || !(det > GF_R(100.0) * GF_REAL_EPSILON * scale)) return GF_EMESH;
+    if (dndx || dndy) {
+        gf_real inv = GF_R(1.0) / det;
+        for (a = 0; a < 4; a++) { /* (5.48) */
+            gf_real gx = inv * (j22 * dxi[a] - j12 * deta[a]);
+            gf_real gy = inv * (-j21 * dxi[a] + j11 * deta[a]);
+            if (dndx) dndx[a] = gx;
+            if (dndy) dndy[a] = gy;
+        }
+    }
+    return GF_OK;
+}
+
+GFDEF void gf_fem_q4_b(const gf_real dndx[4], const gf_real dndy[4], gf_real b[24]) {
+    int a;
+    for (a = 0; a < 4; a++) { /* (5.46) */
+        b[0 * 8 + 2 * a] = dndx[a];
+        b[0 * 8 + 2 * a + 1] = GF_R(0.0);
+        b[1 * 8 + 2 * a] = GF_R(0.0);
+        b[1 * 8 + 2 * a + 1] = dndy[a];
+        b[2 * 8 + 2 * a] = dndy[a];
+        b[2 * 8 + 2 * a + 1] = dndx[a];
+    }
+}
+
+/* B, |J| w at Gauss point gp = 3 j + i. */
+GF__PRIVATE gf_status gf__fem_q4_gp(const gf_real xe[4], const gf_real ye[4], int gp,
+                                    gf_real b[24], gf_real *djw, gf_real n[4]) {
+    gf_real xi, eta, wi, wj, det, dndx[4], dndy[4];
+    gf_status st;
+    gf_fem_gauss3(gp % 3, &xi, &wi);
+    gf_fem_gauss3(gp / 3, &eta, &wj);
+    st = gf_fem_q4_jacobian(xe, ye, xi, eta, NULL, &det, dndx, dndy);
+    if (st != GF_OK) return st;
+    if (b) gf_fem_q4_b(dndx, dndy, b);
+    if (n) gf_fem_q4_shape(xi, eta, n, NULL, NULL);
+    *djw = det * wi * wj; /* (5.49)-(5.50) */
+    return GF_OK;
+}
+
+GFDEF gf_status gf_fem_q4_stiffness(const gf_real xe[4], const gf_real ye[4], const gf_real c[9],
+                                    gf_real ke[64]) {
+    int gp, r, k, col;
+    gf_real b[24], cb[24], djw;
+    for (r = 0; r < 64; r++) ke[r] = GF_R(0.0);
+    for (gp = 0; gp < 9; gp++) { /* (5.53) */
+        gf_status st = gf__fem_q4_gp(xe, ye, gp, b, &djw, NULL);
+        if (st != GF_OK) return st;
+        for (r = 0; r < 3; r++)
+            for (col = 0; col < 8; col++)
+                cb[r * 8 + col] =
+                    c[r * 3] * b[col] + c[r * 3 + 1] * b[8 + col] + c[r * 3 + 2] * b[16 + col];
+        for (r = 0; r < 8; r++)
+            for (col = 0; col < 8; col++) {
+                gf_real sum = GF_R(0.0);
+                for (k = 0; k < 3; k++) sum += b[k * 8 + r] * cb[k * 8 + col];
+                ke[r * 8 + col] += sum * djw;
+            }
+    }
+    return GF_OK;
+}
+
+GFDEF gf_status gf_fem_q4_internal_force(const gf_real xe[4], const gf_real ye[4],
+                                         const gf_real sigma[27], gf_real re[8]) {
+    int gp, r;
+    gf_real b[24], djw;
+    for (r = 0; r < 8; r++) re[r] = GF_R(0.0);
+    for (gp = 0; gp < 9; gp++) { /* (5.54) */
+        const gf_real *s = sigma + 3 * gp;
+        gf_status st = gf__fem_q4_gp(xe, ye, gp, b, &djw, NULL);
+        if (st != GF_OK) return st;
+        for (r = 0; r < 8; r++) re[r] += (b[r] * s[0] + b[8 + r] * s[1] + b[16 + r] * s[2]) * djw;
+    }
+    return GF_OK;
+}
+
+GFDEF gf_status gf_fem_q4_body_force(const gf_real xe[4], const gf_real ye[4], gf_real bx,
+                                     gf_real by, gf_real fe[8], gf_real *area) {
+    int gp, a;
+    gf_real n[4], djw, ar = GF_R(0.0);
+    for (a = 0; a < 8; a++) fe[a] = GF_R(0.0);
+    for (gp = 0; gp < 9; gp++) { /* (5.55) */
+        gf_status st = gf__fem_q4_gp(xe, ye, gp, NULL, &djw, n);
+        if (st != GF_OK) return st;
+        for (a = 0; a < 4; a++) {
+            fe[2 * a] += n[a] * bx * djw;
+            fe[2 * a + 1] += n[a] * by * djw;
+        }
+        ar += djw;
+    }
+    if (area) *area = ar;
+    return GF_OK;
+}
+
+GFDEF gf_status gf_fem_q4_strains(const gf_real xe[4], const gf_real ye[4], const gf_real ue[8],
+                                  gf_real eps[27]) {
+    int gp, r, c;
+    gf_real b[24], djw;
+    for (gp = 0; gp < 9; gp++) {
+        gf_status st = gf__fem_q4_gp(xe, ye, gp, b, &djw, NULL);
+        if (st != GF_OK) return st;
+        for (r = 0; r < 3; r++) {
+            gf_real sum = GF_R(0.0);
+            for (c = 0; c < 8; c++) sum += b[r * 8 + c] * ue[c];
+            eps[3 * gp + r] = sum;
+        }
+    }
+    return GF_OK;
+}
+
+GFDEF void gf_fem_edge_load(gf_real xj, gf_real yj, gf_real xk, gf_real yk, const gf_real f[4],
+                            gf_real out[4]) {
+    gf_real dx = xk - xj, dy = yk - yj, l6 = GF_SQRT(dx * dx + dy * dy) / GF_R(6.0);
+    /* (5.60): L/6 [2 0 1 0; 0 2 0 1; 1 0 2 0; 0 1 0 2] f */
+    out[0] = l6 * (GF_R(2.0) * f[0] + f[2]);
+    out[1] = l6 * (GF_R(2.0) * f[1] + f[3]);
+    out[2] = l6 * (f[0] + GF_R(2.0) * f[2]);
+    out[3] = l6 * (f[1] + GF_R(2.0) * f[3]);
+}
+
+GFDEF gf_status gf_fem_mesh_check(const gf_fem_mesh *m, char *why) {
+    int e, k, a, n;
+    if (!m) {
+        gf__why(why, "mesh is NULL");
+        return GF_EINVAL;
+    }
+    if (m->nnodes < 4 || m->nelems < 1 || m->nedges < 0 || !m->x || !m->y || !m->elem ||
+        !m->tag || (m->nedges > 0 && (!m->edge || !m->edge_tag))) {
+        gf__why(why, "mesh needs nnodes >= 4, nelems >= 1 and its arrays (got %d nodes, %d "
+                     "elements)",
+                m->nnodes, m->nelems);
+        return GF_EINVAL;
+    }
+    for (n = 0; n < m->nnodes; n++)
+        if (!GF_ISFINITE(m->x[n]) || !GF_ISFINITE(m->y[n])) {
+            gf__why(why, "node %d has a non-finite coordinate", n);
+            return GF_EINVAL;
+        }
+    for (e = 0; e < m->nelems; e++) {
+        gf_real xe[4], ye[4], det;
+        for (a = 0; a < 4; a++) {
+            n = m->elem[4 * e + a];
+            if (n < 0 || n >= m->nnodes) {
+                gf__why(why, "element %d: node index %d out of range", e, n);
+                return GF_EMESH;
+            }
+            xe[a] = m->x[n];
+            ye[a] = m->y[n];
+        }
+        for (a = 0; a < 13; a++) { /* 4 corners, then the 9 Gauss points */
+            gf_real xi, eta;
+            if (a < 4) {
+                xi = (a == 1 || a == 2) ? GF_R(1.0) : GF_R(-1.0);
+                eta = (a >= 2) ? GF_R(1.0) : GF_R(-1.0);
+            } else {
+                gf_fem_gauss3((a - 4) % 3, &xi, NULL);
+                gf_fem_gauss3((a - 4) / 3, &eta, NULL);
+            }
+            if (gf_fem_q4_jacobian(xe, ye, xi, eta, NULL, &det, NULL, NULL) != GF_OK) {
+                gf__why(why, "element %d (nodes %d %d %d %d) is inverted or degenerate: det J = "
+                             "%g at (xi, eta) = (%g, %g)",
+                        e, m->elem[4 * e], m->elem[4 * e + 1], m->elem[4 * e + 2],
+                        m->elem[4 * e + 3], (double)det, (double)xi, (double)eta);
+                return GF_EMESH;
+            }
+        }
+    }
+    for (k = 0; k < m->nedges; k++)
+        for (a = 0; a < 2; a++)
+            if (m->edge[2 * k + a] < 0 || m->edge[2 * k + a] >= m->nnodes) {
+                gf__why(why, "edge %d: node index %d out of range", k, m->edge[2 * k + a]);
+                return GF_EMESH;
+            }
+    if (why) why[0] = '\0';
+    return GF_OK;
+}
+
+/* ---- boundary conditions per node ------------------------------------------------------------ */
+
+GF__PRIVATE int gf__fem_node_kind(unsigned tag, int outlet_closed) {
+    int floor = ((tag & GF_FEM_TAG_FLOOR) != 0) || (outlet_closed && (tag & GF_FEM_TAG_OUTLET));
+    int wall = (tag & GF_FEM_TAG_WALL) != 0, axis = (tag & GF_FEM_TAG_AXIS) != 0;
+    if (floor && (axis || wall)) return GF_FEM_NODE_FIXED;
+    if (floor) return GF_FEM_NODE_FLOOR;
+    if (wall && axis) return GF_FEM_NODE_FIXED;
+    if (wall) return GF_FEM_NODE_WALL;
+    if (axis) return GF_FEM_NODE_AXIS;
+    return GF_FEM_NODE_FREE;
+}
+
+GFDEF gf_status gf_fem_node_frames(const gf_fem_mesh *m, int outlet_closed, int *kind,
+                                   gf_real *nrm, gf_real *len, int *nwall) {
+    int n, k, cnt = 0;
+    if (!m || !kind || !nrm || !len) return GF_EINVAL;
+    for (n = 0; n < m->nnodes; n++) {
+        kind[n] = gf__fem_node_kind(m->tag[n], outlet_closed);
+        nrm[2 * n] = nrm[2 * n + 1] = len[n] = GF_R(0.0);
+    }
+    for (k = 0; k < m->nedges; k++) {
+        int a = m->edge[2 * k], b = m->edge[2 * k + 1], i;
+        gf_real dx, dy, l;
+        if (!(m->edge_tag[k] & GF_FEM_TAG_WALL)) continue;
+        dx = m->x[b] - m->x[a];
+        dy = m->y[b] - m->y[a];
+        l = GF_SQRT(dx * dx + dy * dy);
+        if (!(l > GF_R(0.0))) return GF_EMESH;
+        for (i = 0; i < 2; i++) {
+            int v = i ? b : a;
+            nrm[2 * v] += dy / l; /* outward = right of a -> b (material on the left) */
+            nrm[2 * v + 1] -= dx / l;
+            len[v] += GF_R(0.5) * l;
+        }
+    }
+    for (n = 0; n < m->nnodes; n++) {
+        gf_real l = GF_SQRT(nrm[2 * n] * nrm[2 * n] + nrm[2 * n + 1] * nrm[2 * n + 1]);
+        if (kind[n] == GF_FEM_NODE_WALL) {
+            if (!(l > GF_R(0.0))) return GF_EMESH; /* tagged wall node without a wall edge */
+            cnt++;
+        }
+        if (l > GF_R(0.0)) {
+            nrm[2 * n] /= l;
+            nrm[2 * n + 1] /= l;
+        }
+    }
+    if (nwall) *nwall = cnt;
+    return GF_OK;
+}
+
+/* Unit tangent up the wall from the outward normal: t = (-n_y, n_x) turned so that t_y > 0 (a
+   horizontal wall normal component ...: t_x > 0 breaks the tie). */
+GF__PRIVATE void gf__fem_tangent(const gf_real *n, gf_real *t) {
+    t[0] = -n[1];
+    t[1] = n[0];
+    if (t[1] < GF_R(0.0) || (t[1] == GF_R(0.0) && t[0] < GF_R(0.0))) {
+        t[0] = -t[0];
+        t[1] = -t[1];
+    }
+}
+
+/* ---- static filling ------------------------------------------------------------------------------ */
+
+GFDEF gf_fem_static_params gf_fem_static_params_defaults(void) {
+    gf_fem_static_params p;
+    p.rho = GF_R(1800.0);
+    p.g = GF_R(9.81);
+    p.E = GF_R(50.0e6);
+    p.poisson = GF_R(0.3);
+    p.phi = GF_PI / GF_R(6.0);
+    p.dilatancy = GF_R(0.0);
+    p.mu_w = GF_R(0.25);
+    p.top_pressure = GF_R(0.0);
+    p.elastic = 0;
+    return p;
+}
+
+GF__PRIVATE gf_status gf__fem_static_params_check(const gf_fem_static_params *p, char *why) {
+    if (!p) {
+        gf__why(why, "params is NULL");
+        return GF_EINVAL;
+    }
+#define GF__FEM_REQ(cond, ...)                                                                 \
+    do {                                                                                       \
+        if (!(cond)) {                                                                         \
+            gf__why(why, __VA_ARGS__);                                                         \
+            return GF_EINVAL;                                                                  \
+        }                                                                                      \
+    } while (0)
+    GF__FEM_REQ(GF_ISFINITE(p->rho) && p->rho > GF_R(0.0), "rho must be finite and > 0 (got %g)",
+                (double)p->rho);
+    GF__FEM_REQ(GF_ISFINITE(p->g) && p->g >= GF_R(0.0), "g must be finite and >= 0 (got %g)",
+                (double)p->g);
+    GF__FEM_REQ(GF_ISFINITE(p->E) && p->E > GF_R(0.0), "E must be finite and > 0 (got %g)",
+                (double)p->E);
+    GF__FEM_REQ(GF_ISFINITE(p->poisson) && p->poisson >= GF_R(0.0) && p->poisson < GF_R(0.5),
+                "poisson must be in [0, 0.5) (got %g)", (double)p->poisson);
+    GF__FEM_REQ(GF_ISFINITE(p->phi) && p->phi > GF_R(0.0) && p->phi < GF_R(0.5) * GF_PI,
+                "phi must be in (0, 90) deg (got %g rad)", (double)p->phi);
+    GF__FEM_REQ(GF_ISFINITE(p->dilatancy) && p->dilatancy >= GF_R(0.0) && p->dilatancy <= p->phi,
+                "dilatancy must be in [0, phi] (got %g rad)", (double)p->dilatancy);
+    GF__FEM_REQ(GF_ISFINITE(p->mu_w) && p->mu_w >= GF_R(0.0),
+                "mu_w must be finite and >= 0 (got %g)", (double)p->mu_w);
+    GF__FEM_REQ(GF_ISFINITE(p->top_pressure) && p->top_pressure >= GF_R(0.0),
+                "top_pressure must be finite and >= 0 (got %g)", (double)p->top_pressure);
+#undef GF__FEM_REQ
+    return GF_OK;
+}
+
+/* The one place numerical defaults are applied. */
+GF__PRIVATE gf_status gf__fem_static_config_resolve(const gf_fem_static_config *in,
+                                                    const gf_fem_static_params *par,
+                                                    gf_fem_static_config *out, char *why) {
+    gf_fem_static_config c;
+    if (in)
+        c = *in;
+    else
+        memset(&c, 0, sizeof(c));
+    if (c.storage == GF_FEM_STORAGE_DEFAULT) c.storage = GF_FEM_BANDED;
+    if (c.storage != GF_FEM_DENSE && c.storage != GF_FEM_BANDED && c.storage != GF_FEM_SKYLINE) {
+        gf__why(why, "storage %d unknown", c.storage);
+        return GF_EINVAL;
+    }
+    if (c.load_steps == 0) c.load_steps = par->elastic ? 1 : 10;
+    if (c.max_iter == 0) c.max_iter = 2000;
+    if (c.max_passes == 0) c.max_passes = 20;
+    if (c.substeps == 0) c.substeps = 8;
+#ifdef GRANFLOW_REAL_FLOAT
+    if (c.rtol == GF_R(0.0)) c.rtol = GF_R(1e-5);
+    if (c.yield_tol == GF_R(0.0)) c.yield_tol = GF_R(1e-4);
+#else
+    if (c.rtol == GF_R(0.0)) c.rtol = GF_R(1e-10);
+    if (c.yield_tol == GF_R(0.0)) c.yield_tol = GF_R(1e-9);
+#endif
+    if (c.load_steps < 1 || c.max_iter < 1 || c.max_passes < 1 || c.substeps < 1 ||
+        !GF_ISFINITE(c.rtol) || !(c.rtol > GF_R(0.0)) || !GF_ISFINITE(c.yield_tol) ||
+        !(c.yield_tol > GF_R(0.0))) {
+        gf__why(why, "config: load_steps, max_iter, max_passes, substeps, rtol, yield_tol must be "
+                     "positive (or 0 = default)");
+        return GF_EINVAL;
+    }
+    *out = c;
+    return GF_OK;
+}
+
+/* Node position in the equation order. */
+GF__PRIVATE int gf__fem_pos(const gf_fem_static_config *c, int v) {
+    return c->node_order ? c->node_order[v] : v;
+}
+
+/* Counts and the memory-free band bound of the numbering. */
+GF__PRIVATE gf_status gf__fem_static_counts(const gf_fem_mesh *m, const gf_fem_static_config *c,
+                                            int *ndof, int *nwall, int *band, char *why) {
+    int n, e, a, nd = 0, nw = 0, bw = 0;
+    if (c->node_order) {
+        for (n = 0; n < m->nnodes; n++)
+            if (c->node_order[n] < 0 || c->node_order[n] >= m->nnodes) {
+                gf__why(why, "node_order[%d] = %d out of range", n, c->node_order[n]);
+                return GF_EINVAL;
+            }
+    }
+    for (n = 0; n < m->nnodes; n++) {
+        int k = gf__fem_node_kind(m->tag[n], 1);
+        nd += (k == GF_FEM_NODE_FREE) ? 2 : (k == GF_FEM_NODE_FIXED) ? 0 : 1;
+        if (k == GF_FEM_NODE_WALL) nw++;
+    }
+    for (e = 0; e < m->nelems; e++) {
+        int lo = m->nnodes, hi = -1;
+        for (a = 0; a < 4; a++) {
+            int p = gf__fem_pos(c, m->elem[4 * e + a]);
+            if (p < lo) lo = p;
+            if (p > hi) hi = p;
+        }
+        if (2 * (hi - lo) + 1 > bw) bw = 2 * (hi - lo) + 1;
+    }
+    if (bw < 2) bw = 2;
+    if (bw > nd) bw = nd;
+    *ndof = nd;
+    *nwall = nw;
+    *band = bw;
+    return GF_OK;
+}
+
+GF__PRIVATE gf_status gf__fem_static_layout(gf_fem_static *s, unsigned char *base,
+                                            const gf_fem_mesh *m, const gf_fem_static_config *c,
+                                            int nd, int nw, int band, size_t *used,
+                                            size_t *pat_bytes, void **pat_buf, size_t *mat_bytes,
+                                            void **mat_buf) {
+    int of = 0;
+    size_t nn = (size_t)m->nnodes, ne = (size_t)m->nelems, pb = 0, mb = 0, mb2 = 0;
+    gf_fem_matrix_desc d;
+    gf_status st;
+    *used = 0;
+#define GF__FEM_CARVE(field, type, count)                                                      \
+    do {                                                                                       \
+        type *p_ = (type *)gf__fem_carve(base, used, (count), sizeof(type), &of);              \
+        if (s) s->field = p_;                                                                  \
+    } while (0)
+    GF__FEM_CARVE(kind_, int, nn);
+    GF__FEM_CARVE(nrm_, gf_real, 2 * nn);
+    GF__FEM_CARVE(len_, gf_real, nn);
+    GF__FEM_CARVE(eq_, int, 2 * nn);
+    GF__FEM_CARVE(wall_of_node_, int, nn);
+    GF__FEM_CARVE(wall_node, int, (size_t)nw);
+    GF__FEM_CARVE(wall_sigma_n, gf_real, (size_t)nw);
+    GF__FEM_CARVE(wall_sigma_t, gf_real, (size_t)nw);
+    GF__FEM_CARVE(wall_state, int, (size_t)nw);
+    GF__FEM_CARVE(slip_sign_, int, (size_t)nw);
+    GF__FEM_CARVE(u, gf_real, 2 * nn);
+    GF__FEM_CARVE(u0_, gf_real, 2 * nn);
+    GF__FEM_CARVE(reaction, gf_real, 2 * nn);
+    GF__FEM_CARVE(fext_, gf_real, 2 * nn);
+    GF__FEM_CARVE(fint_, gf_real, 2 * nn);
+    GF__FEM_CARVE(du_, gf_real, (size_t)nd + 1);
+    GF__FEM_CARVE(rhs_, gf_real, (size_t)nd + 1);
+    GF__FEM_CARVE(work_, gf_real, 2 * nn);
+    GF__FEM_CARVE(sigma, gf_real, 27 * ne);
+    GF__FEM_CARVE(sigma0_, gf_real, 27 * ne);
+    GF__FEM_CARVE(plastic, unsigned char, 9 * ne);
+    GF__FEM_CARVE(plastic0_, unsigned char, 9 * ne);
+#undef GF__FEM_CARVE
+    st = gf_fem_pattern_workspace_size(nd, &pb);
+    if (st != GF_OK) return st;
+    *pat_bytes = pb;
+    *pat_buf = gf__fem_carve(base, used, pb, 1, &of);
+    /* matrix: dense/banded exactly; skyline bounded by the banded size of the same band (the
+       band layout 3 bw + 1 per column exceeds the skyline's 2 (bw + 1) plus offsets) */
+    memset(&d, 0, sizeof(d));
+    d.storage = c->storage == GF_FEM_DENSE ? GF_FEM_DENSE : GF_FEM_BANDED;
+    d.n = nd;
+    d.bandwidth = band;
+    st = gf_fem_matrix_workspace_size(&d, &mb);
+    if (st != GF_OK) return st;
+    if (c->storage == GF_FEM_SKYLINE) {
+        d.storage = GF_FEM_BANDED; /* as a bound */
+        mb2 = mb + 256u;
+        mb = mb2;
+    }
+    *mat_bytes = mb;
+    *mat_buf = gf__fem_carve(base, used, mb, 1, &of);
+    return of ? GF_ENOMEM : GF_OK;
+}
+
+GFDEF gf_status gf_fem_static_workspace_size(const gf_fem_mesh *m, const gf_fem_static_params *par,
+                                             const gf_fem_static_config *cfg, size_t *bytes,
+                                             char *why) {
+    gf_fem_static_config c;
+    int nd, nw, band;
+    size_t pb, mb;
+    void *pp, *mp;
+    gf_status st;
+    if (!bytes) return GF_EINVAL;
+    *bytes = 0;
+    st = gf__fem_static_params_check(par, why);
+    if (st != GF_OK) return st;
+    st = gf__fem_static_config_resolve(cfg, par, &c, why);
+    if (st != GF_OK) return st;
+    st = gf_fem_mesh_check(m, why);
+    if (st != GF_OK) return st;
+    st = gf__fem_static_counts(m, &c, &nd, &nw, &band, why);
+    if (st != GF_OK) return st;
+    if (nd < 1) {
+        gf__why(why, "no free degree of freedom");
+        return GF_EINVAL;
+    }
+    st = gf__fem_static_layout(NULL, NULL, m, &c, nd, nw, band, bytes, &pb, &pp, &mb, &mp);
+    if (st != GF_OK) gf__why(why, "workspace size overflows size_t");
+    return st;
+}
+
+/* External loads at full magnitude: body force (0, -rho g) (5.55) and the surcharge on the top
+   edges as a normal traction (5.60). */
+GF__PRIVATE gf_status gf__fem_static_loads(gf_fem_static *s) {
+    const gf_fem_mesh *m = s->mesh;
+    int e, a, k, nn2 = 2 * m->nnodes;
+    gf_real xe[4], ye[4], fe[8], area, w = GF_R(0.0);
+    for (a = 0; a < nn2; a++) s->fext_[a] = GF_R(0.0);
+    for (e = 0; e < m->nelems; e++) {
+        const int *en = m->elem + 4 * e;
+        gf_status st;
+        for (a = 0; a < 4; a++) {
+            xe[a] = m->x[en[a]];
+            ye[a] = m->y[en[a]];
+        }
+        st = gf_fem_q4_body_force(xe, ye, GF_R(0.0), -s->par.rho * s->par.g, fe, &area);
+        if (st != GF_OK) return st;
+        for (a = 0; a < 4; a++) {
+            s->fext_[2 * en[a]] += fe[2 * a];
+            s->fext_[2 * en[a] + 1] += fe[2 * a + 1];
+        }
+        w += s->par.rho * s->par.g * area;
+    }
+    if (s->par.top_pressure > GF_R(0.0))
+        for (k = 0; k < m->nedges; k++) {
+            int na = m->edge[2 * k], nb = m->edge[2 * k + 1];
+            gf_real dx, dy, l, f[4], out[4];
+            if (m->edge_tag[k] != GF_FEM_TAG_TOP) continue;
+            dx = m->x[nb] - m->x[na];
+            dy = m->y[nb] - m->y[na];
+            l = GF_SQRT(dx * dx + dy * dy);
+            /* pressure acts along -outward normal; outward = (dy, -dx)/l */
+            f[0] = f[2] = -s->par.top_pressure * dy / l;
+            f[1] = f[3] = s->par.top_pressure * dx / l;
+            gf_fem_edge_load(m->x[na], m->y[na], m->x[nb], m->y[nb], f, out);
+            s->fext_[2 * na] += out[0];
+            s->fext_[2 * na + 1] += out[1];
+            s->fext_[2 * nb] += out[2];
+            s->fext_[2 * nb + 1] += out[3];
+            w -= out[1] + out[3];
+        }
+    s->weight = w;
+    return GF_OK;
+}
+
+GFDEF gf_status gf_fem_static_init(const gf_fem_mesh *m, const gf_fem_static_params *par,
+                                   const gf_fem_static_config *cfg, void *buf, size_t bytes,
+                                   gf_fem_static *s) {
+    gf_fem_static_config c;
+    int nd, nw, band, n, e, a, p, eq, w;
+    size_t need, pb, mb, exact;
+    void *pbuf, *mbuf;
+    int *old_of_new;
+    gf_fem_matrix_desc d;
+    gf_status st;
+    if (!s) return GF_EINVAL;
+    memset(s, 0, sizeof(*s));
+    st = gf_fem_static_workspace_size(m, par, cfg, &need, s->why);
+    if (st != GF_OK) return st;
+    if (!buf || bytes < need) {
+        gf__why(s->why, "buffer of %lu bytes, need %lu", (unsigned long)bytes,
+                (unsigned long)need);
+        return GF_ETOOSMALL;
+    }
+    gf__fem_static_config_resolve(cfg, par, &c, NULL);
+    gf__fem_static_counts(m, &c, &nd, &nw, &band, NULL);
+    gf__fem_static_layout(s, (unsigned char *)buf, m, &c, nd, nw, band, &need, &pb, &pbuf, &mb,
+                          &mbuf);
+    s->mesh = m;
+    s->par = *par;
+    s->cfg = c;
+    s->ndof = nd;
+    s->nwall = nw;
+    st = gf_fem_node_frames(m, 1, s->kind_, s->nrm_, s->len_, NULL);
+    if (st != GF_OK) {
+        gf__why(s->why, "a node tagged as wall has no wall edge");
+        return st;
+    }
+    /* wall list in node order */
+    w = 0;
+    for (n = 0; n < m->nnodes; n++) {
+        s->wall_of_node_[n] = -1;
+        if (s->kind_[n] == GF_FEM_NODE_WALL) {
+            s->wall_of_node_[n] = w;
+            s->wall_node[w++] = n;
+        }
+    }
+    /* equations in node order (node_order = new position), rotated (un, ut) at wall nodes:
+       un is constrained (no penetration), ut always has an equation (stick = identity row) */
+    old_of_new = (int *)s->work_; /* nnodes ints fit in 2 nnodes reals */
+    for (n = 0; n < m->nnodes; n++) old_of_new[n] = -1;
+    for (n = 0; n < m->nnodes; n++) {
+        p = gf__fem_pos(&c, n);
+        if (old_of_new[p] != -1) {
+            gf__why(s->why, "node_order is not a permutation (position %d twice)", p);
+            return GF_EINVAL;
+        }
+        old_of_new[p] = n;
+    }
+    eq = 0;
+    for (p = 0; p < m->nnodes; p++) {
+        int k;
+        n = old_of_new[p];
+        k = s->kind_[n];
+        s->eq_[2 * n] = (k == GF_FEM_NODE_FREE || k == GF_FEM_NODE_FLOOR) ? eq++ : -1;
+        s->eq_[2 * n + 1] =
+            (k == GF_FEM_NODE_FREE || k == GF_FEM_NODE_AXIS || k == GF_FEM_NODE_WALL) ? eq++ : -1;
+    }
+    st = gf_fem_pattern_init(nd, pbuf, pb, &s->pattern_);
+    if (st != GF_OK) {
+        gf__why(s->why, "pattern: %s", s->pattern_.why);
+        return st;
+    }
+    for (e = 0; e < m->nelems; e++) {
+        int eqs[8];
+        for (a = 0; a < 4; a++) {
+            eqs[2 * a] = s->eq_[2 * m->elem[4 * e + a]];
+            eqs[2 * a + 1] = s->eq_[2 * m->elem[4 * e + a] + 1];
+        }
+        st = gf_fem_pattern_add_element(&s->pattern_, 8, eqs);
+        if (st != GF_OK) {
+            gf__why(s->why, "pattern: %s", s->pattern_.why);
+            return st;
+        }
+    }
+    memset(&d, 0, sizeof(d));
+    d.storage = c.storage;
+    d.symmetric = (par->mu_w == GF_R(0.0)) && c.storage == GF_FEM_SKYLINE;
+    d.pattern = &s->pattern_;
+    st = gf_fem_matrix_workspace_size(&d, &exact);
+    if (st != GF_OK || exact > mb) {
+        gf__why(s->why, "matrix storage: need %lu bytes, reserved %lu", (unsigned long)exact,
+                (unsigned long)mb);
+        return st != GF_OK ? st : GF_ETOOSMALL;
+    }
+    st = gf_fem_matrix_init(&d, mbuf, mb, &s->a_);
+    if (st != GF_OK) {
+        gf__why(s->why, "matrix: %s", s->a_.why);
+        return st;
+    }
+    st = gf__fem_static_loads(s);
+    if (st != GF_OK) {
+        gf__why(s->why, "loads: bad element");
+        return st;
+    }
+    return GF_OK;
+}
+
+GFDEF gf_status gf_fem_static_create(const gf_fem_mesh *m, const gf_fem_static_params *par,
+                                     const gf_fem_static_config *cfg, const gf_allocator *alloc,
+                                     gf_fem_static *s) {
+    gf_fem_static_config c;
+    size_t bytes, ob = 0, total;
+    unsigned char *buf;
+    int *order = NULL;
+    gf_status st;
+    if (!s) return GF_EINVAL;
+    memset(s, 0, sizeof(*s));
+    if (cfg)
+        c = *cfg;
+    else
+        memset(&c, 0, sizeof(c));
+    st = gf_fem_mesh_check(m, s->why);
+    if (st != GF_OK) return st;
+    if (c.rcm && !c.node_order) {
+        gf_fem_rcm_desc rd;
+        if (!gf_size_mul((size_t)m->nnodes, sizeof(int), &ob)) return GF_ENOMEM;
+        ob = (ob + 15u) & ~(size_t)15u;
+        order = (int *)gf_alloc(alloc, ob);
+        if (!order) {
+            gf__why(s->why, "allocation of the node order failed");
+            return GF_ENOMEM;
+        }
+        memset(&rd, 0, sizeof(rd));
+        rd.nverts = m->nnodes;
+        rd.nel = m->nelems;
+        rd.npe = 4;
+        rd.conn = m->elem;
+        rd.dofs_per_node = 2;
+        rd.keep_better = 1;
+        st = gf_fem_rcm_alloc(&rd, alloc, order, NULL);
+        if (st != GF_OK) {
+            gf_free(alloc, order);
+            gf__why(s->why, "reverse Cuthill-McKee failed (%s)", gf_status_name(st));
+            return st;
+        }
+        c.node_order = order;
+    }
+    st = gf_fem_static_workspace_size(m, par, &c, &bytes, s->why);
+    if (st != GF_OK) {
+        if (order) gf_free(alloc, order);
+        return st;
+    }
+    if (!gf_size_add(bytes, ob, &total)) {
+        if (order) gf_free(alloc, order);
+        return GF_ENOMEM;
+    }
+    buf = (unsigned char *)gf_alloc(alloc, total);
+    if (!buf) {
+        if (order) gf_free(alloc, order);
+        gf__why(s->why, "allocation of %lu bytes failed", (unsigned long)total);
+        return GF_ENOMEM;
+    }
+    if (order) { /* keep the order inside the one block */
+        memcpy(buf + bytes, order, (size_t)m->nnodes * sizeof(int));
+        gf_free(alloc, order);
+        c.node_order = (const int *)(void *)(buf + bytes);
+    }
+    st = gf_fem_static_init(m, par, &c, buf, bytes, s);
+    s->mem_ = buf;
+    if (alloc) s->alloc_ = *alloc;
+    if (st != GF_OK) {
+        char why[128];
+        memcpy(why, s->why, sizeof(why));
+        gf_fem_static_destroy(s);
+        memcpy(s->why, why, sizeof(why));
+    }
+    return st;
+}
+
+GFDEF void gf_fem_static_destroy(gf_fem_static *s) {
+    gf_allocator a;
+    if (!s) return;
+    a = s->alloc_;
+    if (s->mem_) gf_free(&a, s->mem_);
+    memset(s, 0, sizeof(*s));
+}
+
+GF__PRIVATE void gf__fem_elem_xy(const gf_fem_mesh *m, int e, gf_real xe[4], gf_real ye[4]) {
+    int a;
+    for (a = 0; a < 4; a++) {
+        xe[a] = m->x[m->elem[4 * e + a]];
+        ye[a] = m->y[m->elem[4 * e + a]];
+    }
+}
+
+/* Effective friction coefficient of a wall node in its current state. */
+GF__PRIVATE gf_real gf__fem_wall_mu(const gf_fem_static *s, int w) {
+    return s->wall_state[w] == GF_FEM_WALL_SLIP ? s->par.mu_w * (gf_real)s->slip_sign_[w]
+                                                : GF_R(0.0);
+}
+
+/* Iteration matrix: the elastic K in the rotated frames (5.22), with the slip friction force in
+   the tangential rows (row_t - s mu_w row_n: R_t = s mu_w R_n, (5.14)) and identity rows for
+   stuck tangential DOFs. The elastic D keeps it positive definite apart from the friction rows
+   (DESIGN sec. 6: never factor the indefinite double-shearing tangent). */
+GF__PRIVATE gf_status gf__fem_static_matrix(gf_fem_static *s, const gf_real dmat[9]) {
+    const gf_fem_mesh *m = s->mesh;
+    int e, a, b, r, c;
+    gf_status st;
+    gf_fem_matrix_zero(&s->a_);
+    for (e = 0; e < m->nelems; e++) {
+        gf_real xe[4], ye[4], ke[64], kr[64];
+        int eqs[8];
+        gf__fem_elem_xy(m, e, xe, ye);
+        st = gf_fem_q4_stiffness(xe, ye, dmat, ke);
+        if (st != GF_OK) {
+            gf__why(s->why, "element %d: det J <= 0", e);
+            return st;
+        }
+        /* K' = T^T K T, T = diag(T_a), T_a = [n t] at wall nodes, I elsewhere */
+        for (r = 0; r < 64; r++) kr[r] = ke[r];
+        for (a = 0; a < 4; a++) {
+            int n = m->elem[4 * e + a];
+            gf_real t[2];
+            const gf_real *nv = s->nrm_ + 2 * n;
+            if (s->kind_[n] != GF_FEM_NODE_WALL) continue;
+            gf__fem_tangent(nv, t);
+            for (c = 0; c < 8; c++) { /* rows 2a, 2a+1 <- T_a^T rows */
+                gf_real x0 = kr[(2 * a) * 8 + c], y0 = kr[(2 * a + 1) * 8 + c];
+                kr[(2 * a) * 8 + c] = nv[0] * x0 + nv[1] * y0;
+                kr[(2 * a + 1) * 8 + c] = t[0] * x0 + t[1] * y0;
+            }
+            for (r = 0; r < 8; r++) { /* columns 2a, 2a+1 <- T_a columns */
+                gf_real x0 = kr[r * 8 + 2 * a], y0 = kr[r * 8 + 2 * a + 1];
+                kr[r * 8 + 2 * a] = nv[0] * x0 + nv[1] * y0;
+                kr[r * 8 + 2 * a + 1] = t[0] * x0 + t[1] * y0;
+            }
+        }
+        for (a = 0; a < 4; a++) {
+            int n = m->elem[4 * e + a], w = s->wall_of_node_[n];
+            gf_real smu;
+            if (w < 0) continue;
+            if (s->wall_state[w] == GF_FEM_WALL_STICK) {
+                gf_real dg = kr[(2 * a + 1) * 8 + 2 * a + 1];
+                for (b = 0; b < 8; b++) kr[(2 * a + 1) * 8 + b] = kr[b * 8 + 2 * a + 1] = 0;
+                kr[(2 * a + 1) * 8 + 2 * a + 1] = dg;
+                continue;
+            }
+            smu = gf__fem_wall_mu(s, w);
+            if (smu != GF_R(0.0))
+                for (b = 0; b < 8; b++) kr[(2 * a + 1) * 8 + b] -= smu * kr[(2 * a) * 8 + b];
+        }
+        for (a = 0; a < 4; a++) {
+            eqs[2 * a] = s->eq_[2 * m->elem[4 * e + a]];
+            eqs[2 * a + 1] = s->eq_[2 * m->elem[4 * e + a] + 1];
+        }
+        st = gf_fem_matrix_add_element(&s->a_, 8, eqs, kr);
+        if (st != GF_OK) {
+            gf__why(s->why, "assembly: %s", s->a_.why);
+            return st;
+        }
+    }
+    st = gf_fem_matrix_factor(&s->a_, NULL);
+    s->factorizations++;
+    if (st != GF_OK) gf__why(s->why, "iteration matrix: %s", s->a_.why);
+    return st;
+}
+
+/* Stress update at one Gauss point (sec. 3.3, 5.1): elastic predictor sigma0 + D deps; where the
+   trial state leaves the Mohr-Coulomb cone, the elastic part up to the cone, then the rest
+   integrated with the double-shearing tangent H in `substeps` sub-increments (D where the
+   increment unloads, a^T D deps <= 0), each followed by the return to the yield surface (drift
+   correction). Returns 1 when the point ends plastic. */
+GF__PRIVATE int gf__fem_gp_update(const gf_fem_static *s, const gf_real dmat[9],
+                                  const gf_real sig0[3], const gf_real deps[3], gf_real sig[3]) {
+    const gf_fem_static_params *p = &s->par;
+    gf_real dsig[3], trial[3], ftr, f0, pref, alpha, lo, hi, de[3], h[9], t[3];
+    int i, k, it;
+    for (i = 0; i < 3; i++)
+        dsig[i] = dmat[3 * i] * deps[0] + dmat[3 * i + 1] * deps[1] + dmat[3 * i + 2] * deps[2];
+    for (i = 0; i < 3; i++) sig[i] = trial[i] = sig0[i] + dsig[i];
+    if (p->elastic) return 0;
+    pref = GF_FABS(trial[0]) + GF_FABS(trial[1]) + GF_FABS(trial[2]) + GF_FABS(sig0[0]) +
+           GF_FABS(sig0[1]) + GF_FABS(sig0[2]);
+    if (!(pref > GF_R(0.0))) return 0;
+    ftr = gf_mc_yield(trial, p->phi);
+    if (ftr <= s->cfg.yield_tol * pref) return 0;
+    /* fraction alpha of the increment that stays elastic: f(sig0 + alpha dsig) = 0 */
+    f0 = gf_mc_yield(sig0, p->phi);
+    alpha = GF_R(0.0);
+    if (f0 < -s->cfg.yield_tol * pref) {
+        lo = GF_R(0.0);
+        hi = GF_R(1.0);
+        for (it = 0; it < 60; it++) { /* bisection: f is convex along the line, one root */
+            gf_real mid = GF_R(0.5) * (lo + hi);
+            for (i = 0; i < 3; i++) t[i] = sig0[i] + mid * dsig[i];
+            if (gf_mc_yield(t, p->phi) > GF_R(0.0))
+                hi = mid;
+            else
+                lo = mid;
+        }
+        alpha = lo;
+    }
+    for (i = 0; i < 3; i++) {
+        sig[i] = sig0[i] + alpha * dsig[i];
+        de[i] = (GF_R(1.0) - alpha) * deps[i] / (gf_real)s->cfg.substeps;
+    }
+    for (k = 0; k < s->cfg.substeps; k++) {
+        int use_h = gf_ds_loading(sig, de, p->E, p->poisson, p->phi, p->dilatancy, GF_R(0.0)) == 1;
+        /* at a singular H (apex, Gn unbounded) gf_ds_tangent writes D: use it then */
+        if (use_h) gf_ds_tangent(sig, p->E, p->poisson, p->phi, p->dilatancy, h);
+        for (i = 0; i < 3; i++)
+            t[i] = use_h ? h[3 * i] * de[0] + h[3 * i + 1] * de[1] + h[3 * i + 2] * de[2]
+                         : dmat[3 * i] * de[0] + dmat[3 * i + 1] * de[1] + dmat[3 * i + 2] * de[2];
+        for (i = 0; i < 3; i++) sig[i] += t[i];
+        if (gf_mc_yield(sig, p->phi) > GF_R(0.0)) gf_mc_return(sig, p->phi); /* drift */
+    }
+    return 1;
+}
+
+/* Stresses from the displacements u (increment u - u0 from the start of the load step) and the
+   internal forces f_int (5.33)/(5.54). */
+GF__PRIVATE gf_status gf__fem_static_internal(gf_fem_static *s, const gf_real dmat[9]) {
+    const gf_fem_mesh *m = s->mesh;
+    int e, a, gp, nn2 = 2 * m->nnodes;
+    for (a = 0; a < nn2; a++) s->fint_[a] = GF_R(0.0);
+    for (e = 0; e < m->nelems; e++) {
+        gf_real xe[4], ye[4], ue[8], eps[27], re[8];
+        const int *en = m->elem + 4 * e;
+        gf_status st;
+        gf__fem_elem_xy(m, e, xe, ye);
+        for (a = 0; a < 4; a++) {
+            ue[2 * a] = s->u[2 * en[a]] - s->u0_[2 * en[a]];
+            ue[2 * a + 1] = s->u[2 * en[a] + 1] - s->u0_[2 * en[a] + 1];
+        }
+        st = gf_fem_q4_strains(xe, ye, ue, eps);
+        if (st != GF_OK) return st;
+        for (gp = 0; gp < 9; gp++) {
+            int g = 9 * e + gp;
+            int pl = gf__fem_gp_update(s, dmat, s->sigma0_ + 3 * g, eps + 3 * gp, s->sigma + 3 * g);
+            s->plastic[g] = (unsigned char)(pl || (s->plastic0_[g] &&
+                                                   !(gf_mc_yield(s->sigma + 3 * g, s->par.phi) <
+                                                     -s->cfg.yield_tol *
+                                                         (GF_FABS(s->sigma[3 * g]) +
+                                                          GF_FABS(s->sigma[3 * g + 1])))));
+            if (s->par.elastic) s->plastic[g] = 0;
+        }
+        st = gf_fem_q4_internal_force(xe, ye, s->sigma + 27 * e, re);
+        if (st != GF_OK) return st;
+        for (a = 0; a < 4; a++) {
+            s->fint_[2 * en[a]] += re[2 * a];
+            s->fint_[2 * en[a] + 1] += re[2 * a + 1];
+        }
+    }
+    return GF_OK;
+}
+
+/* Residual of the equations: G = f_int - lambda f_ext per node, rotated at wall nodes, slip rows
+   G_t - s mu_w G_n, stuck rows 0. Returns ||.||_inf; rhs = -residual per equation. Fills
+   s->reaction with G in x, y. */
+GF__PRIVATE gf_real gf__fem_static_residual(gf_fem_static *s, gf_real lambda) {
+    const gf_fem_mesh *m = s->mesh;
+    int n, k, nn = m->nnodes;
+    gf_real nrm = GF_R(0.0);
+    for (n = 0; n < nn; n++) {
+        gf_real gx = s->fint_[2 * n] - lambda * s->fext_[2 * n];
+        gf_real gy = s->fint_[2 * n + 1] - lambda * s->fext_[2 * n + 1];
+        int w = s->wall_of_node_[n];
+        s->reaction[2 * n] = gx;
+        s->reaction[2 * n + 1] = gy;
+        if (w >= 0) {
+            gf_real t[2], gn, gt, r;
+            gf__fem_tangent(s->nrm_ + 2 * n, t);
+            gn = s->nrm_[2 * n] * gx + s->nrm_[2 * n + 1] * gy;
+            gt = t[0] * gx + t[1] * gy;
+            r = s->wall_state[w] == GF_FEM_WALL_STICK ? GF_R(0.0) : gt - gf__fem_wall_mu(s, w) * gn;
+            s->rhs_[s->eq_[2 * n + 1]] = -r;
+            if (GF_FABS(r) > nrm || !GF_ISFINITE(r)) nrm = GF_ISFINITE(r) ? GF_FABS(r) : r;
+            continue;
+        }
+        for (k = 0; k < 2; k++) {
+            int q = s->eq_[2 * n + k];
+            gf_real r = k ? gy : gx;
+            if (q < 0) continue;
+            s->rhs_[q] = -r;
+            if (GF_FABS(r) > nrm || !GF_ISFINITE(r)) nrm = GF_ISFINITE(r) ? GF_FABS(r) : r;
+        }
+    }
+    return nrm;
+}
+
+/* u += the solved correction mapped back from the rotated DOFs. */
+GF__PRIVATE void gf__fem_static_apply(gf_fem_static *s) {
+    const gf_fem_mesh *m = s->mesh;
+    int n;
+    for (n = 0; n < m->nnodes; n++) {
+        int qx = s->eq_[2 * n], qy = s->eq_[2 * n + 1];
+        if (s->kind_[n] == GF_FEM_NODE_WALL) {
+            gf_real t[2], d = s->du_[qy];
+            int w = s->wall_of_node_[n];
+            if (s->wall_state[w] == GF_FEM_WALL_STICK) continue;
+            gf__fem_tangent(s->nrm_ + 2 * n, t);
+            s->u[2 * n] += d * t[0];
+            s->u[2 * n + 1] += d * t[1];
+            continue;
+        }
+        if (qx >= 0) s->u[2 * n] += s->du_[qx];
+        if (qy >= 0) s->u[2 * n + 1] += s->du_[qy];
+    }
+}
+
+/* Stick/slip update from the converged pass (DESIGN sec. 6). Returns the number of changes. */
+GF__PRIVATE int gf__fem_static_contact(gf_fem_static *s, gf_real ftol) {
+    int w, changes = 0;
+    for (w = 0; w < s->nwall; w++) {
+        int n = s->wall_node[w], st = s->wall_state[w], ns = st, sg = s->slip_sign_[w];
+        gf_real t[2], rn, rt, nf, dut;
+        gf__fem_tangent(s->nrm_ + 2 * n, t);
+        rn = s->nrm_[2 * n] * s->reaction[2 * n] + s->nrm_[2 * n + 1] * s->reaction[2 * n + 1];
+        rt = t[0] * s->reaction[2 * n] + t[1] * s->reaction[2 * n + 1];
+        nf = -rn; /* compressive normal force */
+        dut = t[0] * (s->u[2 * n] - s->u0_[2 * n]) + t[1] * (s->u[2 * n + 1] - s->u0_[2 * n + 1]);
+        if (st == GF_FEM_WALL_SLIP) {
+            if (nf < -ftol)
+                ns = GF_FEM_WALL_TENSION;
+            else if ((gf_real)sg * dut < GF_R(0.0))
+                ns = GF_FEM_WALL_STICK; /* moved against the assumed slip: adhesion */
+        } else if (st == GF_FEM_WALL_STICK) {
+            if (nf < -ftol)
+                ns = GF_FEM_WALL_TENSION;
+            else if (GF_FABS(rt) > s->par.mu_w * nf + ftol) {
+                ns = GF_FEM_WALL_SLIP; /* friction exceeded: slips opposite to R_t */
+                sg = rt > GF_R(0.0) ? -1 : 1;
+            }
+        } else if (nf > ftol) {
+            ns = GF_FEM_WALL_SLIP;
+            sg = dut > GF_R(0.0) ? 1 : -1;
+        }
+        if (ns != st || sg != s->slip_sign_[w]) changes++;
+        s->wall_state[w] = ns;
+        s->slip_sign_[w] = sg;
+    }
+    return changes;
+}
+
+GFDEF gf_status gf_fem_static_solve(gf_fem_static *s) {
+    const gf_fem_mesh *m;
+    gf_real dmat[9], fnorm = GF_R(0.0), res = GF_R(0.0);
+    int nn2, i, step, need_factor = 1, friction;
+    gf_status st;
+    if (!s || !s->mesh) return GF_EINVAL;
+    m = s->mesh;
+    nn2 = 2 * m->nnodes;
+    st = gf_elastic_matrix(s->par.E, s->par.poisson, dmat);
+    if (st != GF_OK) {
+        gf__why(s->why, "elastic matrix: bad E or poisson");
+        return st;
+    }
+    friction = s->par.mu_w > GF_R(0.0);
+    for (i = 0; i < nn2; i++) s->u[i] = s->u0_[i] = s->reaction[i] = GF_R(0.0);
+    for (i = 0; i < 27 * m->nelems; i++) s->sigma[i] = s->sigma0_[i] = GF_R(0.0);
+    for (i = 0; i < 9 * m->nelems; i++) s->plastic[i] = s->plastic0_[i] = 0;
+    for (i = 0; i < s->nwall; i++) { /* filling: the material settles, slides down the wall */
+        s->wall_state[i] = GF_FEM_WALL_SLIP;
+        s->slip_sign_[i] = -1;
+    }
+    s->iterations = s->factorizations = s->contact_passes = s->plastic_points = 0;
+    for (i = 0; i < nn2; i++)
+        if (GF_FABS(s->fext_[i]) > fnorm) fnorm = GF_FABS(s->fext_[i]);
+    if (!(fnorm > GF_R(0.0))) fnorm = GF_R(1.0);
+    for (step = 1; step <= s->cfg.load_steps; step++) {
+        gf_real lambda = (gf_real)step / (gf_real)s->cfg.load_steps;
+        int pass, settled = 0;
+        for (i = 0; i < nn2; i++) s->u0_[i] = s->u[i];
+        for (i = 0; i < 27 * m->nelems; i++) s->sigma0_[i] = s->sigma[i];
+        for (i = 0; i < 9 * m->nelems; i++) s->plastic0_[i] = s->plastic[i];
+        for (pass = 1; pass <= s->cfg.max_passes && !settled; pass++) {
+            int it, conv = 0;
+            if (need_factor) {
+                st = gf__fem_static_matrix(s, dmat);
+                if (st != GF_OK) return st;
+                need_factor = 0;
+            }
+            s->contact_passes++;
+            for (i = 0; i < nn2; i++) s->u[i] = s->u0_[i];
+            for (it = 0; it <= s->cfg.max_iter; it++) { /* modified NR (5.63), A fixed */
+                st = gf__fem_static_internal(s, dmat);
+                if (st != GF_OK) {
+                    gf__why(s->why, "stress update: bad element");
+                    return st;
+                }
+                res = gf__fem_static_residual(s, lambda);
+                if (!GF_ISFINITE(res)) {
+                    gf__why(s->why, "non-finite residual in load step %d", step);
+                    return GF_ENONFINITE;
+                }
+                if (res <= s->cfg.rtol * fnorm * lambda) {
+                    conv = 1;
+                    break;
+                }
+                if (it == s->cfg.max_iter) break;
+                st = gf_fem_matrix_solve(&s->a_, s->rhs_, s->du_);
+                if (st != GF_OK) {
+                    gf__why(s->why, "solve: %s", s->a_.why);
+                    return st;
+                }
+                s->iterations++;
+                gf__fem_static_apply(s);
+            }
+            s->residual = res / (fnorm * lambda);
+            if (!conv) {
+                gf__why(s->why, "load step %d, contact pass %d: residual %g of the load after %d "
+                                "iterations",
+                        step, pass, (double)s->residual, s->cfg.max_iter);
+                return GF_ENOCONV;
+            }
+            if (!friction) break;
+            if (gf__fem_static_contact(s, s->cfg.rtol * fnorm * GF_R(10.0)) == 0)
+                settled = 1;
+            else
+                need_factor = 1;
+        }
+        if (friction && !settled) {
+            gf__why(s->why, "load step %d: stick/slip states still changing after %d passes",
+                    step, s->cfg.max_passes);
+            return GF_ENOCONV;
+        }
+    }
+    s->plastic_points = 0;
+    for (i = 0; i < 9 * m->nelems; i++) s->plastic_points += s->plastic[i];
+    for (i = 0; i < s->nwall; i++) {
+        int n = s->wall_node[i];
+        gf_real t[2], rn, rt, l = s->len_[n];
+        gf__fem_tangent(s->nrm_ + 2 * n, t);
+        rn = s->nrm_[2 * n] * s->reaction[2 * n] + s->nrm_[2 * n + 1] * s->reaction[2 * n + 1];
+        rt = t[0] * s->reaction[2 * n] + t[1] * s->reaction[2 * n + 1];
+        s->wall_sigma_n[i] = -rn / l;
+        s->wall_sigma_t[i] = rt / l;
+    }
+    s->why[0] = '\0';
+    return GF_OK;
+}
+
+GFDEF gf_status gf_fem_static_section(const gf_fem_static *s, int j, gf_real *section,
+                                      gf_real *wall_above, gf_real *load_above) {
+    const gf_fem_mesh *m;
+    int i, e, a, nx, jj;
+    gf_real sec = GF_R(0.0), wall = GF_R(0.0), load = GF_R(0.0);
+    if (!s || !s->mesh) return GF_EINVAL;
+    m = s->mesh;
+    nx = m->nx;
+    if (nx < 1 || m->nrows < 1 || (nx + 1) * (m->nrows + 1) != m->nnodes) return GF_EUNSUPPORTED;
+    if (j < 0 || j >= m->nrows) return GF_EINVAL;
+    /* section: element row j (the only one above the line touching it), bottom nodes 0, 1 */
+    for (i = 0; i < nx; i++) {
+        gf_real xe[4], ye[4], re[8], fe[8];
+        e = j * nx + i;
+        gf__fem_elem_xy(m, e, xe, ye);
+        if (gf_fem_q4_internal_force(xe, ye, s->sigma + 27 * e, re) != GF_OK ||
+            gf_fem_q4_body_force(xe, ye, GF_R(0.0), -s->par.rho * s->par.g, fe, NULL) != GF_OK)
+            return GF_EMESH;
+        for (a = 0; a < 2; a++) sec += re[2 * a + 1] - fe[2 * a + 1];
+    }
+    /* load above the line: weight of the elements in rows >= j plus the surcharge */
+    for (e = j * nx; e < m->nelems; e++) {
+        gf_real xe[4], ye[4], fe[8];
+        gf__fem_elem_xy(m, e, xe, ye);
+        if (gf_fem_q4_body_force(xe, ye, GF_R(0.0), -s->par.rho * s->par.g, fe, NULL) != GF_OK)
+            return GF_EMESH;
+        for (a = 0; a < 4; a++) load -= fe[2 * a + 1];
+    }
+    {
+        /* plus the surcharge: the total external load minus the whole body weight */
+        gf_real body = GF_R(0.0);
+        for (e = 0; e < m->nelems; e++) {
+            gf_real xe[4], ye[4], fe[8];
+            gf__fem_elem_xy(m, e, xe, ye);
+            if (gf_fem_q4_body_force(xe, ye, GF_R(0.0), -s->par.rho * s->par.g, fe, NULL) !=
+                GF_OK)
+                return GF_EMESH;
+            for (a = 0; a < 4; a++) body -= fe[2 * a + 1];
+        }
+        load += s->weight - body;
+    }
+    /* wall force on the nodes strictly above the line: R_y = f_int - f_ext there */
+    for (jj = j + 1; jj <= m->nrows; jj++) {
+        int n = jj * (nx + 1) + nx;
+        if (s->kind_[n] == GF_FEM_NODE_WALL) wall += s->reaction[2 * n + 1];
+    }
+    if (section) *section = sec;
+    if (wall_above) *wall_above = wall;
+    if (load_above) *load_above = load;
+    return GF_OK;
+}
+
+GFDEF gf_status gf_fem_static_section_centroids(const gf_fem_static *s, int j, gf_real *force) {
+    const gf_fem_mesh *m;
+    int i, r, nx, rows = 0;
+    gf_real sum = GF_R(0.0);
+    if (!s || !s->mesh || !force) return GF_EINVAL;
+    m = s->mesh;
+    nx = m->nx;
+    if (nx < 1 || m->nrows < 1 || (nx + 1) * (m->nrows + 1) != m->nnodes) return GF_EUNSUPPORTED;
+    if (j < 0 || j > m->nrows) return GF_EINVAL;
+    for (r = j - 1; r <= j; r++) {
+        if (r < 0 || r >= m->nrows) continue;
+        rows++;
+        for (i = 0; i < nx; i++) {
+            int e = r * nx + i, n0 = j * (nx + 1) + i;
+            sum -= s->sigma[27 * e + 3 * 4 + 1] * (m->x[n0 + 1] - m->x[n0]);
+        }
+    }
+    *force = sum / (gf_real)rows;
+    return GF_OK;
+}
 
 /* ===== END SECTION: ELEMENTS AND STATIC SILO implementation ===== */
 
