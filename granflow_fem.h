@@ -167,7 +167,8 @@ GFDEF gf_status gf_fem_matrix_residual(const gf_fem_matrix *m, const gf_real *x,
    entry; a zero/small pivot: GF_ESINGULAR naming the equation (m->why); the values are then
    garbage: re-assemble. info may be NULL (it is also kept in m->info). */
 GFDEF gf_status gf_fem_matrix_factor(gf_fem_matrix *m, gf_fem_factor_info *info);
-/* Solve A x = b with the factors (b and x may alias). GF_ENONFINITE if b or x is not finite. */
+/* Solve A x = b with the factors (b and x may alias). GF_ENONFINITE if b is not finite (x
+   untouched) or the result overflows (x set to zero): never NaN/Inf in x. */
 GFDEF gf_status gf_fem_matrix_solve(const gf_fem_matrix *m, const gf_real *b, gf_real *x);
 /* nrhs right-hand sides stored one after another (column k at b + k*n); b and x may alias. */
 GFDEF gf_status gf_fem_matrix_solve_many(const gf_fem_matrix *m, int nrhs, const gf_real *b,
@@ -197,22 +198,27 @@ GFDEF gf_status gf_fem_matrix_format_mm(const gf_fem_matrix *m, char *buf, size_
    pseudo-peripheral vertex (George & Liu: repeated BFS from a minimum-degree vertex of the
    deepest level), Cuthill-McKee BFS visiting neighbours by increasing degree, then reversed.
    The profile is that of the DOF matrix with dofs_per_node equations per vertex numbered
-   eq = dofs_per_node * vertex + k. RCM usually, not always, shrinks the profile: keep_better
-   returns the identity when the input order is already better. */
+   eq = dofs_per_node * vertex + k. RCM shrinks bad numberings (a tall silo numbered column by
+   column: 4-10x) but can lose on an already good one (a square grid numbered row by row: +22%,
+   because its level sets from a corner are diagonals). So by default the input order is kept
+   when its profile is not larger (rep->kept_input = 1): the result never has a larger profile. */
 typedef struct gf_fem_rcm_desc {
     int nverts;        /* vertices 0..nverts-1 */
     int nel;           /* elements */
     int npe;           /* vertices per element (connectivity row length) */
     const int *conn;   /* nel x npe row-major; negative entries skipped */
     int dofs_per_node; /* for the profile report; 0 = 1 */
-    int keep_better;   /* nonzero: return the identity if it has the smaller profile */
+    int always_rcm;    /* nonzero: return the RCM order even when the input order is better */
+    int keep_better;   /* ignored (first API draft): keeping the better order is the default */
 } gf_fem_rcm_desc;
 
 typedef struct gf_fem_rcm_report {
     size_t profile_before, profile_after; /* DOF profile (see gf_fem_pattern_profile) */
     double flops_before, flops_after;     /* sum of DOF column heights^2 */
     int bandwidth_before, bandwidth_after; /* DOF half-bandwidth */
+    size_t profile_rcm;                   /* the RCM order's profile (even if not returned) */
     int components;                       /* connected components (isolated vertices count) */
+    int kept_input;                       /* 1: the input order was returned (identity) */
     char why[128];
 } gf_fem_rcm_report;
 
@@ -1396,7 +1402,9 @@ GFDEF gf_status gf_fem_matrix_solve(const gf_fem_matrix *m, const gf_real *b, gf
     }
     for (i = 0; i < n; ++i)
         if (!GF_ISFINITE(x[i])) {
-            gf__why(((gf_fem_matrix *)m)->why, "x[%d] is not finite (overflow)", i);
+            int k;
+            gf__why(((gf_fem_matrix *)m)->why, "x[%d] is not finite (overflow): x set to 0", i);
+            for (k = 0; k < n; ++k) x[k] = GF_R(0.0); /* never hand out NaN/Inf */
             return GF_ENONFINITE;
         }
     return GF_OK;
@@ -1867,11 +1875,13 @@ GFDEF gf_status gf_fem_rcm(const gf_fem_rcm_desc *d, void *work, size_t bytes, i
         int bb, ba;
         gf__rcm_profile(d, NULL, w.queue, &pb, &fb, &bb);
         gf__rcm_profile(d, new_of_old, w.queue, &pa, &fa, &ba);
-        if (d->keep_better && pb <= pa) {
+        if (rep) rep->profile_rcm = pa;
+        if (!d->always_rcm && pb <= pa) {
             for (v = 0; v < nv; ++v) new_of_old[v] = v;
             pa = pb;
             fa = fb;
             ba = bb;
+            if (rep) rep->kept_input = 1;
         }
         if (rep) {
             rep->profile_before = pb;
