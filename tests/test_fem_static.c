@@ -1,0 +1,335 @@
+/* Static silo (filling) tests, DESIGN sec. 6 and 7.5: gravity column between frictionless walls
+   (exact), vertical force balance on every horizontal section, deep bin -> Janssen's limit
+   rho g b / mu_w, Coulomb slip tau = mu_w sigma_n, wall pressure ordering in mu_w, the three
+   storages agree, elastic-plastic filling (double shearing) converges on the yield surface,
+   bad input statuses. */
+#define GRANFLOW_IMPLEMENTATION
+#include "granflow_fem.h"
+#include "gf_test.h"
+
+static gf_fem_static_params elastic_params(double mu_w) {
+    gf_fem_static_params p = gf_fem_static_params_defaults();
+    p.mu_w = (gf_real)mu_w;
+    p.elastic = 1;
+    return p;
+}
+
+static gf_fem_silo_geometry bin(double b, double h, int nx, int ny) {
+    gf_fem_silo_geometry g = gf_fem_silo_geometry_defaults();
+    g.half_width = b;
+    g.bin_height = h;
+    g.hopper_angle = 0;
+    g.outlet_half_width = 0.25 * b;
+    g.nx = nx;
+    g.ny = ny;
+    return g;
+}
+
+/* Between frictionless walls on a frictionless floor the exact solution is u_x = 0 and a
+   quadratic u_y(y); the Q4 solution is nodally exact (1D linear elements, consistent loads) and
+   its centroid (Barlow point) stress is exact: sigma_yy = -rho g (H - y), sigma_xx = K0 sigma_yy
+   with K0 = nu_P/(1 - nu_P). Tolerance 1e-10 relative (issue); rounding is ~1e-13. */
+static void test_gravity_column(void) {
+    gf_fem_silo_geometry g = bin(1.0, 10.0, 3, 20);
+    gf_fem_static_params p = elastic_params(0.0);
+    gf_fem_static s;
+    gf_fem_mesh m;
+    double rg = (double)(p.rho * p.g), H = 10, K0 = 0.3 / 0.7, ry = 0, maxrel = 0;
+    int e, n;
+    GFT_CHECK(gf_fem_mesh_silo_create(&g, NULL, &m) == GF_OK, "mesh");
+    GFT_CHECK(gf_fem_static_create(&m, &p, NULL, NULL, &s) == GF_OK, "create: %s", s.why);
+    GFT_CHECK(gf_fem_static_solve(&s) == GF_OK, "solve: %s", s.why);
+    GFT_CHECK(s.contact_passes == 1, "frictionless walls ran %d contact passes",
+              s.contact_passes);
+    for (e = 0; e < m.nelems; e++) {
+        const int *en = m.elem + 4 * e;
+        double yc = 0.25 * (m.y[en[0]] + m.y[en[1]] + m.y[en[2]] + m.y[en[3]]);
+        double syy = -rg * (H - yc);
+        const gf_real *sc = s.sigma + 27 * e + 12; /* Gauss point 4 = centroid */
+        GFT_REL(sc[1], syy, 1e-10, "sigma_yy centroid");
+        GFT_REL(sc[0], K0 * syy, 1e-10, "sigma_xx centroid");
+        GFT_NEAR(sc[2], 0, 1e-10 * rg * H, "sigma_xy centroid");
+        if (fabs((double)sc[1] - syy) / fabs(syy) > maxrel) maxrel = fabs((double)sc[1] - syy) / fabs(syy);
+    }
+    for (n = 0; n < m.nnodes; n++) ry += (double)s.reaction[2 * n + 1];
+    GFT_REL(ry, rg * 1.0 * H, 1e-10, "vertical reaction = weight");
+    GFT_REL(s.weight, rg * 1.0 * H, 1e-12, "weight");
+    printf("# gravity column: max rel error of centroid sigma_yy %.2e\n", maxrel);
+    gf_fem_static_destroy(&s);
+    gf_fem_mesh_destroy(&m);
+}
+
+/* Vertical force balance on every node line of a silo with wall friction: consistent section
+   force + wall force above = load above (an identity of the discrete equilibrium up to the
+   solver residual: 1e-8 relative is the issue's bound). Elastic and elastic-plastic, with a
+   hopper and with a surcharge. */
+static void check_sections(gf_fem_static *s, const char *what) {
+    int j;
+    double worst = 0;
+    for (j = 0; j < s->mesh->nrows; j++) {
+        gf_real sec, wall, load;
+        GFT_CHECK(gf_fem_static_section(s, j, &sec, &wall, &load) == GF_OK, "section %d", j);
+        GFT_REL((double)sec + (double)wall, load, 1e-8, what);
+        if (fabs((double)(sec + wall - load)) / (double)load > worst)
+            worst = fabs((double)(sec + wall - load)) / (double)load;
+    }
+    printf("# %s: worst section imbalance %.2e of the load above\n", what, worst);
+}
+
+static void test_section_balance(void) {
+    gf_fem_silo_geometry g = gf_fem_silo_geometry_defaults();
+    gf_fem_static_params p = elastic_params(0.4);
+    gf_fem_static s;
+    gf_fem_mesh m;
+    g.ny = 20;
+    g.nx = 6;
+    GFT_CHECK(gf_fem_mesh_silo_create(&g, NULL, &m) == GF_OK, "mesh");
+    GFT_CHECK(gf_fem_static_create(&m, &p, NULL, NULL, &s) == GF_OK, "create: %s", s.why);
+    GFT_CHECK(gf_fem_static_solve(&s) == GF_OK, "solve: %s", s.why);
+    check_sections(&s, "elastic silo mu_w 0.4");
+    gf_fem_static_destroy(&s);
+    p.top_pressure = 5000;
+    p.elastic = 0;
+    GFT_CHECK(gf_fem_static_create(&m, &p, NULL, NULL, &s) == GF_OK, "create: %s", s.why);
+    GFT_CHECK(gf_fem_static_solve(&s) == GF_OK, "solve: %s", s.why);
+    check_sections(&s, "plastic silo mu_w 0.4 + 5 kPa surcharge");
+    gf_fem_static_destroy(&s);
+    gf_fem_mesh_destroy(&m);
+}
+
+/* Janssen: sigma_n(z) = (rho g b / mu_w)(1 - exp(-K mu_w z / b)); least-squares K by golden
+   section over the wall nodes below depth zmin. */
+static double janssen(double rg, double b, double mu, double K, double z) {
+    return rg * b / mu * (1 - exp(-K * mu * z / b));
+}
+static double fit_janssen_k(const gf_fem_static *s, double rg, double b, double mu, double top,
+                            double zmax) {
+    double lo = 0.05, hi = 3, gr = 0.6180339887498949;
+    int it, w;
+    for (it = 0; it < 100; it++) {
+        double k1 = hi - gr * (hi - lo), k2 = lo + gr * (hi - lo), e1 = 0, e2 = 0;
+        for (w = 0; w < s->nwall; w++) {
+            double z = top - (double)s->mesh->y[s->wall_node[w]];
+            if (z > zmax) continue;
+            e1 += pow((double)s->wall_sigma_n[w] - janssen(rg, b, mu, k1, z), 2);
+            e2 += pow((double)s->wall_sigma_n[w] - janssen(rg, b, mu, k2, z), 2);
+        }
+        if (e1 < e2)
+            hi = k2;
+        else
+            lo = k1;
+    }
+    return 0.5 * (lo + hi);
+}
+
+/* DESIGN reference: b = 1 m, 48 m bin, mu_w = 0.4, E = 50 MPa, nu_P = 0.3: sigma_n averaged over
+   depth 30-40 m is 0.25% below rho g b / mu_w; the issue asks for 1%. */
+static void test_deep_bin_janssen(void) {
+    gf_fem_silo_geometry g = bin(1.0, 48.0, 4, 96);
+    gf_fem_static_params p = elastic_params(0.4);
+    gf_fem_static s;
+    gf_fem_mesh m;
+    double rg, limit, sum = 0, K;
+    int w, cnt = 0, nslip = 0;
+    GFT_CHECK(gf_fem_mesh_silo_create(&g, NULL, &m) == GF_OK, "mesh");
+    GFT_CHECK(gf_fem_static_create(&m, &p, NULL, NULL, &s) == GF_OK, "create: %s", s.why);
+    GFT_CHECK(gf_fem_static_solve(&s) == GF_OK, "solve: %s", s.why);
+    rg = (double)(p.rho * p.g);
+    limit = rg * 1.0 / 0.4;
+    for (w = 0; w < s.nwall; w++) {
+        double z = 48.0 - (double)m.y[s.wall_node[w]];
+        if (z >= 30 && z <= 40) {
+            sum += (double)s.wall_sigma_n[w];
+            cnt++;
+        }
+        if (s.wall_state[w] == GF_FEM_WALL_SLIP && s.wall_sigma_n[w] > 0) {
+            nslip++;
+            /* exact by construction of the slip rows: R_t = mu_w R_n to rounding */
+            GFT_REL(s.wall_sigma_t[w], 0.4 * s.wall_sigma_n[w], 1e-10, "tau = mu_w sigma_n");
+        }
+    }
+    GFT_CHECK(cnt > 0 && nslip > s.nwall / 2, "slip nodes %d of %d", nslip, s.nwall);
+    GFT_REL(sum / cnt, limit, 0.01, "deep-bin wall pressure vs rho g b / mu_w");
+    K = fit_janssen_k(&s, rg, 1.0, 0.4, 48.0, 48.0);
+    printf("# deep bin: mean sigma_n(30-40 m) / (rho g b/mu_w) = %.5f, fitted Janssen K = %.4f "
+           "(nu/(1-nu) = %.4f), %d contact passes, %d of %d wall nodes slip\n",
+           sum / cnt / limit, K, 0.3 / 0.7, s.contact_passes, nslip, s.nwall);
+    GFT_CHECK(s.contact_passes <= 5, "contact passes %d (DESIGN: 1-4)", s.contact_passes);
+    GFT_CHECK(K > 0.3 && K < 0.6, "fitted K %.4f far from nu/(1-nu)", K);
+    gf_fem_static_destroy(&s);
+    gf_fem_mesh_destroy(&m);
+}
+
+/* Janssen: the wall pressure at every depth falls as mu_w rises (K fixed by elasticity). */
+static void test_mu_ordering(void) {
+    gf_fem_silo_geometry g = bin(1.0, 8.0, 4, 32);
+    gf_fem_mesh m;
+    double mean[3];
+    const double mus[3] = {0.1, 0.25, 0.4};
+    int k, w;
+    GFT_CHECK(gf_fem_mesh_silo_create(&g, NULL, &m) == GF_OK, "mesh");
+    for (k = 0; k < 3; k++) {
+        gf_fem_static_params p = elastic_params(mus[k]);
+        gf_fem_static s;
+        int cnt = 0;
+        mean[k] = 0;
+        GFT_CHECK(gf_fem_static_create(&m, &p, NULL, NULL, &s) == GF_OK, "create: %s", s.why);
+        GFT_CHECK(gf_fem_static_solve(&s) == GF_OK, "solve: %s", s.why);
+        for (w = 0; w < s.nwall; w++)
+            if (m.y[s.wall_node[w]] > 0.5 && m.y[s.wall_node[w]] < 6) {
+                mean[k] += (double)s.wall_sigma_n[w];
+                cnt++;
+            }
+        mean[k] /= cnt;
+        gf_fem_static_destroy(&s);
+    }
+    printf("# mean bin wall pressure (y 0.5-6 m) mu_w 0.1/0.25/0.4: %.1f %.1f %.1f Pa\n", mean[0],
+           mean[1], mean[2]);
+    GFT_CHECK(mean[0] > mean[1] && mean[1] > mean[2], "ordering %g %g %g", mean[0], mean[1],
+              mean[2]);
+    gf_fem_mesh_destroy(&m);
+}
+
+/* dense, banded, skyline (with and without RCM) give the same static solution. Bound: the
+   conditioning of K (~1e6 here) times eps, 1e-9 relative. */
+static void test_storages_agree(void) {
+    gf_fem_silo_geometry g = gf_fem_silo_geometry_defaults();
+    gf_fem_mesh m;
+    gf_fem_static ref;
+    gf_fem_static_params p = elastic_params(0.25);
+    gf_fem_static_config c;
+    int k, i;
+    g.nx = 5;
+    g.ny = 16;
+    GFT_CHECK(gf_fem_mesh_silo_create(&g, NULL, &m) == GF_OK, "mesh");
+    memset(&c, 0, sizeof(c));
+    c.storage = GF_FEM_DENSE;
+    GFT_CHECK(gf_fem_static_create(&m, &p, &c, NULL, &ref) == GF_OK, "dense: %s", ref.why);
+    GFT_CHECK(gf_fem_static_solve(&ref) == GF_OK, "dense solve: %s", ref.why);
+    for (k = 0; k < 4; k++) {
+        gf_fem_static s;
+        double umax = 0, dmax = 0;
+        memset(&c, 0, sizeof(c));
+        c.storage = k == 0 ? GF_FEM_BANDED : GF_FEM_SKYLINE;
+        c.rcm = k >= 2;
+        if (k == 3) p.mu_w = 0; /* symmetric: skyline LDL^T */
+        if (k == 3) {
+            gf_fem_static_destroy(&ref);
+            c.storage = GF_FEM_DENSE;
+            c.rcm = 0;
+            GFT_CHECK(gf_fem_static_create(&m, &p, &c, NULL, &ref) == GF_OK, "dense");
+            GFT_CHECK(gf_fem_static_solve(&ref) == GF_OK, "dense solve");
+            c.storage = GF_FEM_SKYLINE;
+            c.rcm = 1;
+        }
+        GFT_CHECK(gf_fem_static_create(&m, &p, &c, NULL, &s) == GF_OK, "create %d: %s", k, s.why);
+        GFT_CHECK(gf_fem_static_solve(&s) == GF_OK, "solve %d: %s", k, s.why);
+        for (i = 0; i < 2 * m.nnodes; i++) {
+            if (fabs((double)ref.u[i]) > umax) umax = fabs((double)ref.u[i]);
+            if (fabs((double)(ref.u[i] - s.u[i])) > dmax) dmax = fabs((double)(ref.u[i] - s.u[i]));
+        }
+        GFT_CHECK(dmax <= 1e-9 * umax, "storage case %d: max |du| %g of %g", k, dmax, umax);
+        for (i = 0; i < s.nwall; i++)
+            GFT_CHECK(s.wall_state[i] == ref.wall_state[i], "case %d wall state %d", k, i);
+        gf_fem_static_destroy(&s);
+    }
+    gf_fem_static_destroy(&ref);
+    gf_fem_mesh_destroy(&m);
+}
+
+/* The thesis scene (Table 5.2, 30 deg hopper) elastic-plastic: converges, some Gauss points
+   plastic, each of them on the Mohr-Coulomb cone (drift correction: |f| <= 1e-8 * 2p). */
+static void test_plastic_filling(void) {
+    gf_fem_silo_geometry g = gf_fem_silo_geometry_defaults();
+    gf_fem_static_params p = gf_fem_static_params_defaults();
+    gf_fem_static s;
+    gf_fem_mesh m;
+    int i, bad = 0;
+    g.ny = 20;
+    g.nx = 6;
+    GFT_CHECK(gf_fem_mesh_silo_create(&g, NULL, &m) == GF_OK, "mesh");
+    GFT_CHECK(gf_fem_static_create(&m, &p, NULL, NULL, &s) == GF_OK, "create: %s", s.why);
+    GFT_CHECK(gf_fem_static_solve(&s) == GF_OK, "solve: %s", s.why);
+    GFT_CHECK(s.plastic_points > 0, "no plastic point");
+    for (i = 0; i < 9 * m.nelems; i++) {
+        const gf_real *sg = s.sigma + 3 * i;
+        double pm = -0.5 * (double)(sg[0] + sg[1]);
+        double f = (double)gf_mc_yield(sg, p.phi);
+        if (s.plastic[i] && fabs(f) > 1e-8 * 2 * pm + 1e-9) bad++;
+        if (!s.plastic[i] && f > 1e-8 * 2 * pm + 1e-9) bad++;
+    }
+    GFT_CHECK(bad == 0, "%d Gauss points off/outside the cone", bad);
+    printf("# plastic filling (6x20+hopper): %d plastic points of %d, %d iterations, %d passes\n",
+           s.plastic_points, 9 * m.nelems, s.iterations, s.contact_passes);
+    check_sections(&s, "plastic silo mu_w 0.25");
+    gf_fem_static_destroy(&s);
+    gf_fem_mesh_destroy(&m);
+}
+
+static void test_bad_input(void) {
+    gf_fem_silo_geometry g = gf_fem_silo_geometry_defaults();
+    gf_fem_mesh m;
+    gf_fem_static s;
+    gf_fem_static_params p;
+    size_t bytes;
+    char why[128];
+    g.ny = 4;
+    GFT_CHECK(gf_fem_mesh_silo_create(&g, NULL, &m) == GF_OK, "mesh");
+    p = gf_fem_static_params_defaults();
+    p.mu_w = -0.1f;
+    GFT_CHECK(gf_fem_static_create(&m, &p, NULL, NULL, &s) == GF_EINVAL && strstr(s.why, "mu_w"),
+              "mu_w < 0: %s", s.why);
+    p = gf_fem_static_params_defaults();
+    p.E = 0;
+    GFT_CHECK(gf_fem_static_workspace_size(&m, &p, NULL, &bytes, why) == GF_EINVAL &&
+                  strstr(why, "E"),
+              "E = 0: %s", why);
+    p = gf_fem_static_params_defaults();
+    p.poisson = 0.5f;
+    GFT_CHECK(gf_fem_static_create(&m, &p, NULL, NULL, &s) == GF_EINVAL &&
+                  strstr(s.why, "poisson"),
+              "poisson 0.5: %s", s.why);
+    p = gf_fem_static_params_defaults();
+    p.rho = (gf_real)NAN;
+    GFT_CHECK(gf_fem_static_create(&m, &p, NULL, NULL, &s) == GF_EINVAL && strstr(s.why, "rho"),
+              "NaN rho: %s", s.why);
+    p = gf_fem_static_params_defaults();
+    {
+        gf_fem_static_config c;
+        memset(&c, 0, sizeof(c));
+        c.storage = 9;
+        GFT_CHECK(gf_fem_static_create(&m, &p, &c, NULL, &s) == GF_EINVAL, "storage 9");
+    }
+    {
+        gft_failing_alloc f = {0, 1, 0};
+        gf_allocator al;
+        al.alloc_fn = gft_fail_alloc;
+        al.free_fn = gft_fail_free;
+        al.user = &f;
+        GFT_CHECK(gf_fem_static_create(&m, &p, NULL, &al, &s) == GF_ENOMEM, "enomem");
+        GFT_CHECK(f.live == 0, "leak");
+    }
+    {
+        void *buf;
+        GFT_CHECK(gf_fem_static_workspace_size(&m, &p, NULL, &bytes, why) == GF_OK, "size");
+        buf = malloc(bytes);
+        GFT_CHECK(gf_fem_static_init(&m, &p, NULL, buf, bytes - 1, &s) == GF_ETOOSMALL, "small");
+        GFT_CHECK(gf_fem_static_init(&m, &p, NULL, buf, bytes, &s) == GF_OK, "init: %s", s.why);
+        GFT_CHECK(gf_fem_static_solve(&s) == GF_OK, "solve in caller memory: %s", s.why);
+        free(buf);
+    }
+    gf_fem_mesh_destroy(&m);
+}
+
+int main(void) {
+    unsigned long long seed = 1;
+    (void)gft_rand(&seed); /* the harness's generator is unused here */
+    GFT_RUN(test_gravity_column);
+    GFT_RUN(test_section_balance);
+    GFT_RUN(test_deep_bin_janssen);
+    GFT_RUN(test_mu_ordering);
+    GFT_RUN(test_storages_agree);
+    GFT_RUN(test_plastic_filling);
+    GFT_RUN(test_bad_input);
+    return gft_summary("test_fem_static");
+}
