@@ -1,17 +1,178 @@
 /* granflow_moc.h - v0.1.0 - public domain / MIT - method of characteristics in a wedge hopper
 
-   The method of characteristics of thesis ch. 4 for the plane double-shearing stress and
-   velocity fields in a wedge hopper. Includes granflow.h.
+   The method of characteristics of thesis ch. 4 (sec. 4.2-4.7, 4.9.1) for the plane
+   double-shearing stress and velocity fields of slow flow in a wedge hopper, on the verified
+   scheme of DESIGN sec. 5 (arc-averaged chords, Newton node solver, closed-form boundary nodes,
+   second-order velocity). Includes granflow.h (the radial stress field gives the initial curve).
 
    DO THIS
    -------
-     #define GRANFLOW_IMPLEMENTATION      in exactly ONE C or C++ file
+     #define GRANFLOW_IMPLEMENTATION      in exactly ONE C or C++ file, before the include
+     #include "granflow_moc.h"           (it includes granflow.h itself)
+   Every other file includes it without the define. Compile: cc file.c -lm
+
+   QUICK EXAMPLE: the thesis hopper (theta_w 23, phi 30, phi_w 11.5 deg) from the top surface
+   ------------------------------------------------------------------------------------------
+     #define GRANFLOW_IMPLEMENTATION
      #include "granflow_moc.h"
+     #include <stdio.h>
+     int main(void) {
+         gf_moc_scene sc = gf_moc_scene_defaults();  // thesis physics; numerics zero = default
+         gf_moc moc;
+         gf_status st;
+         int i;
+         sc.n = 80;
+         sc.outputs = GF_MOC_OUT_WALL | GF_MOC_OUT_EXACT_ERROR;
+         st = gf_moc_create(&sc, NULL, &moc);
+         if (st != GF_OK) { fprintf(stderr, "%s: %s\n", gf_status_string(st), moc.why); return 1; }
+         for (i = 0; i < moc.n_wall; i++)
+             printf("%g %g %g\n", moc.wall[i].x, moc.wall[i].y, moc.wall[i].p);
+         printf("max rel error in p: %.3g over %lu nodes\n", moc.max_rel_err_p,
+                (unsigned long)moc.nodes);
+         gf_moc_destroy(&moc);
+         return 0;
+     }
 
-   (The module is being written; see the issue tracker. Only its conventions are fixed here.)
+   What it computes (thesis sec. 4.6, DESIGN sec. 5)
+   ------------------------------------------------
+   The initial curve is a beta-characteristic from the axis to the wall: by default the one of
+   the radial stress field (4.55)/(4.56) through the axis point r_top (top start) or through the
+   bottom point r_bottom (outlet start), with N intervals at equal angles theta_i = i theta_w/N;
+   or arrays you supply. From it the march builds triangular REGIONS (Fig. 4.5): marching down,
+   a wall region (the wall reached along alpha-lines), then an axis region (axis reached along
+   beta-lines), alternating; each region's far side (a characteristic from one boundary to the
+   other) is the next region's initial curve. Marching up from the outlet uses the other
+   families (axis along alpha, wall along beta). Each region adds N(N+1)/2 nodes.
 
-   CONVENTIONS: those of granflow.h: x up the axis, apex at the origin, wall y = x tan theta_w,
-   gravity -x, passive state (psi = 0 on the axis). SI units, radians.
+   THE DOMAIN (number of regions). Under the radial field the mesh is self-similar: two
+   consecutive regions map the top beta-line onto a smaller beta-line, scaled by
+       lambda = exp( Int_0^theta_w [cot(psi_bar - eps) - cot(psi_bar + eps)] d theta ) < 1,
+   eps = pi/4 + phi/2 (from (4.54)). With regions = 0 (default) the march covers M region PAIRS,
+   M the smallest integer >= 1 with r_top lambda^M <= r_out: the domain is the band between the
+   top beta-line (axis point r_top) and the bottom beta-line (axis point r_bottom =
+   r_top lambda^M), the same for every N, for both starts (the outlet start marches up from the
+   bottom beta-line to the top one), so convergence studies compare the same nodes. M is taken
+   from a fixed coarse radial field (RK4, 64 steps) so that the workspace size is known before
+   the fine field is solved; lambda and r_bottom come from the fine field. With a
+   caller-supplied curve, `regions` must be given (> 0).
+
+   NODES, NUMBERING, NESTING. In a region with initial curve u_0..u_N (u_0 on the region's
+   boundary), node (j, k), j = 0..N (row: 0 = the initial curve), k = 0..N-j, is reached from
+   (j-1, k+1) along the family that reaches the boundary (the "f-family": alpha in a wall region
+   marching down) and from (j, k-1) along the other family; (j, 0) is a boundary node, (N, 0) the
+   region's last corner, and the far side is (k, N-k), k = 0..N. Node (j, k) of N and (2j, 2k)
+   of 2N are the same point in the limit (the Richardson option uses this), as are wall/axis
+   profile entries i and 2i.
+
+   COMPILE-TIME OPTIONS: those of granflow.h (GRANFLOW_REAL_FLOAT and GRANFLOW_STATIC in every
+   TU; libm and allocator overrides where the implementation is).
+
+   THE SCENE: gf_moc_scene (physical parameters from gf_moc_scene_defaults(); a zero physical
+   field means zero - phi_w = 0 is a frictionless wall; numerical fields: zero = default)
+   ------------------------------------------------------------------------------------------
+     field            meaning                                                default
+     theta_w          hopper half-angle (rad), (0, pi/2)                     defaults(): 23 deg
+     phi              angle of internal friction (rad), (0, pi/2)            defaults(): 30 deg
+     phi_w            wall friction angle (rad), [0, phi]; > phi: ENOSOLUTION defaults(): 11.5 deg
+     rho, g           density (kg/m^3), gravity (m/s^2): X = -rho g, Y = 0    1800 (Table 5.2), 9.81
+     nu               dilatancy angle (rad), [0, phi], velocity only           defaults(): 0
+     r_top            axis point of the top beta-line (m)                    defaults(): 7
+     r_out            outlet radius (m), 0 < r_out < r_top: fixes the domain  defaults(): 1
+     n                intervals on the initial curve (1 .. 1000000)           80
+     start            GF_MOC_START_TOP (march down) / GF_MOC_START_OUTLET      TOP
+     solver           GF_MOC_NEWTON / GF_MOC_FIXED_POINT (thesis 4.26-4.33)    NEWTON
+     velocity_scheme  GF_MOC_VEL_SECOND (DESIGN sec. 5) / GF_MOC_VEL_THESIS    SECOND
+     outputs          OR of GF_MOC_OUT_* flags                                 WALL | AXIS
+     regions          number of regions (> 0 overrides the domain rule)       from r_out
+     max_iter         node-solver iteration limit                              50
+     tol              node-solver tolerance: estimated remaining error in      1e-14 (float 2e-6)
+                      |dp|/p and |dpsi| (rad)
+     richardson       != 0: also run 2N, extrapolate wall/axis profiles        0
+     panels           Simpson panels per node gap for (4.55), (4.72)           8
+     rsf              gf_rsf_config of the radial field                        granflow.h defaults
+     init_x..init_vb  caller-supplied initial curve (n+1 entries each, index  NULL: radial field
+                      0 on the axis, n on the wall); init_va/vb for velocity
+
+   OUTPUT FLAGS (what is not asked for is not computed and not stored)
+     GF_MOC_OUT_WALL      wall profile: moc.wall[0..n_wall-1] in march order
+     GF_MOC_OUT_AXIS      axis profile: moc.axis[0..n_axis-1]
+     GF_MOC_OUT_MESH      every node: moc.mesh[0..n_mesh-1], index via gf_moc_node_index
+     GF_MOC_OUT_VELOCITY  velocity (v_alpha, v_beta) in every output node (sec. 4.7)
+     GF_MOC_OUT_EXACT_ERROR  compare every node with the radial stress field (and radial
+                          velocity): max_rel_err_p, max_abs_err_psi, max_rel_err_v, profiles
+   Memory: without MESH and VELOCITY the march keeps only the current front, (N+1) nodes; with
+   either it keeps one region's grid, (N+1)(N+2)/2 nodes (velocity is computed region by region
+   after the region's stress, DESIGN sec. 5); MESH adds the whole mesh.
+
+   STATUS AND FAILURES. Every entry point returns a gf_status and fills moc.why; a failure in
+   the march also sets moc.fail_region, fail_row, fail_node (-1 when not in the march):
+     GF_EINVAL       a bad scene field (named in why)
+     GF_ENOSOLUTION  phi_w > phi, no radial field for these parameters, or a geometry whose
+                     regions do not shrink towards the apex
+     GF_ENOCONV      a node solver did not converge within max_iter (region, row, node named)
+     GF_ESINGULAR    a degenerate intersection (parallel chords, chord parallel to a boundary)
+     GF_EDOMAIN      a node left the hopper, or p <= 0
+     GF_ENONFINITE   a non-finite value appeared
+     GF_EUNSUPPORTED velocity from the radial field with nu > 0 ((4.72) is exact for nu = 0 only)
+     GF_ETOOSMALL / GF_ENOMEM  workspace too small / allocator failed
+   No NaN or Inf is ever written into an output.
+
+   CONVENTIONS: those of granflow.h. x up the axis, apex at the origin, wall y = x tan theta_w,
+   gravity -x, passive state: psi = 0 on the axis, psi_w = theta_w + psi_bar_w (4.36) on the
+   wall. SI units, radians. Characteristic directions theta_alpha = psi - eps, theta_beta =
+   psi + eps (4.9)/(4.10), eps = pi/4 + phi/2; velocity v = v_alpha e_alpha + v_beta e_beta
+   (3.18)/(3.19) (non-orthogonal components). The radial velocity on the default initial curve
+   is (4.72) with C = -1: v_r = h(theta)/r (m/s with r in m), v_r = -1/r on the axis.
+
+   THREAD SAFETY: no static or global data is written. Different gf_moc objects may be used
+   from different threads at once; one object must not be used by two threads at once.
+
+   EXTENDING (stress discontinuities, issue 4). The march is driven by a region descriptor
+   (gf__moc_region: boundary, f-family, boundary angle and psi) and a region-local node
+   accessor W(j, k) over either the front (in place) or the region grid; the node solvers
+   (gf__moc_interior_node, gf__moc_boundary_node) take explicit P, Q and return the signed chord
+   lengths, so a tracker can (a) march a region in grid mode, (b) insert discontinuity nodes
+   between (j, k-1) and (j, k) with their own solver, splitting a row into the parts on both
+   sides, and (c) hand the next region a far side that it builds itself (the initial-curve
+   handover is one function, gf__moc_next_initial). Node records carry x, y, p, psi, the chords
+   from both parents (sf, so) and the velocity, which is all a tracker needs to interpolate the
+   "+" state along a row.
+
+   LIMITS: passive state, cohesionless material, constant phi; the velocity initial curve of the
+   radial field needs nu = 0; second-order velocity needs N >= 4 (smaller N use first-order
+   stencils at the region corners); the fixed-point solver is the thesis's, kept for comparison.
+
+   REVISION HISTORY
+     0.1.0  first release.
+
+   EQUATION INDEX (thesis equation -> function; corrections of misprints noted)
+   -----------------------------------------------------------------------------
+     (4.9),(4.10)  gf__moc_interior_node     chord directions a = (psi_P+psi_R)/2 - eps,
+                                             b = (psi_Q+psi_R)/2 + eps (arc averages)
+     (4.11),(4.12) gf__moc_interior_residual characteristic relations, arc-averaged, written
+                                             per unit signed arc length (DESIGN sec. 5)
+     (4.19),(4.20) gf__moc_chords            signed arc lengths by intersecting the chords
+                                             (4.20 uses psi_R where the arc average is needed)
+     (4.21)-(4.24) gf__moc_interior_residual (4.25: row 4 col 3 should read cos phi c_beta2)
+     (4.26)-(4.29) gf__moc_fixed_point_step  position update in the regular direction-vector
+                                             form (tan slopes are infinite where psi+eps = pi/2)
+     (4.32)        gf__moc_fixed_point_step  CORRECTED: +q_alpha psi_P (printed -q_alpha psi_P
+                                             diverges at every node)
+     (4.33)        gf__moc_fixed_point_step
+     (4.34),(4.35) gf__moc_boundary_node     axis node along beta, closed form
+     (4.36)-(4.39) gf__moc_boundary_node     wall node along alpha, closed form ((4.39):
+                                             denominator cos phi c_alpha1)
+     (4.40)-(4.44) gf__moc_interior_node     initial guess (4.42); positions are eliminated
+     (4.54),(4.55) gf__moc_pair_ratio        region-pair scale lambda; initial curve via
+                                             gf_rsf_beta_line
+     (4.56)        gf__moc_initial_curve     via gf_rsf_point
+     (4.57),(4.58) gf__moc_vel_boundary      zero normal velocity
+     (4.59)-(4.62) gf__moc_vel_interior      thesis scheme (first order); chords as above
+     (4.63)-(4.65) gf__moc_vel_boundary      the thesis leaves them underdetermined: closed by
+                                             psi = const along the boundary, d psi/ds_beta =
+                                             rho d psi/ds_alpha (DESIGN sec. 5)
+     (3.30),(3.31) gf__moc_vel_interior      second-order trapezoidal scheme (DESIGN sec. 5)
+     (4.72)        gf__moc_initial_curve     via gf_rsf_velocity_h
 */
 #ifndef GRANFLOW_MOC_H
 #define GRANFLOW_MOC_H
@@ -23,6 +184,97 @@
 extern "C" {
 #endif
 
+typedef enum gf_moc_start { GF_MOC_START_TOP = 0, GF_MOC_START_OUTLET = 1 } gf_moc_start;
+typedef enum gf_moc_solver { GF_MOC_NEWTON = 0, GF_MOC_FIXED_POINT = 1 } gf_moc_solver;
+typedef enum gf_moc_velocity_scheme {
+    GF_MOC_VEL_SECOND = 0, /* trapezoidal along both chords, 3-point cross derivatives */
+    GF_MOC_VEL_THESIS = 1  /* (4.59)-(4.65): one-sided at R, first order */
+} gf_moc_velocity_scheme;
+
+#define GF_MOC_OUT_WALL 1
+#define GF_MOC_OUT_AXIS 2
+#define GF_MOC_OUT_MESH 4
+#define GF_MOC_OUT_VELOCITY 8
+#define GF_MOC_OUT_EXACT_ERROR 16
+
+typedef struct gf_moc_scene {
+    /* physics (gf_moc_scene_defaults(); zero means zero) */
+    gf_real theta_w, phi, phi_w; /* rad */
+    gf_real rho, g;              /* kg/m^3, m/s^2 */
+    gf_real nu;                  /* dilatancy angle (rad), velocity only */
+    gf_real r_top, r_out;        /* m */
+    /* numerics (zero = default, see the table above) */
+    int n;
+    int start;           /* gf_moc_start */
+    int solver;          /* gf_moc_solver */
+    int velocity_scheme; /* gf_moc_velocity_scheme */
+    int outputs;         /* GF_MOC_OUT_* */
+    int regions;
+    int max_iter;
+    gf_real tol;
+    int richardson;
+    int panels;
+    gf_rsf_config rsf;
+    /* caller-supplied initial curve (a beta-characteristic, axis end first), or NULL */
+    const gf_real *init_x, *init_y, *init_p, *init_psi, *init_va, *init_vb;
+} gf_moc_scene;
+
+/* The thesis case 1 (theta_w 23, phi 30, phi_w 11.5 deg, nu 0, rho 1800, g 9.81, r_top 7,
+   r_out 1); every numerical field zero (= default). */
+GFDEF gf_moc_scene gf_moc_scene_defaults(void);
+
+/* One node of an output: position, stress state and (with velocity) v_alpha, v_beta. */
+typedef struct gf_moc_node {
+    gf_real x, y, p, psi;
+    gf_real v_alpha, v_beta;
+} gf_moc_node;
+
+typedef struct gf_moc {
+    gf_moc_scene scene; /* the scene with defaults applied */
+    int n, regions;
+    gf_real psi_w;      /* wall value of psi (4.36) */
+    gf_real lambda;     /* region-pair scale (0 when not from the radial field) */
+    gf_real r_bottom;   /* axis point of the bottom beta-line (0 when not known) */
+    size_t nodes;       /* nodes computed (initial curve included) in the N run */
+    /* outputs (NULL / 0 when not asked for) */
+    gf_moc_node *wall, *axis, *mesh;
+    int n_wall, n_axis;
+    size_t n_mesh;
+    gf_moc_node *wall_richardson, *axis_richardson; /* (4 f_2N - f_N)/3 at nested nodes */
+    /* node-solver statistics of the N run */
+    long iterations;      /* over all interior nodes */
+    long interior_nodes;
+    int max_node_iterations;
+    /* errors against the radial field (GF_MOC_OUT_EXACT_ERROR; -1 when not computed) */
+    gf_real max_rel_err_p, max_abs_err_psi, max_rel_err_v;
+    gf_real max_rel_err_p_wall, max_rel_err_p_axis;
+    gf_real max_rel_err_p_wall_richardson, max_rel_err_p_axis_richardson;
+    gf_real max_abs_vn;   /* max |normal velocity| over wall and axis nodes (velocity only) */
+    /* where a march failure happened (-1 otherwise) */
+    int fail_region, fail_row, fail_node;
+    char why[128];
+    /* internal */
+    void *mem_;
+    gf_allocator alloc_;
+} gf_moc;
+
+/* Ask, then fill: bytes for this scene (validates it); then run the march into caller memory
+   (any alignment; the bytes must stay alive while moc's outputs are used). */
+GFDEF gf_status gf_moc_workspace_size(const gf_moc_scene *scene, size_t *bytes);
+GFDEF gf_status gf_moc_init(const gf_moc_scene *scene, void *buf, size_t bytes, gf_moc *moc);
+/* Convenience: allocate with `alloc` (NULL = malloc) and run; release with gf_moc_destroy
+   (also after a failed create: it is always safe). */
+GFDEF gf_status gf_moc_create(const gf_moc_scene *scene, const gf_allocator *alloc, gf_moc *moc);
+GFDEF void gf_moc_destroy(gf_moc *moc);
+
+/* Index into moc->mesh of node (row, node) of region (0-based) in the numbering above (row 0 is
+   the region's initial curve, shared with the previous region). GF_EINVAL without the mesh or
+   out of range. */
+GFDEF gf_status gf_moc_node_index(const gf_moc *moc, int region, int row, int node, size_t *index);
+
+/* Cartesian velocity of a node from (v_alpha, v_beta), (3.18)/(3.19). */
+GFDEF void gf_moc_velocity_xy(const gf_moc *moc, const gf_moc_node *nd, gf_real *vx, gf_real *vy);
+
 #ifdef __cplusplus
 }
 #endif
@@ -33,6 +285,1334 @@ extern "C" {
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+#ifdef GRANFLOW_REAL_FLOAT
+#define GF__MOC_TOL GF_R(2e-6)
+#else
+#define GF__MOC_TOL GF_R(1e-14)
+#endif
+#define GF__MOC_HTAB 1024 /* intervals of the exact-velocity table (EXACT_ERROR) */
+#define GF__MOC_COARSE_STEPS 64
+
+/* constants of one run */
+typedef struct gf__moc_k {
+    gf_real sphi, cphi, eps, ceps, seps, c2e, s2e;
+    gf_real X, Y;           /* body force per unit volume (-rho g, 0) */
+    gf_real theta_w, ctw, stw, psi_w;
+    gf_real m, c1, c2;      /* velocity: sin nu/cos(phi-nu), cos nu/cos(phi-nu), tan(phi-nu) */
+    gf_real tol;
+    int max_iter, solver, vscheme;
+} gf__moc_k;
+
+/* working node */
+typedef struct gf__moc_wn {
+    gf_real x, y, p, psi;
+    gf_real sf, so;   /* signed chords from the f-parent and the other parent */
+    gf_real va, vb;   /* velocity components */
+    gf_real go, gf;   /* d psi / ds along the other family and along the f-family */
+    int have;         /* bit 0: go known, bit 1: gf known */
+} gf__moc_wn;
+
+/* region descriptor */
+typedef struct gf__moc_region {
+    int index;
+    int wall;      /* 1: the region's boundary is the wall, 0: the axis */
+    int f_alpha;   /* 1: the boundary is reached along alpha (f = alpha), 0: along beta */
+    gf_real theta_b, psi_b;
+} gf__moc_region;
+
+/* one march (the N run or the 2N run of Richardson) */
+typedef struct gf__moc_run {
+    const gf__moc_k *k;
+    const gf_rsf *rsf;        /* exact field for error tracking (NULL: none) */
+    gf_real rho_g;
+    int n, regions, start, grid, velocity, track;
+    gf__moc_wn *w;            /* front (n+1) or grid ((n+1)(n+2)/2) */
+    gf_real *tmp;             /* 3 (n+1) reals: stencils */
+    gf_moc_node *wall, *axis, *mesh;
+    int n_wall, n_axis;
+    size_t n_mesh, nodes;
+    long iterations, interior;
+    int max_node_iter;
+    const gf_real *htab;      /* exact h on GF__MOC_HTAB+1 equal theta steps, or NULL */
+    gf_real err_p, err_psi, err_v, max_vn;
+    int fail_region, fail_row, fail_node;
+    char *why;
+} gf__moc_run;
+
+GFDEF gf_moc_scene gf_moc_scene_defaults(void) {
+    gf_moc_scene s;
+    memset(&s, 0, sizeof s);
+    s.theta_w = gf_rad(GF_R(23.0));
+    s.phi = gf_rad(GF_R(30.0));
+    s.phi_w = gf_rad(GF_R(11.5));
+    s.rho = GF_R(1800.0); /* Table 5.2 */
+    s.g = GF_R(9.81);
+    s.nu = GF_R(0.0);
+    s.r_top = GF_R(7.0); /* sec. 4.9.1: a hopper seven metres high */
+    s.r_out = GF_R(1.0);
+    return s;
+}
+
+/* ---------------------------------------------------------------------------------------------
+   Small helpers
+   ------------------------------------------------------------------------------------------ */
+
+/* rotate (c, s) = (cos t, sin t) to t + d; small d by Taylor series (no libm call). */
+GF__PRIVATE void gf__moc_rotate(gf_real *c, gf_real *s, gf_real d) {
+    gf_real cd, sd, c0 = *c, s0 = *s;
+    if (GF_FABS(d) < GF_R(0.03)) {
+        gf_real d2 = d * d;
+        /* truncation d^9/9! < 6e-20 for |d| < 0.03 */
+        sd = d * (GF_R(1.0) - d2 / GF_R(6.0) * (GF_R(1.0) - d2 / GF_R(20.0) * (GF_R(1.0) - d2 / GF_R(42.0))));
+        cd = GF_R(1.0) - d2 / GF_R(2.0) * (GF_R(1.0) - d2 / GF_R(12.0) * (GF_R(1.0) - d2 / GF_R(30.0) * (GF_R(1.0) - d2 / GF_R(56.0))));
+    } else {
+        sd = GF_SIN(d);
+        cd = GF_COS(d);
+    }
+    *c = c0 * cd - s0 * sd;
+    *s = s0 * cd + c0 * sd;
+}
+
+GF__PRIVATE gf_real gf__moc_max(gf_real a, gf_real b) { return a > b ? a : b; }
+
+GF__PRIVATE void gf__moc_setk(gf__moc_k *k, const gf_moc_scene *sc, gf_real psi_w) {
+    k->sphi = GF_SIN(sc->phi);
+    k->cphi = GF_COS(sc->phi);
+    k->eps = GF_PI / GF_R(4.0) + sc->phi / GF_R(2.0);
+    k->ceps = GF_COS(k->eps);
+    k->seps = GF_SIN(k->eps);
+    k->c2e = -k->sphi; /* cos 2eps = cos(pi/2 + phi) */
+    k->s2e = k->cphi;  /* sin 2eps */
+    k->X = -sc->rho * sc->g;
+    k->Y = GF_R(0.0);
+    k->theta_w = sc->theta_w;
+    k->ctw = GF_COS(sc->theta_w);
+    k->stw = GF_SIN(sc->theta_w);
+    k->psi_w = psi_w;
+    k->m = GF_SIN(sc->nu) / GF_COS(sc->phi - sc->nu);
+    k->c1 = GF_COS(sc->nu) / GF_COS(sc->phi - sc->nu);
+    k->c2 = GF_TAN(sc->phi - sc->nu);
+    k->tol = sc->tol;
+    k->max_iter = sc->max_iter;
+    k->solver = sc->solver;
+    k->vscheme = sc->velocity_scheme;
+}
+
+/* ---------------------------------------------------------------------------------------------
+   Interior node (DESIGN sec. 5; (4.21)-(4.24) arc-averaged, per unit signed arc length)
+   ------------------------------------------------------------------------------------------ */
+
+/* State of one node solve: the unknowns and the chord angles a, b with their sines/cosines. */
+typedef struct gf__moc_ns {
+    gf_real p, psi;
+    gf_real ca, sa, cb, sb; /* a = (psi_P+psi)/2 - eps, b = (psi_Q+psi)/2 + eps */
+    gf_real s_a, s_b;       /* signed arc lengths P->R along alpha, Q->R along beta */
+} gf__moc_ns;
+
+/* (4.19)-(4.22) with arc-averaged directions: R = P + s_a (cos a, sin a) = Q + s_b (cos b, sin b).
+   The determinant sin(a - b) ~ -cos phi does not depend on psi_R. ds_* = d s_* / d psi_R. */
+GF__PRIVATE void gf__moc_chords(const gf__moc_wn *P, const gf__moc_wn *Q, gf__moc_ns *s,
+                                gf_real D, gf_real *ds_a, gf_real *ds_b) {
+    gf_real dx = Q->x - P->x, dy = Q->y - P->y;
+    s->s_a = (dy * s->cb - dx * s->sb) / D;
+    s->s_b = (dy * s->ca - dx * s->sa) / D;
+    if (ds_a) *ds_a = GF_R(-0.5) * (dy * s->sb + dx * s->cb) / D;
+    if (ds_b) *ds_b = GF_R(-0.5) * (dy * s->sa + dx * s->ca) / D;
+}
+
+/* Residuals of the averaged (4.23), (4.24) divided by c_alpha1, c_beta2:
+   F1 = cos phi (pR-pP) + sin phi (pP+pR)(psiR-psiP) - [X sin(a+2eps) - Y cos(a+2eps)] s_a
+   F2 = cos phi (pR-pQ) - sin phi (pQ+pR)(psiR-psiQ) - [Y cos(b-2eps) - X sin(b-2eps)] s_b
+   and (with J != NULL) the analytic Jacobian d(F1,F2)/d(pR, psiR). */
+GF__PRIVATE void gf__moc_interior_residual(const gf__moc_k *k, const gf__moc_wn *P,
+                                           const gf__moc_wn *Q, gf__moc_ns *s, gf_real D,
+                                           gf_real F[2], gf_real J[4]) {
+    gf_real ds_a, ds_b;
+    gf_real sa2 = s->sa * k->c2e + s->ca * k->s2e; /* sin(a + 2eps) */
+    gf_real ca2 = s->ca * k->c2e - s->sa * k->s2e; /* cos(a + 2eps) */
+    gf_real sb2 = s->sb * k->c2e - s->cb * k->s2e; /* sin(b - 2eps) */
+    gf_real cb2 = s->cb * k->c2e + s->sb * k->s2e; /* cos(b - 2eps) */
+    gf_real Ga = k->X * sa2 - k->Y * ca2;          /* right side of (4.11) */
+    gf_real Gb = k->Y * cb2 - k->X * sb2;          /* right side of (4.12) */
+    gf_real dP = s->psi - P->psi, dQ = s->psi - Q->psi;
+    gf__moc_chords(P, Q, s, D, &ds_a, &ds_b);
+    F[0] = k->cphi * (s->p - P->p) + k->sphi * (P->p + s->p) * dP - Ga * s->s_a;
+    F[1] = k->cphi * (s->p - Q->p) - k->sphi * (Q->p + s->p) * dQ - Gb * s->s_b;
+    if (J) {
+        gf_real dGa = GF_R(0.5) * (k->X * ca2 + k->Y * sa2);
+        gf_real dGb = GF_R(-0.5) * (k->Y * sb2 + k->X * cb2);
+        J[0] = k->cphi + k->sphi * dP;
+        J[1] = k->sphi * (P->p + s->p) - dGa * s->s_a - Ga * ds_a;
+        J[2] = k->cphi - k->sphi * dQ;
+        J[3] = -k->sphi * (Q->p + s->p) - dGb * s->s_b - Gb * ds_b;
+    }
+}
+
+/* One step of the thesis fixed point (4.26)-(4.33) with (4.32) corrected: the position from
+   the chords at the current psi (regular form of (4.28)/(4.29)), then (p, psi) from the two
+   relations with q_alpha, q_beta frozen. Returns the new (p, psi) in *pn, *psin. */
+GF__PRIVATE void gf__moc_fixed_point_step(const gf__moc_k *k, const gf__moc_wn *P,
+                                          const gf__moc_wn *Q, gf__moc_ns *s, gf_real D,
+                                          gf_real *pn, gf_real *psin) {
+    gf_real sa2 = s->sa * k->c2e + s->ca * k->s2e, ca2 = s->ca * k->c2e - s->sa * k->s2e;
+    gf_real sb2 = s->sb * k->c2e - s->cb * k->s2e, cb2 = s->cb * k->c2e + s->sb * k->s2e;
+    gf_real Aa, Ab, qa, qb;
+    gf__moc_chords(P, Q, s, D, NULL, NULL);                /* (4.28), (4.29) */
+    Aa = (k->X * sa2 - k->Y * ca2) * s->s_a;               /* right side of (4.30) / c_alpha1 */
+    Ab = (k->Y * cb2 - k->X * sb2) * s->s_b;               /* right side of (4.31) / c_beta2 */
+    qa = (P->p + s->p) * k->sphi;
+    qb = (Q->p + s->p) * k->sphi;
+    *psin = (Aa - Ab + qa * P->psi + qb * Q->psi - k->cphi * (Q->p - P->p)) / (qa + qb); /* (4.32) */
+    *pn = (qb * Aa + qa * Ab + k->cphi * (qb * P->p + qa * Q->p) + qa * qb * (P->psi - Q->psi)) /
+          ((qa + qb) * k->cphi); /* (4.33) */
+}
+
+/* Interior node R from P (alpha-parent) and Q (beta-parent). Initial guess (4.42). Stops when
+   the estimated remaining error (from the last two updates: quadratic for Newton, linear for the
+   fixed point) is below tol. Returns GF_OK, GF_ENOCONV, GF_ESINGULAR or GF_ENONFINITE. */
+GF__PRIVATE gf_status gf__moc_interior_node(const gf__moc_k *k, const gf__moc_wn *P,
+                                            const gf__moc_wn *Q, gf__moc_wn *R, int *iters) {
+    gf__moc_ns s;
+    gf_real a, b, D, e_prev = GF_R(0.0);
+    int it;
+    s.p = GF_R(0.5) * (P->p + Q->p); /* (4.42) */
+    s.psi = GF_R(0.5) * (P->psi + Q->psi);
+    a = GF_R(0.5) * (P->psi + s.psi) - k->eps;
+    b = GF_R(0.5) * (Q->psi + s.psi) + k->eps;
+    s.ca = GF_COS(a);
+    s.sa = GF_SIN(a);
+    s.cb = GF_COS(b);
+    s.sb = GF_SIN(b);
+    D = GF_SIN(GF_R(0.5) * (P->psi - Q->psi) - GF_R(2.0) * k->eps); /* sin(a - b) */
+    if (!(GF_FABS(D) > GF_R(1e-3))) return GF_ESINGULAR;
+    for (it = 1; it <= k->max_iter; it++) {
+        gf_real dp, dpsi, e, est;
+        if (k->solver == GF_MOC_FIXED_POINT) {
+            gf_real pn, psin;
+            gf__moc_fixed_point_step(k, P, Q, &s, D, &pn, &psin);
+            dp = pn - s.p;
+            dpsi = psin - s.psi;
+        } else {
+            gf_real F[2], J[4];
+            gf__moc_interior_residual(k, P, Q, &s, D, F, J);
+            if (gf_solve2(J[0], J[1], J[2], J[3], -F[0], -F[1], &dp, &dpsi) != GF_OK)
+                return GF_ESINGULAR;
+        }
+        if (!GF_ISFINITE(dp) || !GF_ISFINITE(dpsi)) return GF_ENONFINITE;
+        s.p += dp;
+        s.psi += dpsi;
+        gf__moc_rotate(&s.ca, &s.sa, GF_R(0.5) * dpsi);
+        gf__moc_rotate(&s.cb, &s.sb, GF_R(0.5) * dpsi);
+        e = gf__moc_max(GF_FABS(dp) / gf__moc_max(GF_FABS(s.p), GF_REAL_EPSILON), GF_FABS(dpsi));
+        if (e <= k->tol) est = e;
+        else if (it >= 2 && e < e_prev) {
+            gf_real rho = e / e_prev;
+            est = (k->solver == GF_MOC_FIXED_POINT) ? e * rho / (GF_R(1.0) - rho)
+                                                    : e * rho * rho; /* C e^2, C = e/e_prev^2 */
+        } else
+            est = GF_R(1e30);
+        e_prev = e;
+        if (est <= k->tol) {
+            gf__moc_chords(P, Q, &s, D, NULL, NULL);
+            R->x = P->x + s.s_a * s.ca;
+            R->y = P->y + s.s_a * s.sa;
+            R->p = s.p;
+            R->psi = s.psi;
+            R->sf = s.s_a; /* caller swaps sf/so by family */
+            R->so = s.s_b;
+            *iters = it;
+            if (!GF_ISFINITE(R->x) || !GF_ISFINITE(R->y)) return GF_ENONFINITE;
+            return GF_OK;
+        }
+    }
+    *iters = k->max_iter;
+    return GF_ENOCONV;
+}
+
+/* ---------------------------------------------------------------------------------------------
+   Boundary node (DESIGN sec. 5; (4.34)-(4.39) in closed form)
+   ------------------------------------------------------------------------------------------ */
+
+/* R on the boundary of angle theta_b with known psi_b, reached from the parent A along alpha
+   (f_alpha = 1) or beta: chord direction c = (psi_A + psi_b)/2 -+ eps, s = (x_A sin theta_b -
+   y_A cos theta_b)/sin(c - theta_b), and p_R from the linear relation (4.23) or (4.24). */
+GF__PRIVATE gf_status gf__moc_boundary_node(const gf__moc_k *k, const gf__moc_region *rg,
+                                            const gf__moc_wn *A, gf__moc_wn *R) {
+    gf_real c = GF_R(0.5) * (A->psi + rg->psi_b) + (rg->f_alpha ? -k->eps : k->eps);
+    gf_real cc = GF_COS(c), sc = GF_SIN(c);
+    gf_real ctb = rg->wall ? k->ctw : GF_R(1.0), stb = rg->wall ? k->stw : GF_R(0.0);
+    gf_real den = sc * ctb - cc * stb; /* sin(c - theta_b) */
+    gf_real s, delta = rg->psi_b - A->psi, G, num, dd;
+    if (!(GF_FABS(den) > GF_R(1e-6))) return GF_ESINGULAR;
+    s = (A->x * stb - A->y * ctb) / den;
+    if (rg->f_alpha) { /* (4.39) with the averaged arc: along alpha */
+        G = k->X * (sc * k->c2e + cc * k->s2e) - k->Y * (cc * k->c2e - sc * k->s2e);
+        num = G * s + A->p * (k->cphi - k->sphi * delta);
+        dd = k->cphi + k->sphi * delta;
+    } else { /* (4.35): along beta */
+        G = k->Y * (cc * k->c2e + sc * k->s2e) - k->X * (sc * k->c2e - cc * k->s2e);
+        num = G * s + A->p * (k->cphi + k->sphi * delta);
+        dd = k->cphi - k->sphi * delta;
+    }
+    if (!(GF_FABS(dd) > GF_R(1e-6))) return GF_ESINGULAR;
+    R->x = A->x + s * cc;
+    R->y = rg->wall ? A->y + s * sc : GF_R(0.0);
+    R->p = num / dd;
+    R->psi = rg->psi_b;
+    R->sf = s;
+    R->so = GF_R(0.0);
+    if (!GF_ISFINITE(R->x) || !GF_ISFINITE(R->y) || !GF_ISFINITE(R->p)) return GF_ENONFINITE;
+    return GF_OK;
+}
+
+/* ---------------------------------------------------------------------------------------------
+   Velocity (sec. 4.7; DESIGN sec. 5)
+   ------------------------------------------------------------------------------------------ */
+
+/* Interior node: (3.31) along P->R (alpha, arc s_a) and (3.30) along Q->R (beta, arc s_b).
+   Second order: trapezoidal rule, own-family psi term as the chord difference, cross
+   derivatives gb_* = d psi/ds_beta at P and R, ga_* = d psi/ds_alpha at Q and R.
+   Thesis (4.59)-(4.62): the terms at R only, cross derivatives one-sided at R. */
+GF__PRIVATE gf_status gf__moc_vel_interior(const gf__moc_k *k, const gf__moc_wn *P,
+                                           const gf__moc_wn *Q, gf__moc_wn *R, gf_real s_a,
+                                           gf_real s_b, gf_real gbP, gf_real gbR, gf_real gaQ,
+                                           gf_real gaR) {
+    gf_real dP = R->psi - P->psi, dQ = R->psi - Q->psi;
+    gf_real A12, A21, b1, b2, det;
+    if (k->vscheme == GF_MOC_VEL_THESIS) {
+        gf_real d_a = k->c1 * dP + k->c2 * (s_b != GF_R(0.0) ? dQ / s_b : GF_R(0.0)) * s_a;
+        gf_real d_b = k->c1 * dQ + k->c2 * (s_a != GF_R(0.0) ? dP / s_a : GF_R(0.0)) * s_b;
+        A12 = -(k->m + d_a); /* (4.59) */
+        b1 = P->va - k->m * P->vb;
+        A21 = -(k->m - d_b); /* (4.60) */
+        b2 = Q->vb - k->m * Q->va;
+        (void)gbP; (void)gbR; (void)gaQ; (void)gaR;
+    } else {
+        A12 = -k->m - GF_R(0.5) * k->c1 * dP - GF_R(0.5) * k->c2 * s_a * gbR;
+        b1 = P->va - k->m * P->vb + GF_R(0.5) * k->c1 * P->vb * dP + GF_R(0.5) * k->c2 * s_a * P->vb * gbP;
+        A21 = -k->m + GF_R(0.5) * k->c1 * dQ + GF_R(0.5) * k->c2 * s_b * gaR;
+        b2 = Q->vb - k->m * Q->va - GF_R(0.5) * k->c1 * Q->va * dQ - GF_R(0.5) * k->c2 * s_b * Q->va * gaQ;
+    }
+    det = GF_R(1.0) - A12 * A21; /* (4.61), (4.62) */
+    if (!(GF_FABS(det) > GF_R(1e-12))) return GF_ESINGULAR;
+    R->va = (b1 - A12 * b2) / det;
+    R->vb = (b2 - A21 * b1) / det;
+    if (!GF_ISFINITE(R->va) || !GF_ISFINITE(R->vb)) return GF_ENONFINITE;
+    return GF_OK;
+}
+
+/* rho of DESIGN sec. 5: psi constant along the boundary gives d psi/ds_beta = rho d psi/ds_alpha. */
+GF__PRIVATE gf_real gf__moc_rho(const gf__moc_k *k, const gf__moc_region *rg) {
+    gf_real tb = rg->wall ? k->theta_w : GF_R(0.0);
+    return -GF_SIN(rg->psi_b + k->eps - tb) / GF_SIN(tb - rg->psi_b + k->eps);
+}
+
+/* Boundary node reached from A along the f-family: that family's velocity equation plus zero
+   normal velocity (4.57)/(4.58): v_alpha sin(psi-eps-theta_b) + v_beta sin(psi+eps-theta_b) = 0.
+   g_cross_A, g_cross_R: the cross derivative (along the other family) at A and R. */
+GF__PRIVATE gf_status gf__moc_vel_boundary(const gf__moc_k *k, const gf__moc_region *rg,
+                                           const gf__moc_wn *A, gf__moc_wn *R, gf_real s,
+                                           gf_real g_cross_A, gf_real g_cross_R) {
+    gf_real tb = rg->wall ? k->theta_w : GF_R(0.0);
+    gf_real na = GF_SIN(rg->psi_b - k->eps - tb), nb = GF_SIN(rg->psi_b + k->eps - tb);
+    gf_real d = R->psi - A->psi, a11, a12, r1, det;
+    if (k->vscheme == GF_MOC_VEL_THESIS) {
+        /* (4.64)/(4.65) and (4.63), cross derivative from the boundary relation */
+        gf_real rho = gf__moc_rho(k, rg);
+        if (rg->f_alpha) { /* (3.31): va - (m + c1 d + c2 rho d) vb = vaA - m vbA */
+            a11 = GF_R(1.0);
+            a12 = -(k->m + k->c1 * d + k->c2 * rho * d);
+            r1 = A->va - k->m * A->vb;
+        } else { /* (3.30): vb - (m - c1 d - c2 d/rho) va = vbA - m vaA */
+            a12 = GF_R(1.0);
+            a11 = -(k->m - k->c1 * d - k->c2 * d / rho);
+            r1 = A->vb - k->m * A->va;
+        }
+    } else if (rg->f_alpha) {
+        a11 = GF_R(1.0);
+        a12 = -k->m - GF_R(0.5) * k->c1 * d - GF_R(0.5) * k->c2 * s * g_cross_R;
+        r1 = A->va - k->m * A->vb + GF_R(0.5) * k->c1 * A->vb * d + GF_R(0.5) * k->c2 * s * A->vb * g_cross_A;
+    } else {
+        a12 = GF_R(1.0);
+        a11 = -k->m + GF_R(0.5) * k->c1 * d + GF_R(0.5) * k->c2 * s * g_cross_R;
+        r1 = A->vb - k->m * A->va - GF_R(0.5) * k->c1 * A->va * d - GF_R(0.5) * k->c2 * s * A->va * g_cross_A;
+    }
+    det = a11 * nb - a12 * na;
+    if (!(GF_FABS(det) > GF_R(1e-12))) return GF_ESINGULAR;
+    R->va = r1 * nb / det;
+    R->vb = -r1 * na / det;
+    if (!GF_ISFINITE(R->va) || !GF_ISFINITE(R->vb)) return GF_ENONFINITE;
+    return GF_OK;
+}
+
+/* ---------------------------------------------------------------------------------------------
+   Region march
+   ------------------------------------------------------------------------------------------ */
+
+/* offset of row j in the region grid (rows of n+1, n, ..., 1 nodes) */
+GF__PRIVATE size_t gf__moc_off(int n, int j) {
+    return (size_t)j * (size_t)(n + 1) - (size_t)j * (size_t)(j - 1) / 2;
+}
+#define GF__MOC_W(run, j, kk) ((run)->grid ? &(run)->w[gf__moc_off((run)->n, (j)) + (size_t)(kk)] : &(run)->w[(kk)])
+
+GF__PRIVATE gf_status gf__moc_fail(gf__moc_run *run, gf_status st, int region, int j, int kk,
+                                   const char *what) {
+    run->fail_region = region;
+    run->fail_row = j;
+    run->fail_node = kk;
+    gf__why(run->why, "%s at region %d, row %d, node %d: %s", what, region, j, kk,
+            gf_status_string(st));
+    return st;
+}
+
+GF__PRIVATE gf_moc_node gf__moc_out(const gf__moc_wn *w) {
+    gf_moc_node o;
+    o.x = w->x;
+    o.y = w->y;
+    o.p = w->p;
+    o.psi = w->psi;
+    o.v_alpha = w->va;
+    o.v_beta = w->vb;
+    return o;
+}
+
+/* exact h(theta) of (4.72) from the table (cubic Hermite; h' = -2 h sin 2psi_bar/(cos 2psi_bar + sin phi)) */
+GF__PRIVATE gf_real gf__moc_hdash(const gf__moc_run *run, gf_real th, gf_real h) {
+    gf_real pb = GF_R(0.0);
+    (void)gf_rsf_eval(run->rsf, th, &pb, NULL);
+    return GF_R(-2.0) * h * GF_SIN(GF_R(2.0) * pb) / (GF_COS(GF_R(2.0) * pb) + run->k->sphi);
+}
+GF__PRIVATE gf_real gf__moc_hexact(const gf__moc_run *run, gf_real th) {
+    gf_real dt = run->k->theta_w / (gf_real)GF__MOC_HTAB, u, t, h0, h1, d0, d1;
+    int i = (int)(th / dt);
+    if (i < 0) i = 0;
+    if (i > GF__MOC_HTAB - 1) i = GF__MOC_HTAB - 1;
+    u = th - (gf_real)i * dt;
+    t = u / dt;
+    h0 = run->htab[i];
+    h1 = run->htab[i + 1];
+    d0 = gf__moc_hdash(run, (gf_real)i * dt, h0) * dt;
+    d1 = gf__moc_hdash(run, (gf_real)(i + 1) * dt, h1) * dt;
+    return h0 * (GF_R(1.0) + t * t * (GF_R(2.0) * t - GF_R(3.0))) + d0 * t * (GF_R(1.0) - t) * (GF_R(1.0) - t) +
+           h1 * t * t * (GF_R(3.0) - GF_R(2.0) * t) + d1 * t * t * (t - GF_R(1.0));
+}
+
+/* compare one node with the radial field */
+GF__PRIVATE void gf__moc_track_stress(gf__moc_run *run, const gf__moc_wn *w) {
+    gf_real r = GF_SQRT(w->x * w->x + w->y * w->y), th = GF_ATAN2(w->y, w->x);
+    gf_real pb = GF_R(0.0), ga = GF_R(0.0), pe, e;
+    if (th < GF_R(0.0)) th = GF_R(0.0);
+    if (th > run->k->theta_w) th = run->k->theta_w;
+    (void)gf_rsf_eval(run->rsf, th, &pb, &ga);
+    pe = r * run->rho_g * ga / run->k->sphi; /* (4.56) */
+    e = GF_FABS(w->p - pe) / pe;
+    if (e > run->err_p) run->err_p = e;
+    e = GF_FABS(w->psi - (pb + th));
+    if (e > run->err_psi) run->err_psi = e;
+}
+
+GF__PRIVATE void gf__moc_vxy(const gf__moc_k *k, gf_real psi, gf_real va, gf_real vb, gf_real *vx,
+                             gf_real *vy) {
+    gf_real ta = psi - k->eps, tb = psi + k->eps; /* (3.18), (3.19) */
+    *vx = va * GF_COS(ta) + vb * GF_COS(tb);
+    *vy = va * GF_SIN(ta) + vb * GF_SIN(tb);
+}
+
+GF__PRIVATE void gf__moc_track_velocity(gf__moc_run *run, const gf__moc_wn *w) {
+    gf_real r = GF_SQRT(w->x * w->x + w->y * w->y), th = GF_ATAN2(w->y, w->x);
+    gf_real vx, vy, vr, ex, ey, e;
+    if (th < GF_R(0.0)) th = GF_R(0.0);
+    if (th > run->k->theta_w) th = run->k->theta_w;
+    vr = gf__moc_hexact(run, th) / r;
+    ex = vr * GF_COS(th);
+    ey = vr * GF_SIN(th);
+    gf__moc_vxy(run->k, w->psi, w->va, w->vb, &vx, &vy);
+    e = GF_SQRT((vx - ex) * (vx - ex) + (vy - ey) * (vy - ey)) / GF_FABS(vr);
+    if (e > run->err_v) run->err_v = e;
+}
+
+/* inside the hopper (with a rounding allowance) and p > 0 */
+GF__PRIVATE int gf__moc_inside(const gf__moc_k *k, const gf__moc_wn *w) {
+    gf_real r = GF_SQRT(w->x * w->x + w->y * w->y), tol = GF_R(1e-9) * r;
+    if (!(w->x > GF_R(0.0)) || !(w->p > GF_R(0.0))) return 0;
+    if (w->y < -tol) return 0;
+    if (w->y * k->ctw - w->x * k->stw > tol) return 0;
+    return 1;
+}
+
+GF__PRIVATE void gf__moc_record_boundary(gf__moc_run *run, const gf__moc_region *rg,
+                                         const gf__moc_wn *w) {
+    if (rg->wall) {
+        if (run->wall) run->wall[run->n_wall] = gf__moc_out(w);
+        run->n_wall++;
+    } else {
+        if (run->axis) run->axis[run->n_axis] = gf__moc_out(w);
+        run->n_axis++;
+    }
+}
+
+/* The stress march of one region (sec. 4.6, Figs 4.6/4.7): rows j = 1..n, the boundary node
+   (j, 0) first, then (j, k) from (j-1, k+1) along f and (j, k-1) along the other family.
+   Works in place on the front or on the region grid (same accessor). */
+GF__PRIVATE gf_status gf__moc_region_stress(gf__moc_run *run, const gf__moc_region *rg) {
+    const gf__moc_k *k = run->k;
+    int n = run->n, j, kk, it;
+    gf_status st;
+    for (j = 1; j <= n; j++) {
+        gf__moc_wn R;
+        memset(&R, 0, sizeof R);
+        st = gf__moc_boundary_node(k, rg, GF__MOC_W(run, j - 1, 1), &R);
+        if (st == GF_OK && !(R.p > GF_R(0.0))) st = GF_EDOMAIN;
+        if (st == GF_OK && !(R.x > GF_R(0.0))) st = GF_EDOMAIN;
+        if (st != GF_OK) return gf__moc_fail(run, st, rg->index, j, 0, rg->wall ? "wall node" : "axis node");
+        *GF__MOC_W(run, j, 0) = R;
+        gf__moc_record_boundary(run, rg, &R);
+        if (run->track) gf__moc_track_stress(run, &R);
+        for (kk = 1; kk <= n - j; kk++) {
+            const gf__moc_wn *Fp = GF__MOC_W(run, j - 1, kk + 1), *Op = GF__MOC_W(run, j, kk - 1);
+            memset(&R, 0, sizeof R);
+            if (rg->f_alpha) {
+                st = gf__moc_interior_node(k, Fp, Op, &R, &it);
+            } else {
+                st = gf__moc_interior_node(k, Op, Fp, &R, &it);
+                if (st == GF_OK) { /* R.sf holds s_alpha (from Op), R.so s_beta (from Fp) */
+                    gf_real t = R.sf;
+                    R.sf = R.so;
+                    R.so = t;
+                }
+            }
+            run->iterations += it;
+            run->interior++;
+            if (it > run->max_node_iter) run->max_node_iter = it;
+            if (st == GF_OK && !gf__moc_inside(k, &R)) st = GF_EDOMAIN;
+            if (st != GF_OK) return gf__moc_fail(run, st, rg->index, j, kk, "interior node");
+            *GF__MOC_W(run, j, kk) = R;
+            if (run->track) gf__moc_track_stress(run, &R);
+        }
+        run->nodes += (size_t)(n - j + 1);
+    }
+    return GF_OK;
+}
+
+/* 3-point derivative at point i (0, 1 or 2) of a quadratic through (s0,f0), (s1,f1), (s2,f2) */
+GF__PRIVATE gf_real gf__moc_d3(gf_real s0, gf_real s1, gf_real s2, gf_real f0, gf_real f1,
+                               gf_real f2, int i) {
+    gf_real h1 = s1 - s0, h2 = s2 - s1;
+    if (i == 0) return -(GF_R(2.0) * h1 + h2) / (h1 * (h1 + h2)) * f0 + (h1 + h2) / (h1 * h2) * f1 - h1 / (h2 * (h1 + h2)) * f2;
+    if (i == 1) return -h2 / (h1 * (h1 + h2)) * f0 + (h2 - h1) / (h1 * h2) * f1 + h1 / (h2 * (h1 + h2)) * f2;
+    return h2 / (h1 * (h1 + h2)) * f0 - (h1 + h2) / (h1 * h2) * f1 + (h1 + GF_R(2.0) * h2) / (h2 * (h1 + h2)) * f2;
+}
+
+/* derivatives along a line of m nodes: values f, cumulative arc s -> d */
+GF__PRIVATE void gf__moc_line_deriv(int m, const gf_real *s, const gf_real *f, gf_real *d) {
+    int i;
+    if (m < 3) return;
+    d[0] = gf__moc_d3(s[0], s[1], s[2], f[0], f[1], f[2], 0);
+    for (i = 1; i < m - 1; i++) d[i] = gf__moc_d3(s[i - 1], s[i], s[i + 1], f[i - 1], f[i], f[i + 1], 1);
+    d[m - 1] = gf__moc_d3(s[m - 3], s[m - 2], s[m - 1], f[m - 3], f[m - 2], f[m - 1], 2);
+}
+
+/* The cross derivatives of psi of one region grid for the second-order velocity scheme:
+   go along rows (the other family, rows 0..n), gf along the f-lines (j + k = const) using rows
+   >= 1 only: never difference across the region's initial curve (DESIGN sec. 5). Lines with
+   fewer than 3 points use the boundary relation and a 2-point quadratic. */
+GF__PRIVATE void gf__moc_region_derivs(gf__moc_run *run, const gf__moc_region *rg) {
+    int n = run->n, j, kk, m, i;
+    gf_real *s = run->tmp, *f = run->tmp + (n + 1), *d = run->tmp + 2 * (n + 1);
+    gf_real rho = gf__moc_rho(run->k, rg);
+    /* ratio g_f / g_o at a boundary node: rho = g_beta/g_alpha */
+    gf_real o_over_f = rg->f_alpha ? rho : GF_R(1.0) / rho;
+    for (j = 0; j <= n; j++)
+        for (kk = 0; kk <= n - j; kk++) GF__MOC_W(run, j, kk)->have = 0;
+    /* rows */
+    for (j = 0; j <= n; j++) {
+        int mm = n - j + 1;
+        if (mm < 3) continue;
+        s[0] = GF_R(0.0);
+        for (kk = 0; kk < mm; kk++) {
+            gf__moc_wn *w = GF__MOC_W(run, j, kk);
+            if (kk) s[kk] = s[kk - 1] + w->so;
+            f[kk] = w->psi;
+        }
+        gf__moc_line_deriv(mm, s, f, d);
+        for (kk = 0; kk < mm; kk++) {
+            gf__moc_wn *w = GF__MOC_W(run, j, kk);
+            w->go = d[kk];
+            w->have |= 1;
+        }
+    }
+    /* f-lines m = j + k, rows 1..m (node (j, m-j)) */
+    for (m = 1; m <= n; m++) {
+        if (m < 3) continue;
+        s[0] = GF_R(0.0);
+        for (i = 0; i < m; i++) {
+            gf__moc_wn *w = GF__MOC_W(run, i + 1, m - i - 1);
+            if (i) s[i] = s[i - 1] + w->sf;
+            f[i] = w->psi;
+        }
+        gf__moc_line_deriv(m, s, f, d);
+        for (i = 0; i < m; i++) {
+            gf__moc_wn *w = GF__MOC_W(run, i + 1, m - i - 1);
+            w->gf = d[i];
+            w->have |= 2;
+        }
+    }
+    /* boundary nodes: fill the missing one from the relation; small-N fallbacks */
+    for (j = 1; j <= n; j++) {
+        gf__moc_wn *w = GF__MOC_W(run, j, 0);
+        if ((w->have & 1) && !(w->have & 2)) {
+            w->gf = w->go / o_over_f;
+            w->have |= 2;
+        } else if ((w->have & 2) && !(w->have & 1)) {
+            w->go = w->gf * o_over_f;
+            w->have |= 1;
+        } else if (!(w->have & 3)) { /* N < 4 corners: first-order chord differences */
+            gf__moc_wn *A = GF__MOC_W(run, j - 1, 1);
+            w->gf = w->sf != GF_R(0.0) ? (w->psi - A->psi) / w->sf : GF_R(0.0);
+            w->go = w->gf * o_over_f;
+            w->have |= 3;
+        }
+    }
+    /* two-point rows (j = n-1): node (n-1, 1) from the boundary node's derivative */
+    for (j = 1; j <= n; j++) {
+        if (n - j + 1 == 2) {
+            gf__moc_wn *w0 = GF__MOC_W(run, j, 0), *w1 = GF__MOC_W(run, j, 1);
+            w1->go = w1->so != GF_R(0.0) ? GF_R(2.0) * (w1->psi - w0->psi) / w1->so - w0->go : w0->go;
+            w1->have |= 1;
+        }
+    }
+    if (n + 1 == 2) { /* n = 1: the initial row has two points */
+        gf__moc_wn *w0 = GF__MOC_W(run, 0, 0), *w1 = GF__MOC_W(run, 0, 1);
+        w0->go = w1->go = w1->so != GF_R(0.0) ? (w1->psi - w0->psi) / w1->so : GF_R(0.0);
+        w0->have |= 1;
+        w1->have |= 1;
+    }
+    /* two-point f-line m = 2: node (1, 1) from the boundary node (2, 0) */
+    if (n >= 2) {
+        gf__moc_wn *w0 = GF__MOC_W(run, 2, 0), *w1 = GF__MOC_W(run, 1, 1);
+        /* arc from (1,1) to (2,0) is (2,0).sf; from the boundary node back: -sf */
+        if (!(w1->have & 2)) {
+            w1->gf = w0->sf != GF_R(0.0) ? GF_R(2.0) * (w1->psi - w0->psi) / (-w0->sf) - w0->gf : w0->gf;
+            w1->have |= 2;
+        }
+    }
+}
+
+/* The velocity of one region grid (rows 1..n, march order). */
+GF__PRIVATE gf_status gf__moc_region_velocity(gf__moc_run *run, const gf__moc_region *rg) {
+    const gf__moc_k *k = run->k;
+    int n = run->n, j, kk;
+    gf_status st;
+    if (k->vscheme != GF_MOC_VEL_THESIS) gf__moc_region_derivs(run, rg);
+    for (j = 1; j <= n; j++) {
+        gf__moc_wn *R = GF__MOC_W(run, j, 0), *A = GF__MOC_W(run, j - 1, 1);
+        gf_real tb = rg->wall ? k->theta_w : GF_R(0.0), vn, vx, vy;
+        st = gf__moc_vel_boundary(k, rg, A, R, R->sf, A->go, R->go);
+        if (st != GF_OK) return gf__moc_fail(run, st, rg->index, j, 0, "boundary velocity");
+        gf__moc_vxy(k, R->psi, R->va, R->vb, &vx, &vy);
+        vn = GF_FABS(vy * GF_COS(tb) - vx * GF_SIN(tb)) / gf__moc_max(GF_SQRT(vx * vx + vy * vy), GF_REAL_EPSILON); /* (4.57) */
+        if (vn > run->max_vn) run->max_vn = vn;
+        if (run->track) gf__moc_track_velocity(run, R);
+        for (kk = 1; kk <= n - j; kk++) {
+            gf__moc_wn *Fp = GF__MOC_W(run, j - 1, kk + 1), *Op = GF__MOC_W(run, j, kk - 1);
+            R = GF__MOC_W(run, j, kk);
+            if (rg->f_alpha) /* P = Fp (alpha), Q = Op (beta): d/ds_beta = go, d/ds_alpha = gf */
+                st = gf__moc_vel_interior(k, Fp, Op, R, R->sf, R->so, Fp->go, R->go, Op->gf, R->gf);
+            else /* P = Op, Q = Fp: d/ds_beta = gf, d/ds_alpha = go */
+                st = gf__moc_vel_interior(k, Op, Fp, R, R->so, R->sf, Op->gf, R->gf, Fp->go, R->go);
+            if (st != GF_OK) return gf__moc_fail(run, st, rg->index, j, kk, "interior velocity");
+            if (run->track) gf__moc_track_velocity(run, R);
+        }
+    }
+    return GF_OK;
+}
+
+/* The far side (k, n-k) becomes the next initial curve u'_k, boundary end first; its chords
+   along itself are the f-chords of this region. */
+GF__PRIVATE void gf__moc_next_initial(gf__moc_run *run) {
+    int n = run->n, kk;
+    if (run->grid) {
+        gf__moc_wn first = *GF__MOC_W(run, 0, n);
+        for (kk = 1; kk <= n; kk++) {
+            run->w[kk] = *GF__MOC_W(run, kk, n - kk);
+            run->w[kk].so = run->w[kk].sf;
+        }
+        run->w[0] = first;
+    } else { /* front: w[m] = (n-m, m); u'_k = w[n-k] */
+        for (kk = 0; kk < (n + 1) / 2; kk++) {
+            gf__moc_wn t = run->w[kk];
+            run->w[kk] = run->w[n - kk];
+            run->w[n - kk] = t;
+        }
+        for (kk = 1; kk <= n; kk++) run->w[kk].so = run->w[kk].sf;
+    }
+    run->w[0].so = GF_R(0.0);
+}
+
+GF__PRIVATE void gf__moc_region_desc(const gf__moc_run *run, int r, gf__moc_region *rg) {
+    int first_wall = run->start == GF_MOC_START_TOP; /* down: wall, axis, ...; up: axis, wall */
+    rg->index = r;
+    rg->wall = (r % 2 == 0) ? first_wall : !first_wall;
+    rg->f_alpha = (r % 2 == 0); /* first region of either start reaches its boundary along alpha */
+    rg->theta_b = rg->wall ? run->k->theta_w : GF_R(0.0);
+    rg->psi_b = rg->wall ? run->k->psi_w : GF_R(0.0);
+}
+
+/* The whole march from the initial curve already in w[0..n] (u_0 on the first region's boundary,
+   so of each node set). */
+GF__PRIVATE gf_status gf__moc_march(gf__moc_run *run) {
+    int n = run->n, r, kk;
+    gf_status st;
+    gf__moc_region rg;
+    /* the initial curve: both ends are profile nodes, all are nodes */
+    gf__moc_region_desc(run, 0, &rg);
+    {
+        gf__moc_region other = rg;
+        other.wall = !rg.wall;
+        gf__moc_record_boundary(run, rg.wall ? &rg : &other, run->w + (rg.wall ? 0 : n));
+        gf__moc_record_boundary(run, rg.wall ? &other : &rg, run->w + (rg.wall ? n : 0));
+    }
+    run->nodes = (size_t)(n + 1);
+    for (kk = 0; kk <= n; kk++) {
+        if (run->mesh) run->mesh[kk] = gf__moc_out(&run->w[kk]);
+        if (run->track) {
+            gf__moc_track_stress(run, &run->w[kk]);
+            if (run->velocity) gf__moc_track_velocity(run, &run->w[kk]);
+        }
+    }
+    run->n_mesh = (size_t)(n + 1);
+    for (r = 0; r < run->regions; r++) {
+        gf__moc_region_desc(run, r, &rg);
+        st = gf__moc_region_stress(run, &rg);
+        if (st != GF_OK) return st;
+        if (run->velocity) {
+            st = gf__moc_region_velocity(run, &rg);
+            if (st != GF_OK) return st;
+            /* the profiles recorded during the stress march lack the velocity: refresh */
+            for (kk = 1; kk <= n; kk++) {
+                gf_moc_node *o = rg.wall ? (run->wall ? &run->wall[run->n_wall - n + kk - 1] : NULL)
+                                         : (run->axis ? &run->axis[run->n_axis - n + kk - 1] : NULL);
+                if (o) *o = gf__moc_out(GF__MOC_W(run, kk, 0));
+            }
+        }
+        if (run->mesh) {
+            size_t i, cnt = (size_t)n * (size_t)(n + 1) / 2;
+            for (i = 0; i < cnt; i++) run->mesh[run->n_mesh + i] = gf__moc_out(&run->w[(size_t)(n + 1) + i]);
+            run->n_mesh += cnt;
+        }
+        gf__moc_next_initial(run);
+    }
+    return GF_OK;
+}
+
+/* ---------------------------------------------------------------------------------------------
+   Scene validation, geometry, memory
+   ------------------------------------------------------------------------------------------ */
+
+GF__PRIVATE int gf__moc_bad(gf_real v) { return !GF_ISFINITE(v); }
+
+/* defaults in ONE place */
+GF__PRIVATE void gf__moc_apply_defaults(gf_moc_scene *s) {
+    if (s->n == 0) s->n = 80;
+    if (s->outputs == 0) s->outputs = GF_MOC_OUT_WALL | GF_MOC_OUT_AXIS;
+    if (s->max_iter == 0) s->max_iter = 50;
+    if (s->tol == GF_R(0.0)) s->tol = GF__MOC_TOL;
+    if (s->panels == 0) s->panels = 8;
+}
+
+GF__PRIVATE gf_status gf__moc_validate(const gf_moc_scene *s, char *why) {
+    int user = s->init_x || s->init_y || s->init_p || s->init_psi;
+    if (gf__moc_bad(s->theta_w) || !(s->theta_w > GF_R(0.0)) || !(s->theta_w < GF_PI / GF_R(2.0))) {
+        gf__why(why, "theta_w = %g rad must be in (0, pi/2)", (double)s->theta_w);
+        return GF_EINVAL;
+    }
+    if (gf__moc_bad(s->phi) || !(s->phi > GF_R(0.0)) || !(s->phi < GF_PI / GF_R(2.0))) {
+        gf__why(why, "phi = %g rad must be in (0, pi/2)", (double)s->phi);
+        return GF_EINVAL;
+    }
+    if (gf__moc_bad(s->phi_w) || s->phi_w < GF_R(0.0)) {
+        gf__why(why, "phi_w = %g rad must be >= 0 and finite", (double)s->phi_w);
+        return GF_EINVAL;
+    }
+    if (s->phi_w > s->phi) {
+        gf__why(why, "phi_w = %g > phi = %g: the wall condition (2.25) has no solution",
+                (double)s->phi_w, (double)s->phi);
+        return GF_ENOSOLUTION;
+    }
+    if (gf__moc_bad(s->rho) || !(s->rho > GF_R(0.0)) || gf__moc_bad(s->g) || !(s->g > GF_R(0.0))) {
+        gf__why(why, "rho = %g and g = %g must be > 0 and finite", (double)s->rho, (double)s->g);
+        return GF_EINVAL;
+    }
+    if (gf__moc_bad(s->nu) || s->nu < GF_R(0.0) || s->nu > s->phi) {
+        gf__why(why, "nu = %g rad must be in [0, phi]", (double)s->nu);
+        return GF_EINVAL;
+    }
+    if (s->n < 1 || s->n > 1000000) {
+        gf__why(why, "n = %d must be in [1, 1000000]", s->n);
+        return GF_EINVAL;
+    }
+    if (s->start != GF_MOC_START_TOP && s->start != GF_MOC_START_OUTLET) {
+        gf__why(why, "start = %d is not a gf_moc_start", s->start);
+        return GF_EINVAL;
+    }
+    if (s->solver != GF_MOC_NEWTON && s->solver != GF_MOC_FIXED_POINT) {
+        gf__why(why, "solver = %d is not a gf_moc_solver", s->solver);
+        return GF_EINVAL;
+    }
+    if (s->velocity_scheme != GF_MOC_VEL_SECOND && s->velocity_scheme != GF_MOC_VEL_THESIS) {
+        gf__why(why, "velocity_scheme = %d is not a gf_moc_velocity_scheme", s->velocity_scheme);
+        return GF_EINVAL;
+    }
+    if (s->outputs < 0 || s->outputs > 31) {
+        gf__why(why, "outputs = %d has unknown flags", s->outputs);
+        return GF_EINVAL;
+    }
+    if (s->regions < 0 || s->regions > 100000) {
+        gf__why(why, "regions = %d must be in [0, 100000]", s->regions);
+        return GF_EINVAL;
+    }
+    if (s->max_iter < 1 || s->max_iter > 100000) {
+        gf__why(why, "max_iter = %d must be in [1, 100000]", s->max_iter);
+        return GF_EINVAL;
+    }
+    if (gf__moc_bad(s->tol) || !(s->tol > GF_R(0.0)) || s->tol > GF_R(1e-2)) {
+        gf__why(why, "tol = %g must be in (0, 1e-2]", (double)s->tol);
+        return GF_EINVAL;
+    }
+    if (s->panels < 2 || s->panels % 2 || s->panels > 4096) {
+        gf__why(why, "panels = %d must be even, in [2, 4096]", s->panels);
+        return GF_EINVAL;
+    }
+    if (s->richardson && s->n > 500000) {
+        gf__why(why, "n = %d too large for richardson (2n runs)", s->n);
+        return GF_EINVAL;
+    }
+    if (user) {
+        if (!s->init_x || !s->init_y || !s->init_p || !s->init_psi) {
+            gf__why(why, "a caller-supplied initial curve needs init_x, init_y, init_p and init_psi");
+            return GF_EINVAL;
+        }
+        if ((s->outputs & GF_MOC_OUT_VELOCITY) && (!s->init_va || !s->init_vb)) {
+            gf__why(why, "velocity from a caller-supplied curve needs init_va and init_vb");
+            return GF_EINVAL;
+        }
+        if (s->regions == 0) {
+            gf__why(why, "regions must be given (> 0) with a caller-supplied initial curve");
+            return GF_EINVAL;
+        }
+        if (s->richardson) {
+            gf__why(why, "richardson needs the radial-field initial curve (2n points)");
+            return GF_EINVAL;
+        }
+    } else {
+        if (gf__moc_bad(s->r_top) || !(s->r_top > GF_R(0.0))) {
+            gf__why(why, "r_top = %g must be > 0", (double)s->r_top);
+            return GF_EINVAL;
+        }
+        if (s->regions == 0 && (gf__moc_bad(s->r_out) || !(s->r_out > GF_R(0.0)) || !(s->r_out < s->r_top))) {
+            gf__why(why, "r_out = %g must be in (0, r_top = %g)", (double)s->r_out, (double)s->r_top);
+            return GF_EINVAL;
+        }
+        if ((s->outputs & GF_MOC_OUT_VELOCITY) && s->nu != GF_R(0.0)) {
+            gf__why(why, "nu = %g: the radial velocity (4.72) is exact for nu = 0 only; supply "
+                         "init_va/init_vb on a caller curve", (double)s->nu);
+            return GF_EUNSUPPORTED;
+        }
+    }
+    return GF_OK;
+}
+
+/* ln lambda: Int_0^theta_w [cot(psi_bar - eps) - cot(psi_bar + eps)] d theta (from (4.54)),
+   composite Simpson on the dense output. */
+GF__PRIVATE gf_status gf__moc_pair_ratio(const gf_rsf *rsf, gf_real phi, gf_real *ln_lambda) {
+    int i, np = 256;
+    gf_real eps = GF_PI / GF_R(4.0) + phi / GF_R(2.0), h = rsf->par.theta_w / (gf_real)np, sum = GF_R(0.0);
+    for (i = 0; i <= np; i++) {
+        gf_real pb = GF_R(0.0), v, w = (i == 0 || i == np) ? GF_R(1.0) : (i % 2 ? GF_R(4.0) : GF_R(2.0));
+        gf_status st = gf_rsf_eval(rsf, h * (gf_real)i, &pb, NULL);
+        if (st != GF_OK) return st;
+        v = GF_R(1.0) / GF_TAN(pb - eps) - GF_R(1.0) / GF_TAN(pb + eps);
+        sum += w * v;
+    }
+    *ln_lambda = sum * h / GF_R(3.0);
+    if (!GF_ISFINITE(*ln_lambda)) return GF_ENONFINITE;
+    return GF_OK;
+}
+
+GF__PRIVATE gf_rsf_params gf__moc_rsf_params(const gf_moc_scene *s) {
+    gf_rsf_params p;
+    p.theta_w = s->theta_w;
+    p.phi = s->phi;
+    p.phi_w = s->phi_w;
+    return p;
+}
+
+/* number of regions from the coarse radial field (fixed RK4, stack memory) */
+GF__PRIVATE gf_status gf__moc_count_regions(const gf_moc_scene *s, int *regions, char *why) {
+    gf_real buf[5 * (GF__MOC_COARSE_STEPS + 8) + 16];
+    gf_rsf rsf;
+    gf_rsf_config cfg;
+    gf_rsf_params par = gf__moc_rsf_params(s);
+    size_t bytes = 0;
+    gf_real lnl = GF_R(0.0), x;
+    gf_status st;
+    long M;
+    if (s->regions > 0) {
+        *regions = s->regions;
+        return GF_OK;
+    }
+    memset(&cfg, 0, sizeof cfg);
+    cfg.method = GF_RSF_RK4;
+    cfg.steps = GF__MOC_COARSE_STEPS;
+    st = gf_rsf_workspace_size(&par, &cfg, &bytes);
+    if (st == GF_OK && bytes > sizeof buf) st = GF_ETOOSMALL;
+    if (st == GF_OK) st = gf_rsf_init(&par, &cfg, buf, sizeof buf, &rsf);
+    if (st != GF_OK) {
+        gf__why(why, "radial stress field (coarse, for the region count): %s", gf_status_string(st));
+        return st == GF_EDOMAIN ? GF_ENOSOLUTION : st;
+    }
+    st = gf__moc_pair_ratio(&rsf, s->phi, &lnl);
+    if (st != GF_OK || !(lnl < GF_R(-1e-6))) {
+        gf__why(why, "the regions do not shrink towards the apex (ln lambda = %g)", (double)lnl);
+        return GF_ENOSOLUTION;
+    }
+    x = GF_LOG(s->r_out / s->r_top) / lnl; /* M >= x */
+    if (!(x < GF_R(50000.0))) {
+        gf__why(why, "r_out = %g needs more than 100000 regions", (double)s->r_out);
+        return GF_EINVAL;
+    }
+    M = (long)GF_FLOOR(x);
+    if ((gf_real)M < x) M++;
+    if (M < 1) M = 1;
+    *regions = (int)(2 * M);
+    return GF_OK;
+}
+
+typedef struct gf__moc_layout {
+    size_t rsf, w, tmp, wall, axis, mesh, wall2, axis2, wallr, axisr, htab, curve, total;
+    size_t rsf_bytes;
+    int n_wall, n_axis;
+    size_t n_mesh, n_w;
+    int grid;
+} gf__moc_layout;
+
+GF__PRIVATE int gf__moc_add(size_t *at, size_t count, size_t size, size_t *off) {
+    size_t b;
+    if (!gf_size_mul(count, size, &b)) return 0;
+    if (!gf_size_add(b, 15, &b)) return 0;
+    b &= ~(size_t)15;
+    *off = *at;
+    return gf_size_add(*at, b, at);
+}
+
+GF__PRIVATE gf_status gf__moc_plan(const gf_moc_scene *s, int regions, gf__moc_layout *L, char *why) {
+    size_t at = 0, n1 = (size_t)s->n + 1, n2 = s->richardson ? 2 * (size_t)s->n + 1 : n1;
+    size_t nw, nm = 0, per, wr = (size_t)(regions + 1) / 2;
+    int need_rsf = !s->init_x || (s->outputs & GF_MOC_OUT_EXACT_ERROR);
+    int mesh = (s->outputs & GF_MOC_OUT_MESH) != 0, vel = (s->outputs & GF_MOC_OUT_VELOCITY) != 0;
+    gf_rsf_params par = gf__moc_rsf_params(s);
+    memset(L, 0, sizeof *L);
+    L->grid = mesh || vel;
+    if (L->grid) {
+        if (!gf_size_mul(n1, n1 + 1, &nw)) goto overflow;
+        nw /= 2;
+    } else
+        nw = n1;
+    if (nw < n2) nw = n2; /* the 2N run of Richardson is a front run in the same buffer */
+    L->n_w = nw;
+    if (need_rsf) {
+        gf_status st = gf_rsf_workspace_size(&par, &s->rsf, &L->rsf_bytes);
+        if (st != GF_OK) {
+            gf__why(why, "radial stress field workspace: %s", gf_status_string(st));
+            return st;
+        }
+    }
+    if (!gf_size_mul((size_t)s->n, wr, &per) || !gf_size_add(per, 1, &per) || per > 2147483647u) goto overflow;
+    L->n_wall = L->n_axis = (int)per;
+    if (mesh) {
+        size_t t;
+        if (!gf_size_mul((size_t)s->n, n1, &t)) goto overflow;
+        t /= 2;
+        if (!gf_size_mul(t, (size_t)regions, &nm) || !gf_size_add(nm, n1, &nm)) goto overflow;
+    }
+    L->n_mesh = nm;
+    if (!gf__moc_add(&at, L->rsf_bytes, 1, &L->rsf)) goto overflow;
+    if (!gf__moc_add(&at, nw, sizeof(gf__moc_wn), &L->w)) goto overflow;
+    if (!gf__moc_add(&at, 3 * n1, sizeof(gf_real), &L->tmp)) goto overflow;
+    if (!gf__moc_add(&at, (s->outputs & GF_MOC_OUT_WALL) || s->richardson ? per : 0, sizeof(gf_moc_node), &L->wall)) goto overflow;
+    if (!gf__moc_add(&at, (s->outputs & GF_MOC_OUT_AXIS) || s->richardson ? per : 0, sizeof(gf_moc_node), &L->axis)) goto overflow;
+    if (!gf__moc_add(&at, nm, sizeof(gf_moc_node), &L->mesh)) goto overflow;
+    {
+        size_t per2 = s->richardson ? 2 * per : 0;
+        if (!gf__moc_add(&at, per2, sizeof(gf_moc_node), &L->wall2)) goto overflow;
+        if (!gf__moc_add(&at, per2, sizeof(gf_moc_node), &L->axis2)) goto overflow;
+        if (!gf__moc_add(&at, s->richardson ? per : 0, sizeof(gf_moc_node), &L->wallr)) goto overflow;
+        if (!gf__moc_add(&at, s->richardson ? per : 0, sizeof(gf_moc_node), &L->axisr)) goto overflow;
+    }
+    if (!gf__moc_add(&at, (vel && (s->outputs & GF_MOC_OUT_EXACT_ERROR)) ? GF__MOC_HTAB + 1 : 0, sizeof(gf_real), &L->htab)) goto overflow;
+    if (!gf__moc_add(&at, 3 * n2, sizeof(gf_real), &L->curve)) goto overflow;
+    if (!gf_size_add(at, 16, &at)) goto overflow; /* alignment slack for the caller's buffer */
+    L->total = at;
+    return GF_OK;
+overflow:
+    gf__why(why, "workspace size overflows size_t (n = %d, regions = %d)", s->n, regions);
+    return GF_EINVAL;
+}
+
+GFDEF gf_status gf_moc_workspace_size(const gf_moc_scene *scene, size_t *bytes) {
+    gf_moc_scene s;
+    gf__moc_layout L;
+    char why[128];
+    int regions = 0;
+    gf_status st;
+    if (!scene || !bytes) return GF_EINVAL;
+    s = *scene;
+    gf__moc_apply_defaults(&s);
+    st = gf__moc_validate(&s, why);
+    if (st == GF_OK) st = gf__moc_count_regions(&s, &regions, why);
+    if (st == GF_OK) st = gf__moc_plan(&s, regions, &L, why);
+    if (st == GF_OK) *bytes = L.total;
+    return st;
+}
+
+/* The initial curve into run->w (u_0 on the first region's boundary): from the radial field at
+   axis point r0 ((4.55), (4.56), (4.72)), or the caller's arrays. */
+GF__PRIVATE gf_status gf__moc_initial_curve(gf__moc_run *run, const gf_moc_scene *s,
+                                            const gf_rsf *rsf, gf_real r0, gf_real *th,
+                                            gf_real *rr, gf_real *hh) {
+    int n = run->n, i, rev = (run->start == GF_MOC_START_TOP); /* top: wall end first */
+    gf_status st;
+    const gf__moc_k *k = run->k;
+    if (!s->init_x) {
+        st = gf_rsf_beta_line(rsf, r0, n, s->panels, th, rr);
+        if (st != GF_OK) return st;
+        if (run->velocity) {
+            st = gf_rsf_velocity_h(rsf, n + 1, th, s->panels, hh);
+            if (st != GF_OK) return st;
+        }
+    }
+    for (i = 0; i <= n; i++) {
+        gf__moc_wn *w = &run->w[rev ? n - i : i];
+        memset(w, 0, sizeof *w);
+        if (s->init_x) {
+            w->x = s->init_x[i];
+            w->y = s->init_y[i];
+            w->p = s->init_p[i];
+            w->psi = s->init_psi[i];
+            if (run->velocity) {
+                w->va = s->init_va[i];
+                w->vb = s->init_vb[i];
+            }
+        } else {
+            st = gf_rsf_point(rsf, rr[i], th[i], run->rho_g, &w->x, &w->y, &w->p, &w->psi);
+            if (st != GF_OK) return st;
+            if (i == 0) w->y = GF_R(0.0);
+            if (i == n) w->psi = k->psi_w; /* the shooting hits psi_bar_w to ~1e-14: use it exactly */
+            if (run->velocity) { /* (4.72): v_r = h/r; components along alpha and beta, det = cos phi */
+                gf_real vr = hh[i] / rr[i], vx = vr * GF_COS(th[i]), vy = vr * GF_SIN(th[i]);
+                gf_real ta = w->psi - k->eps, tb = w->psi + k->eps;
+                w->va = (vx * GF_SIN(tb) - vy * GF_COS(tb)) / GF_SIN(tb - ta);
+                w->vb = (vy * GF_COS(ta) - vx * GF_SIN(ta)) / GF_SIN(tb - ta);
+            }
+        }
+        if (!GF_ISFINITE(w->x) || !GF_ISFINITE(w->y) || !GF_ISFINITE(w->p) || !GF_ISFINITE(w->psi) ||
+            !GF_ISFINITE(w->va) || !GF_ISFINITE(w->vb)) {
+            gf__why(run->why, "initial curve point %d is not finite", i);
+            return GF_EINVAL;
+        }
+        if (!(w->p > GF_R(0.0))) {
+            gf__why(run->why, "initial curve point %d has p = %g <= 0", i, (double)w->p);
+            return GF_EINVAL;
+        }
+    }
+    /* chords along the initial curve (beta-line) */
+    for (i = 1; i <= n; i++) {
+        gf__moc_wn *a = &run->w[i - 1], *b = &run->w[i];
+        gf_real c = GF_R(0.5) * (a->psi + b->psi) + k->eps;
+        b->so = (b->x - a->x) * GF_COS(c) + (b->y - a->y) * GF_SIN(c);
+    }
+    return GF_OK;
+}
+
+GF__PRIVATE void gf__moc_run_setup(gf__moc_run *run, const gf__moc_k *k, const gf_moc_scene *s,
+                                   int n, int regions, char *why) {
+    memset(run, 0, sizeof *run);
+    run->k = k;
+    run->rho_g = s->rho * s->g;
+    run->n = n;
+    run->regions = regions;
+    run->start = s->start;
+    run->fail_region = run->fail_row = run->fail_node = -1;
+    run->why = why;
+}
+
+GF__PRIVATE void gf__moc_profile_error(const gf__moc_run *run, const gf_moc_node *v, int m,
+                                       gf_real *err) {
+    int i;
+    *err = GF_R(0.0);
+    for (i = 0; i < m; i++) {
+        gf__moc_run tmp = *run;
+        gf__moc_wn w;
+        memset(&w, 0, sizeof w);
+        w.x = v[i].x;
+        w.y = v[i].y;
+        w.p = v[i].p;
+        w.psi = v[i].psi;
+        tmp.err_p = GF_R(0.0);
+        gf__moc_track_stress(&tmp, &w);
+        if (tmp.err_p > *err) *err = tmp.err_p;
+    }
+}
+
+/* nested extrapolation (4 f_2N(2i) - f_N(i))/3 of x, y, p */
+GF__PRIVATE void gf__moc_richardson(const gf_moc_node *a, int na, const gf_moc_node *b, int nb,
+                                    gf_moc_node *out) {
+    int i;
+    for (i = 0; i < na && 2 * i < nb; i++) {
+        out[i] = a[i];
+        out[i].x = (GF_R(4.0) * b[2 * i].x - a[i].x) / GF_R(3.0);
+        out[i].y = (GF_R(4.0) * b[2 * i].y - a[i].y) / GF_R(3.0);
+        out[i].p = (GF_R(4.0) * b[2 * i].p - a[i].p) / GF_R(3.0);
+    }
+}
+
+/* h of (4.72) (C = -1) at GF__MOC_HTAB+1 equal angle steps, ln|h| by cumulative Simpson (two
+   panels per step) on the dense output; only for the exact-velocity comparison. */
+GF__PRIVATE gf_status gf__moc_htable(const gf_rsf *rsf, gf_real *ht) {
+    gf_real dt = rsf->par.theta_w / (gf_real)GF__MOC_HTAB, L = GF_R(0.0), sphi = GF_SIN(rsf->par.phi);
+    gf_real fv[3];
+    int i, q;
+    ht[0] = GF_R(-1.0);
+    for (i = 1; i <= GF__MOC_HTAB; i++) {
+        for (q = 0; q < 3; q++) {
+            gf_real pb = GF_R(0.0);
+            gf_status st = gf_rsf_eval(rsf, dt * ((gf_real)(i - 1) + GF_R(0.5) * (gf_real)q), &pb, NULL);
+            if (st != GF_OK) return st;
+            fv[q] = GF_R(-2.0) * GF_SIN(GF_R(2.0) * pb) / (GF_COS(GF_R(2.0) * pb) + sphi);
+        }
+        L += dt / GF_R(6.0) * (fv[0] + GF_R(4.0) * fv[1] + fv[2]);
+        ht[i] = -GF_EXP(L);
+        if (!GF_ISFINITE(ht[i])) return GF_ENONFINITE;
+    }
+    return GF_OK;
+}
+
+GFDEF gf_status gf_moc_init(const gf_moc_scene *scene, void *buf, size_t bytes, gf_moc *moc) {
+    gf_moc_scene s;
+    gf__moc_layout L;
+    gf__moc_k k;
+    gf__moc_run run;
+    gf_rsf rsf;
+    const gf_rsf *prsf = NULL;
+    unsigned char *base;
+    gf_real psi_w = GF_R(0.0), r0;
+    int regions = 0, track, n2_wall = 0, n2_axis = 0;
+    gf_status st;
+    if (!moc) return GF_EINVAL;
+    memset(moc, 0, sizeof *moc);
+    moc->fail_region = moc->fail_row = moc->fail_node = -1;
+    moc->max_rel_err_p = moc->max_abs_err_psi = moc->max_rel_err_v = GF_R(-1.0);
+    moc->max_rel_err_p_wall = moc->max_rel_err_p_axis = GF_R(-1.0);
+    moc->max_rel_err_p_wall_richardson = moc->max_rel_err_p_axis_richardson = GF_R(-1.0);
+    moc->max_abs_vn = GF_R(-1.0);
+    if (!scene) {
+        gf__why(moc->why, "scene is NULL");
+        return GF_EINVAL;
+    }
+    s = *scene;
+    gf__moc_apply_defaults(&s);
+    moc->scene = s;
+    st = gf__moc_validate(&s, moc->why);
+    if (st == GF_OK) st = gf__moc_count_regions(&s, &regions, moc->why);
+    if (st == GF_OK) st = gf__moc_plan(&s, regions, &L, moc->why);
+    if (st != GF_OK) return st;
+    if (!buf || bytes < L.total) {
+        gf__why(moc->why, "workspace of %lu bytes, %lu needed", (unsigned long)bytes, (unsigned long)L.total);
+        return GF_ETOOSMALL;
+    }
+    st = gf_wall_psi(s.theta_w, s.phi, s.phi_w, 1, &psi_w); /* (4.36) */
+    if (st != GF_OK) {
+        gf__why(moc->why, "wall condition (4.36): %s", gf_status_string(st));
+        return st;
+    }
+    base = (unsigned char *)buf;
+    base += (16 - ((size_t)base & 15)) & 15;
+    moc->n = s.n;
+    moc->regions = regions;
+    moc->psi_w = psi_w;
+    gf__moc_setk(&k, &s, psi_w);
+    track = (s.outputs & GF_MOC_OUT_EXACT_ERROR) != 0;
+    if (!s.init_x || track) {
+        gf_rsf_params par = gf__moc_rsf_params(&s);
+        st = gf_rsf_init(&par, &s.rsf, base + L.rsf, L.rsf_bytes, &rsf);
+        if (st != GF_OK) {
+            gf__why(moc->why, "radial stress field: %s (%s)", gf_status_string(st), rsf.why);
+            return st == GF_EDOMAIN ? GF_ENOSOLUTION : st;
+        }
+        prsf = &rsf;
+    }
+    r0 = s.r_top;
+    if (prsf && !s.init_x) {
+        gf_real lnl = GF_R(0.0);
+        st = gf__moc_pair_ratio(prsf, s.phi, &lnl);
+        if (st != GF_OK) {
+            gf__why(moc->why, "region-pair scale: %s", gf_status_string(st));
+            return st;
+        }
+        moc->lambda = GF_EXP(lnl);
+        moc->r_bottom = s.r_top * GF_EXP(lnl * (gf_real)(regions / 2));
+        if (s.start == GF_MOC_START_OUTLET) r0 = moc->r_bottom;
+        if (regions % 2) moc->r_bottom = GF_R(0.0); /* an odd user count ends on an alpha-line */
+    }
+    /* the 2N run first (front, stress only, wall and axis profiles) */
+    if (s.richardson) {
+        gf__moc_run r2;
+        gf_real *curve = (gf_real *)(base + L.curve);
+        gf__moc_run_setup(&r2, &k, &s, 2 * s.n, regions, moc->why);
+        r2.w = (gf__moc_wn *)(base + L.w);
+        r2.tmp = (gf_real *)(base + L.tmp);
+        r2.wall = (gf_moc_node *)(base + L.wall2);
+        r2.axis = (gf_moc_node *)(base + L.axis2);
+        r2.rsf = prsf;
+        st = gf__moc_initial_curve(&r2, &s, prsf, r0, curve, curve + (2 * s.n + 1), curve + 2 * (2 * s.n + 1));
+        if (st == GF_OK) st = gf__moc_march(&r2);
+        if (st != GF_OK) {
+            moc->fail_region = r2.fail_region;
+            moc->fail_row = r2.fail_row;
+            moc->fail_node = r2.fail_node;
+            return st;
+        }
+        n2_wall = r2.n_wall;
+        n2_axis = r2.n_axis;
+        moc->wall_richardson = (gf_moc_node *)(base + L.wallr);
+        moc->axis_richardson = (gf_moc_node *)(base + L.axisr);
+    }
+    gf__moc_run_setup(&run, &k, &s, s.n, regions, moc->why);
+    run.grid = L.grid;
+    run.velocity = (s.outputs & GF_MOC_OUT_VELOCITY) != 0;
+    run.track = track;
+    run.rsf = prsf;
+    run.w = (gf__moc_wn *)(base + L.w);
+    run.tmp = (gf_real *)(base + L.tmp);
+    if ((s.outputs & GF_MOC_OUT_WALL) || s.richardson) run.wall = (gf_moc_node *)(base + L.wall);
+    if ((s.outputs & GF_MOC_OUT_AXIS) || s.richardson) run.axis = (gf_moc_node *)(base + L.axis);
+    if (s.outputs & GF_MOC_OUT_MESH) run.mesh = (gf_moc_node *)(base + L.mesh);
+    if (run.velocity && track) {
+        st = gf__moc_htable(prsf, (gf_real *)(base + L.htab));
+        if (st != GF_OK) {
+            gf__why(moc->why, "radial velocity (4.72): %s", gf_status_string(st));
+            return st;
+        }
+        run.htab = (gf_real *)(base + L.htab);
+    }
+    {
+        gf_real *curve = (gf_real *)(base + L.curve);
+        size_t n1 = (size_t)s.n + 1;
+        st = gf__moc_initial_curve(&run, &s, prsf, r0, curve, curve + n1, curve + 2 * n1);
+        if (st != GF_OK) {
+            if (!moc->why[0]) gf__why(moc->why, "initial curve: %s", gf_status_string(st));
+            return st;
+        }
+    }
+    st = gf__moc_march(&run);
+    moc->nodes = run.nodes;
+    moc->iterations = run.iterations;
+    moc->interior_nodes = run.interior;
+    moc->max_node_iterations = run.max_node_iter;
+    if (st != GF_OK) {
+        moc->fail_region = run.fail_region;
+        moc->fail_row = run.fail_row;
+        moc->fail_node = run.fail_node;
+        return st;
+    }
+    if (s.outputs & GF_MOC_OUT_WALL) {
+        moc->wall = run.wall;
+        moc->n_wall = run.n_wall;
+    }
+    if (s.outputs & GF_MOC_OUT_AXIS) {
+        moc->axis = run.axis;
+        moc->n_axis = run.n_axis;
+    }
+    if (s.outputs & GF_MOC_OUT_MESH) {
+        moc->mesh = run.mesh;
+        moc->n_mesh = run.n_mesh;
+    }
+    if (run.velocity) moc->max_abs_vn = run.max_vn;
+    if (s.richardson) {
+        gf__moc_richardson(run.wall, run.n_wall, (gf_moc_node *)(base + L.wall2), n2_wall, moc->wall_richardson);
+        gf__moc_richardson(run.axis, run.n_axis, (gf_moc_node *)(base + L.axis2), n2_axis, moc->axis_richardson);
+        moc->n_wall = run.n_wall;
+        moc->n_axis = run.n_axis;
+        if (!(s.outputs & GF_MOC_OUT_WALL)) moc->wall = run.wall;
+        if (!(s.outputs & GF_MOC_OUT_AXIS)) moc->axis = run.axis;
+    }
+    if (track) {
+        moc->max_rel_err_p = run.err_p;
+        moc->max_abs_err_psi = run.err_psi;
+        if (run.velocity) moc->max_rel_err_v = run.err_v;
+        if (run.wall) gf__moc_profile_error(&run, run.wall, run.n_wall, &moc->max_rel_err_p_wall);
+        if (run.axis) gf__moc_profile_error(&run, run.axis, run.n_axis, &moc->max_rel_err_p_axis);
+        if (s.richardson) {
+            gf__moc_profile_error(&run, moc->wall_richardson, run.n_wall, &moc->max_rel_err_p_wall_richardson);
+            gf__moc_profile_error(&run, moc->axis_richardson, run.n_axis, &moc->max_rel_err_p_axis_richardson);
+        }
+    }
+    moc->why[0] = '\0';
+    return GF_OK;
+}
+
+GFDEF gf_status gf_moc_create(const gf_moc_scene *scene, const gf_allocator *alloc, gf_moc *moc) {
+    size_t bytes = 0;
+    void *mem;
+    gf_status st;
+    if (!moc) return GF_EINVAL;
+    memset(moc, 0, sizeof *moc);
+    st = gf_moc_workspace_size(scene, &bytes);
+    if (st != GF_OK) return gf_moc_init(scene, NULL, 0, moc); /* fills why */
+    mem = gf_alloc(alloc, bytes);
+    if (!mem) {
+        gf__why(moc->why, "allocation of %lu bytes failed", (unsigned long)bytes);
+        return GF_ENOMEM;
+    }
+    st = gf_moc_init(scene, mem, bytes, moc);
+    moc->mem_ = mem;
+    if (alloc) moc->alloc_ = *alloc;
+    return st;
+}
+
+GFDEF void gf_moc_destroy(gf_moc *moc) {
+    if (!moc || !moc->mem_) return;
+    gf_free(moc->alloc_.alloc_fn || moc->alloc_.free_fn ? &moc->alloc_ : NULL, moc->mem_);
+    moc->mem_ = NULL;
+    moc->wall = moc->axis = moc->mesh = moc->wall_richardson = moc->axis_richardson = NULL;
+}
+
+GFDEF gf_status gf_moc_node_index(const gf_moc *moc, int region, int row, int node, size_t *index) {
+    int n;
+    if (!moc || !moc->mesh || !index) return GF_EINVAL;
+    n = moc->n;
+    if (region < 0 || region >= moc->regions || row < 0 || row > n || node < 0 || node > n - row)
+        return GF_EINVAL;
+    while (row == 0) { /* the initial curve of region r is the far side of region r-1 */
+        if (region == 0) {
+            *index = (size_t)node;
+            return GF_OK;
+        }
+        region--;
+        row = node;
+        node = n - node;
+    }
+    *index = (size_t)(n + 1) + (size_t)region * ((size_t)n * (size_t)(n + 1) / 2) +
+             gf__moc_off(n, row) - (size_t)(n + 1) + (size_t)node;
+    return GF_OK;
+}
+
+GFDEF void gf_moc_velocity_xy(const gf_moc *moc, const gf_moc_node *nd, gf_real *vx, gf_real *vy) {
+    gf__moc_k k;
+    gf__moc_setk(&k, &moc->scene, moc->psi_w);
+    gf__moc_vxy(&k, nd->psi, nd->v_alpha, nd->v_beta, vx, vy);
+}
 
 #ifdef __cplusplus
 }
