@@ -1459,13 +1459,15 @@ GF__PRIVATE gf_status gf__rsf_shoot(const gf__rsf_phys *c, const gf__rsf_num *nm
                                     gf_real *root, gf_real *slope) {
     gf_real ga = GF_R(0.0), fa = GF_R(0.0), gb = GF_R(0.0), fb = GF_R(0.0), gc, fc, d, e;
     gf_real ratio = GF_LOG(nm->scan_gamma_max / nm->scan_gamma_min);
-    int k, have_prev = 0, found = 0, iter;
+    int k, have_prev = 0, found = 0, iter, step_limited = 0;
     for (k = 0; k < nm->scan_points && !found; ++k) {
         gf_real g = nm->scan_gamma_min *
                     GF_EXP(ratio * (gf_real)k / (gf_real)(nm->scan_points - 1));
         gf_real F;
-        if (gf__rsf_residual(c, nm, g, &rsf->integrations, &F) != GF_OK) {
+        gf_status st = gf__rsf_residual(c, nm, g, &rsf->integrations, &F);
+        if (st != GF_OK) {
             have_prev = 0; /* no value: a bracket must not straddle it */
+            step_limited += st == GF_ENOCONV;
             continue;
         }
         if (have_prev && (fb > GF_R(0.0)) != (F > GF_R(0.0))) {
@@ -1476,6 +1478,13 @@ GF__PRIVATE gf_status gf__rsf_shoot(const gf__rsf_phys *c, const gf__rsf_num *nm
         gb = g;
         fb = F;
         have_prev = 1;
+    }
+    if (!found && step_limited) {
+        gf__why(rsf->why,
+                "no bracket; %d scan integrations hit cfg.steps = %d accepted steps (raise "
+                "steps or loosen rtol)",
+                step_limited, nm->steps);
+        return GF_ENOCONV;
     }
     if (!found) {
         gf__why(rsf->why,
@@ -1605,6 +1614,7 @@ GFDEF gf_status gf_rsf_workspace_size(const gf_rsf_params *par, const gf_rsf_con
     return gf__rsf_bytes(&nm, bytes);
 }
 
+/* Clears the results of rsf but keeps its allocator and block (set by gf_rsf_create). */
 GF__PRIVATE void gf__rsf_clear(gf_rsf *rsf) {
     gf_allocator a = rsf->alloc_;
     void *mem = rsf->mem_;
@@ -1613,8 +1623,9 @@ GF__PRIVATE void gf__rsf_clear(gf_rsf *rsf) {
     rsf->mem_ = mem;
 }
 
-GFDEF gf_status gf_rsf_init(const gf_rsf_params *par, const gf_rsf_config *cfg, void *buf,
-                            size_t bytes, gf_rsf *rsf) {
+/* gf_rsf_init on an rsf whose allocator fields are already set (zero for caller memory). */
+GF__PRIVATE gf_status gf__rsf_solve(const gf_rsf_params *par, const gf_rsf_config *cfg,
+                                    void *buf, size_t bytes, gf_rsf *rsf) {
     gf__rsf_phys c;
     gf__rsf_num nm;
     gf_status st;
@@ -1697,6 +1708,13 @@ GFDEF gf_status gf_rsf_init(const gf_rsf_params *par, const gf_rsf_config *cfg, 
     return GF_OK;
 }
 
+GFDEF gf_status gf_rsf_init(const gf_rsf_params *par, const gf_rsf_config *cfg, void *buf,
+                            size_t bytes, gf_rsf *rsf) {
+    if (!rsf) return GF_EINVAL;
+    memset(rsf, 0, sizeof *rsf); /* the caller's memory: destroy will not free it */
+    return gf__rsf_solve(par, cfg, buf, bytes, rsf);
+}
+
 GFDEF gf_status gf_rsf_create(const gf_rsf_params *par, const gf_rsf_config *cfg,
                               const gf_allocator *alloc, gf_rsf *rsf) {
     size_t bytes = 0;
@@ -1721,7 +1739,7 @@ GFDEF gf_status gf_rsf_create(const gf_rsf_params *par, const gf_rsf_config *cfg
     }
     if (alloc) rsf->alloc_ = *alloc;
     rsf->mem_ = NULL;
-    st = gf_rsf_init(par, cfg, mem, bytes, rsf);
+    st = gf__rsf_solve(par, cfg, mem, bytes, rsf);
     if (st != GF_OK) {
         gf_free(alloc, mem);
         rsf->mem_ = NULL;
