@@ -1002,7 +1002,7 @@ GFDEF gf_status gf_elastic_matrix(gf_real E, gf_real poisson, gf_real D[9]) {
     int i;
     if (!D || !gf__elastic_ok(E, poisson)) return GF_EINVAL;
     gf__moduli(E, poisson, &K, &G);
-    if (!GF_ISFINITE(K) || !GF_ISFINITE(G)) return GF_ENONFINITE;
+    if (!GF_ISFINITE(K + G)) return GF_ENONFINITE; /* K + G overflows before K, G do */
     for (i = 0; i < 9; ++i) D[i] = GF_R(0.0);
     D[0] = D[4] = K + G; /* lambda + 2G = E(1-nu)/((1+nu)(1-2nu)) */
     D[1] = D[3] = K - G; /* lambda */

@@ -24,10 +24,37 @@ static void test_solve2_overflowing_solution(void) {
     GFT_REL(y, 1e29, 2 * GF_REAL_EPSILON, "y");
 }
 
+/* fuzz_core (float): gf_elastic_matrix returned GF_OK with D = inf: K and G were checked finite,
+   but K + G (the diagonal) overflowed, here with E near the largest float/double and poisson = 0.
+   It must say GF_ENONFINITE and leave D; gf_ds_tangent then also fails without writing. */
+static void test_elastic_matrix_overflowing_diagonal(void) {
+    gf_real D[9], s[3] = {-1000, -1000, 0};
+    int i, untouched = 1;
+#ifdef GRANFLOW_REAL_FLOAT
+    gf_real E = GF_R(3.0e38);
+#else
+    gf_real E = 1.5e308;
+#endif
+    gf_status st;
+    for (i = 0; i < 9; i++) D[i] = 7;
+    st = gf_elastic_matrix(E, GF_R(0.0), D); /* G = K = E/2: K + G = E, representable */
+    GFT_CHECK(st == GF_OK || st == GF_ENONFINITE, "status %s", gf_status_name(st));
+    for (i = 0; i < 9; i++) GFT_CHECK(GF_ISFINITE(D[i]), "D[%d] = %g", i, (double)D[i]);
+    for (i = 0; i < 9; i++) D[i] = 7;
+    st = gf_elastic_matrix(E, GF_R(0.25), D); /* K = 2G: K + G = 1.2 E overflows */
+    GFT_CHECK(st == GF_ENONFINITE, "status %s", gf_status_name(st));
+    for (i = 0; i < 9; i++) untouched = untouched && D[i] == 7;
+    GFT_CHECK(untouched, "D untouched on failure");
+    st = gf_ds_tangent(s, E, GF_R(0.25), GF_R(0.5), GF_R(0.0), D);
+    GFT_CHECK(st != GF_OK, "tangent status %s", gf_status_name(st));
+    for (i = 0; i < 9; i++) GFT_CHECK(GF_ISFINITE(D[i]), "H[%d] = %g", i, (double)D[i]);
+}
+
 int main(void) {
     (void)gft_rand; /* gf_test.h helpers this file does not need */
     (void)gft_fail_alloc;
     (void)gft_fail_free;
     GFT_RUN(test_solve2_overflowing_solution);
+    GFT_RUN(test_elastic_matrix_overflowing_diagonal);
     return gft_summary("test_hardening");
 }

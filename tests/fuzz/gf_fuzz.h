@@ -27,6 +27,12 @@
 #else
 #define GFF_FN static
 #endif
+/* -DGFF_TRACE: harnesses print what they call (to debug a saved input) */
+#ifdef GFF_TRACE
+#define GFF_T(...) fprintf(stderr, __VA_ARGS__)
+#else
+#define GFF_T(...) ((void)0)
+#endif
 #define GFF_SENTINEL GF_R(-12345.25)
 
 typedef struct gff_in {
