@@ -1,0 +1,346 @@
+/* silo.c - the static (filling) state of a plane-strain silo by finite elements (thesis ch. 5).
+
+   build/silo --static [options] [--out DIR]
+
+   A bin of half-width b over a symmetric wedge hopper (half mesh, x from the axis), 4-node
+   quads with 3x3 Gauss points, Table 5.2 material, Coulomb wall friction with the stick/slip
+   state iterated to consistency, a closed outlet (frictionless floor), elastic or elastic-plastic
+   (double shearing, sec. 3.3) filling by load steps and modified Newton-Raphson.
+   Prints a CSV header and one data line (elements, dofs, iterations, plastic points, the largest
+   wall pressure, seconds, ...); with --out DIR writes wall.csv, fields.vtk, wall_pressure.svg.
+   --discharge (issue 7) is not implemented yet and is rejected.
+
+   Compile: cc -O2 -I. examples/silo.c -o build/silo -lm */
+#define GRANFLOW_IMPLEMENTATION
+#include "granflow_fem.h"
+#include "gf_io.h"
+#include <math.h>
+
+static void usage(FILE *f) {
+    fprintf(f,
+            "usage: silo [--static] [options] [--out DIR]\n"
+            "  The static filling state of a plane-strain silo (thesis ch. 5): bin over a wedge\n"
+            "  hopper, half mesh, Q4 elements, Coulomb wall friction, closed outlet.\n"
+            "mode:\n"
+            "  --static               static filling (default; the only mode so far)\n"
+            "  --discharge            dynamic discharge: NOT IMPLEMENTED YET (issue 7), rejected\n"
+            "geometry (m, degrees):\n"
+            "  --half-width B         bin half-width b > 0 (default 2)\n"
+            "  --bin-height H         bin height > 0 (default 8)\n"
+            "  --hopper-angle DEG     hopper half-angle from the vertical, [0, 89]; 0 = flat-\n"
+            "                         bottomed bin (default 30)\n"
+            "  --outlet-half-width R  outlet half-width, [0, b) (> 0 with a hopper) (default 0.25)\n"
+            "mesh:\n"
+            "  --nx N                 elements across (default 8)\n"
+            "  --ny N                 element rows in the bin (default 40)\n"
+            "  --nh N                 element rows in the hopper; 0 = as tall as the bin rows\n"
+            "                         (default 0)\n"
+            "  --grade-x G            wall column width / axis column width, > 0 (default 1)\n"
+            "material (Table 5.2 defaults):\n"
+            "  --rho RHO              density kg/m^3 (default 1800)\n"
+            "  --g G                  gravity m/s^2, >= 0 (default 9.81)\n"
+            "  --E E                  Young's modulus Pa (default 50e6)\n"
+            "  --poisson NU           Poisson's ratio, [0, 0.5) (default 0.3)\n"
+            "  --phi DEG              internal friction angle, (0, 90) (default 30)\n"
+            "  --dilatancy DEG        dilatancy angle, [0, phi] (default 0)\n"
+            "  --mu-w MU              wall friction coefficient >= 0 (0 = frictionless; default\n"
+            "                         0.25)\n"
+            "  --top-pressure P       surcharge on the top surface Pa, >= 0 (default 0)\n"
+            "  --elastic              linear elastic (no yield); default elastic-plastic\n"
+            "numerics:\n"
+            "  --load-steps N         load steps (default 1 elastic, 10 elastic-plastic)\n"
+            "  --storage S            dense | banded | skyline (default banded)\n"
+            "  --rcm                  reverse Cuthill-McKee node order\n"
+            "output:\n"
+            "  --out DIR              write DIR/wall.csv (y_m, sigma_n_Pa, sigma_t_Pa, state),\n"
+            "                         DIR/fields.vtk (mesh, centroid stresses, displacement),\n"
+            "                         DIR/wall_pressure.svg\n"
+            "  --help                 this text\n"
+            "stdout: a CSV header and one data line\n"
+            "  elements,dofs,iterations,plastic_points,max_wall_sigma_n_Pa,seconds,\n"
+            "  contact_passes,factorizations,slip_nodes,adhesion_nodes,residual,weight_N_per_m\n"
+            "wall.csv: one row per wall node from the outlet up; sigma_n_Pa = normal PRESSURE on\n"
+            "  the wall (compression positive), sigma_t_Pa = upward friction on the material\n"
+            "  (= downward drag on the wall), both from the nodal wall reactions over the\n"
+            "  tributary wall length; state = slip (|sigma_t| = mu_w sigma_n) or adhesion\n"
+            "  (|sigma_t| < mu_w sigma_n); a node pulling on the wall (sigma_n < 0, near the top)\n"
+            "  carries no friction and is listed as slip.\n"
+            "seconds = processor time of mesh + assembly + solve. Errors: stderr, exit status 1\n"
+            "(bad computation) or 2 (bad command line), no data line.\n");
+}
+
+typedef struct opts {
+    gf_fem_silo_geometry geo;
+    gf_fem_static_params par;
+    gf_fem_static_config cfg;
+    const char *out;
+} opts;
+
+/* 1 = go on, 0 = --help printed, -1 = error */
+static int parse(int argc, char **argv, opts *o) {
+    static const char *const storages[] = {"dense", "banded", "skyline", NULL};
+    double v;
+    int i, k, r;
+    o->geo = gf_fem_silo_geometry_defaults();
+    o->par = gf_fem_static_params_defaults();
+    memset(&o->cfg, 0, sizeof(o->cfg));
+    o->out = NULL;
+    for (i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (gfio_is(a, "--help") || gfio_is(a, "-h")) {
+            usage(stdout);
+            return 0;
+        }
+        if (gfio_is(a, "--static")) continue;
+        if (gfio_is(a, "--discharge")) {
+            fprintf(stderr, "error: --discharge is not implemented yet (issue 7: dynamic "
+                            "discharge); only --static is available\n");
+            return -1;
+        }
+        if (gfio_is(a, "--elastic")) {
+            o->par.elastic = 1;
+            continue;
+        }
+        if (gfio_is(a, "--rcm")) {
+            o->cfg.rcm = 1;
+            continue;
+        }
+#define DBL(flag, lo, olo, hi, ohi, target)                                                    \
+    if ((r = gfio_arg_double(argc, argv, &i, flag, lo, olo, hi, ohi, &v)) != 0) {              \
+        if (r < 0) return -1;                                                                  \
+        target;                                                                                \
+        continue;                                                                              \
+    }
+        DBL("--half-width", 0, 1, 1e6, 0, o->geo.half_width = (gf_real)v)
+        DBL("--bin-height", 0, 1, 1e6, 0, o->geo.bin_height = (gf_real)v)
+        DBL("--hopper-angle", 0, 0, 89, 0, o->geo.hopper_angle = gf_rad((gf_real)v))
+        DBL("--outlet-half-width", 0, 0, 1e6, 0, o->geo.outlet_half_width = (gf_real)v)
+        DBL("--grade-x", 0, 1, 1e6, 0, o->geo.grade_x = (gf_real)v)
+        DBL("--rho", 0, 1, 1e6, 0, o->par.rho = (gf_real)v)
+        DBL("--g", 0, 0, 1e3, 0, o->par.g = (gf_real)v)
+        DBL("--E", 0, 1, 1e15, 0, o->par.E = (gf_real)v)
+        DBL("--poisson", 0, 0, 0.5, 1, o->par.poisson = (gf_real)v)
+        DBL("--phi", 0, 1, 90, 1, o->par.phi = gf_rad((gf_real)v))
+        DBL("--dilatancy", 0, 0, 90, 1, o->par.dilatancy = gf_rad((gf_real)v))
+        DBL("--mu-w", 0, 0, 1e3, 0, o->par.mu_w = (gf_real)v)
+        DBL("--top-pressure", 0, 0, 1e12, 0, o->par.top_pressure = (gf_real)v)
+#undef DBL
+        if ((r = gfio_arg_int(argc, argv, &i, "--nx", 1, 2000, &o->geo.nx)) != 0) {
+            if (r < 0) return -1;
+            continue;
+        }
+        if ((r = gfio_arg_int(argc, argv, &i, "--ny", 1, 20000, &o->geo.ny)) != 0) {
+            if (r < 0) return -1;
+            continue;
+        }
+        if ((r = gfio_arg_int(argc, argv, &i, "--nh", 0, 20000, &o->geo.nh)) != 0) {
+            if (r < 0) return -1;
+            continue;
+        }
+        if ((r = gfio_arg_int(argc, argv, &i, "--load-steps", 1, 100000, &o->cfg.load_steps)) !=
+            0) {
+            if (r < 0) return -1;
+            continue;
+        }
+        if ((r = gfio_arg_choice(argc, argv, &i, "--storage", storages, &k)) != 0) {
+            if (r < 0) return -1;
+            o->cfg.storage = k == 0 ? GF_FEM_DENSE : k == 1 ? GF_FEM_BANDED : GF_FEM_SKYLINE;
+            continue;
+        }
+        if ((r = gfio_arg_string(argc, argv, &i, "--out", &o->out)) != 0) {
+            if (r < 0) return -1;
+            continue;
+        }
+        fprintf(stderr, "error: unknown argument '%s' (see --help)\n", a);
+        return -1;
+    }
+    return 1;
+}
+
+static int write_wall_csv(const char *dir, const gf_fem_static *s) {
+    FILE *f = gfio_open(dir, "wall.csv");
+    int w;
+    if (!f) return -1;
+    fprintf(f, "y_m,sigma_n_Pa,sigma_t_Pa,state\n");
+    for (w = 0; w < s->nwall; w++) {
+        gfio_num(f, (double)s->mesh->y[s->wall_node[w]]);
+        gfio_csv_num(f, (double)s->wall_sigma_n[w]);
+        gfio_csv_num(f, (double)s->wall_sigma_t[w]);
+        gfio_csv_str(f, s->wall_state[w] == GF_FEM_WALL_STICK ? "adhesion" : "slip");
+        fputc('\n', f);
+    }
+    return gfio_close(f);
+}
+
+static int write_vtk(const char *dir, const gf_fem_static *s) {
+    const gf_fem_mesh *m = s->mesh;
+    int nn = m->nnodes, ne = m->nelems, i, k;
+    double *buf = (double *)malloc(sizeof(double) * (size_t)(4 * nn + 6 * ne));
+    double *x, *y, *ux, *uy, *c[6];
+    gfio_vtk v;
+    FILE *f;
+    if (!buf) {
+        fprintf(stderr, "error: out of memory\n");
+        return -1;
+    }
+    x = buf;
+    y = x + nn;
+    ux = y + nn;
+    uy = ux + nn;
+    for (k = 0; k < 6; k++) c[k] = uy + nn + (size_t)k * (size_t)ne;
+    for (i = 0; i < nn; i++) {
+        x[i] = (double)m->x[i];
+        y[i] = (double)m->y[i];
+        ux[i] = (double)s->u[2 * i];
+        uy[i] = (double)s->u[2 * i + 1];
+    }
+    for (i = 0; i < ne; i++) {
+        const gf_real *sc = s->sigma + 27 * i + 12; /* Gauss point 4 = centroid */
+        gf_real p = 0, q = 0, psi = 0;
+        int g, pl = 0;
+        gf_stress_to_pqpsi(sc, &p, &q, &psi);
+        for (g = 0; g < 9; g++) pl += s->plastic[9 * i + g];
+        c[0][i] = (double)sc[0];
+        c[1][i] = (double)sc[1];
+        c[2][i] = (double)sc[2];
+        c[3][i] = (double)p;
+        c[4][i] = (double)q;
+        c[5][i] = pl / 9.0;
+    }
+    f = gfio_open(dir, "fields.vtk");
+    if (!f) {
+        free(buf);
+        return -1;
+    }
+    gfio_vtk_begin(&v, f, "granflow silo static filling (SI units, tension positive)", nn, x, y);
+    gfio_vtk_cells(&v, ne, 4, m->elem, GFIO_VTK_QUAD);
+    gfio_vtk_point_vectors(&v, "displacement_m", ux, uy);
+    gfio_vtk_cell_scalars(&v, "sigma_xx_Pa", c[0]);
+    gfio_vtk_cell_scalars(&v, "sigma_yy_Pa", c[1]);
+    gfio_vtk_cell_scalars(&v, "sigma_xy_Pa", c[2]);
+    gfio_vtk_cell_scalars(&v, "p_Pa", c[3]);
+    gfio_vtk_cell_scalars(&v, "q_Pa", c[4]);
+    gfio_vtk_cell_scalars(&v, "plastic_fraction", c[5]);
+    free(buf);
+    return gfio_close(f);
+}
+
+/* Wall pressure and friction vs height, with Janssen's curve for the bin part (K = nu/(1-nu),
+   the elastic K0, and the full friction mu_w) as a reference. */
+static int write_svg(const char *dir, const opts *o, const gf_fem_static *s) {
+    const gf_fem_mesh *m = s->mesh;
+    int nw = s->nwall, w, k;
+    double *sn = (double *)malloc(sizeof(double) * (size_t)(4 * nw + 400)), *st, *yy, *jx, *jy;
+    double top = (double)m->y[m->nnodes - 1], ytr = (double)m->y[m->transition_row * (m->nx + 1)];
+    double pmax = 0, pmin = 0, b = (double)o->geo.half_width, mu = (double)o->par.mu_w;
+    double K0 = (double)o->par.poisson / (1 - (double)o->par.poisson),
+           rg = (double)(o->par.rho * o->par.g);
+    gfio_svg g;
+    FILE *f;
+    char title[200];
+    if (!sn) {
+        fprintf(stderr, "error: out of memory\n");
+        return -1;
+    }
+    st = sn + nw;
+    yy = st + nw;
+    jx = yy + nw;
+    jy = jx + nw + 200;
+    for (w = 0; w < nw; w++) {
+        sn[w] = (double)s->wall_sigma_n[w] / 1000;
+        st[w] = (double)s->wall_sigma_t[w] / 1000;
+        yy[w] = (double)m->y[s->wall_node[w]];
+        if (sn[w] > pmax) pmax = sn[w];
+        if (st[w] > pmax) pmax = st[w];
+        if (sn[w] < pmin) pmin = sn[w];
+        if (st[w] < pmin) pmin = st[w];
+    }
+    for (k = 0; k < 200; k++) { /* Janssen in the bin: z = depth below the top */
+        double z = (top - ytr) * k / 199.0, p;
+        p = mu > 0 ? rg * b / mu * (1 - exp(-K0 * mu * z / b)) : rg * K0 * z;
+        p += (double)o->par.top_pressure * K0 * (mu > 0 ? exp(-K0 * mu * z / b) : 1);
+        jx[k] = p / 1000;
+        jy[k] = top - z;
+        if (jx[k] > pmax) pmax = jx[k];
+    }
+    f = gfio_open(dir, "wall_pressure.svg");
+    if (!f) {
+        free(sn);
+        return -1;
+    }
+    snprintf(title, sizeof title, "wall pressure, b = %g m, hopper %g deg, mu_w = %g%s", b,
+             (double)gf_deg(o->geo.hopper_angle), mu, o->par.elastic ? ", elastic" : "");
+    gfio_svg_begin(&g, f, 640, 720, pmin * 1.05, pmax * 1.05 + 1e-9, 0, top, 0, title,
+                   "stress on the wall (kPa)", "height y (m)");
+    gfio_svg_polyline(&g, nw, sn, yy, gfio_color(0), 2, 0);
+    gfio_svg_polyline(&g, nw, st, yy, gfio_color(1), 2, 0);
+    gfio_svg_polyline(&g, 200, jx, jy, gfio_color(2), 1.5, 1);
+    if (ytr > 0) {
+        gfio_svg_segment(&g, pmin * 1.05, ytr, pmax * 1.05, ytr, "#888888", 1);
+        gfio_svg_text(&g, pmin * 1.05 + 0.02 * (pmax - pmin), ytr + 0.01 * top,
+                      "bin-hopper transition", 11, "#555555");
+    }
+    gfio_svg_legend(&g, "normal pressure sigma_n", gfio_color(0), 0);
+    gfio_svg_legend(&g, "friction sigma_t", gfio_color(1), 0);
+    gfio_svg_legend(&g, "Janssen, K = nu/(1-nu)", gfio_color(2), 1);
+    gfio_svg_close(&g);
+    free(sn);
+    return gfio_close(f);
+}
+
+int main(int argc, char **argv) {
+    opts o;
+    gf_fem_mesh m;
+    gf_fem_static s;
+    gf_status st;
+    double t0, secs, pmax = 0;
+    int r = parse(argc, argv, &o), w, nslip = 0, nstick = 0;
+    if (r == 0) return 0;
+    if (r < 0) return 2;
+    t0 = gfio_seconds();
+    st = gf_fem_mesh_silo_create(&o.geo, NULL, &m);
+    if (st != GF_OK) {
+        fprintf(stderr, "error: mesh: %s: %s\n", gf_status_string(st), m.why);
+        return 1;
+    }
+    st = gf_fem_static_create(&m, &o.par, &o.cfg, NULL, &s);
+    if (st != GF_OK) {
+        fprintf(stderr, "error: static solver: %s: %s\n", gf_status_string(st), s.why);
+        gf_fem_mesh_destroy(&m);
+        return 1;
+    }
+    st = gf_fem_static_solve(&s);
+    secs = gfio_seconds() - t0;
+    if (st != GF_OK) {
+        fprintf(stderr, "error: static solve: %s: %s\n", gf_status_string(st), s.why);
+        gf_fem_static_destroy(&s);
+        gf_fem_mesh_destroy(&m);
+        return 1;
+    }
+    for (w = 0; w < s.nwall; w++) {
+        if ((double)s.wall_sigma_n[w] > pmax) pmax = (double)s.wall_sigma_n[w];
+        if (s.wall_state[w] == GF_FEM_WALL_STICK)
+            nstick++;
+        else
+            nslip++;
+    }
+    if (o.out && (write_wall_csv(o.out, &s) || write_vtk(o.out, &s) || write_svg(o.out, &o, &s))) {
+        gf_fem_static_destroy(&s);
+        gf_fem_mesh_destroy(&m);
+        return 1;
+    }
+    printf("elements,dofs,iterations,plastic_points,max_wall_sigma_n_Pa,seconds,contact_passes,"
+           "factorizations,slip_nodes,adhesion_nodes,residual,weight_N_per_m\n");
+    printf("%d,%d,%d,%d,", m.nelems, s.ndof, s.iterations, s.plastic_points);
+    gfio_num(stdout, pmax);
+    gfio_csv_num(stdout, secs);
+    printf(",%d,%d,%d,%d", s.contact_passes, s.factorizations, nslip, nstick);
+    gfio_csv_num(stdout, (double)s.residual);
+    gfio_csv_num(stdout, (double)s.weight);
+    printf("\n");
+    if (o.out) fprintf(stderr, "wrote %s/wall.csv, %s/fields.vtk, %s/wall_pressure.svg\n", o.out,
+                       o.out, o.out);
+    gf_fem_static_destroy(&s);
+    gf_fem_mesh_destroy(&m);
+    return 0;
+}
