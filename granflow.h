@@ -713,8 +713,8 @@ GF__PRIVATE gf_real gf__mohr_radius(gf_real half_diff, gf_real sxy) {
 }
 /* p, q and (C, S) = (cos 2psi, sin 2psi) of s, (3.37); C = 1, S = 0 when q = 0. */
 GF__PRIVATE void gf__pq_cs(const gf_real s[3], gf_real *p, gf_real *q, gf_real *C, gf_real *S) {
-    gf_real hd = GF_R(0.5) * (s[0] - s[1]);
-    *p = -GF_R(0.5) * (s[0] + s[1]);                 /* (2.4) */
+    gf_real hd = GF_R(0.5) * s[0] - GF_R(0.5) * s[1]; /* halves first: no overflow */
+    *p = -(GF_R(0.5) * s[0] + GF_R(0.5) * s[1]);      /* (2.4) */
     *q = gf__mohr_radius(hd, s[2]);                  /* (2.5) */
     if (*q > GF_R(0.0)) {
         *C = hd / *q;                                /* (3.37)_2 */
@@ -734,8 +734,8 @@ GF__PRIVATE void gf__moduli(gf_real E, gf_real poisson, gf_real *K, gf_real *G) 
 GFDEF gf_status gf_stress_to_pqpsi(const gf_real s[3], gf_real *p, gf_real *q, gf_real *psi) {
     gf_real pp, qq, hd, ang;
     if (!s || !p || !q || !psi || !gf__finite3(s)) return GF_EINVAL;
-    hd = GF_R(0.5) * (s[0] - s[1]);
-    pp = -GF_R(0.5) * (s[0] + s[1]); /* (2.4) */
+    hd = GF_R(0.5) * s[0] - GF_R(0.5) * s[1]; /* halves first: no overflow for finite s */
+    pp = -(GF_R(0.5) * s[0] + GF_R(0.5) * s[1]); /* (2.4) */
     qq = gf__mohr_radius(hd, s[2]);  /* (2.5) */
     if (!GF_ISFINITE(pp) || !GF_ISFINITE(qq)) return GF_ENONFINITE; /* |s| near overflow */
     /* tan 2psi = 2 s_xy/(s_xx - s_yy) (3.37)_3, quadrant from (2.1)-(2.3): atan2 in (-pi, pi] */
@@ -779,8 +779,8 @@ GFDEF gf_status gf_stress_traction(const gf_real s[3], gf_real eta, gf_real *sig
     if (!s || !sigma_nn || !sigma_nt || !gf__finite3(s) || !GF_ISFINITE(eta)) return GF_EINVAL;
     c2 = GF_COS(GF_R(2.0) * eta);
     s2 = GF_SIN(GF_R(2.0) * eta);
-    m = GF_R(0.5) * (s[0] + s[1]);
-    hd = GF_R(0.5) * (s[0] - s[1]);
+    m = GF_R(0.5) * s[0] + GF_R(0.5) * s[1];
+    hd = GF_R(0.5) * s[0] - GF_R(0.5) * s[1];
     nn = m + hd * c2 + s[2] * s2; /* (4.73) */
     nt = s[2] * c2 - hd * s2;     /* (4.74) */
     if (!GF_ISFINITE(nn) || !GF_ISFINITE(nt)) return GF_ENONFINITE;
