@@ -53,7 +53,7 @@ static void test_round_trip_s_pqpsi(void) {
         GFT_CHECK(gf_stress_to_pqpsi(s, &pp, &qq, &ps) == GF_OK, "to");
         GFT_NEAR(pp, p, 16 * EPS * scale, "p round trip");
         GFT_NEAR(qq, q, 16 * EPS * scale, "q round trip");
-        GFT_NEAR(dpsi_mod_pi(ps, psi), 0.0, 16 * EPS * scale / q, "psi round trip");
+        GFT_NEAR(dpsi_mod_pi(R(ps), psi), 0.0, 16 * EPS * scale / q, "psi round trip");
         GFT_CHECK(R(ps) > -PI / 2 && R(ps) <= PI / 2, "psi in (-pi/2, pi/2]: %g", (double)ps);
         GFT_CHECK(gf_stress_from_pqpsi(pp, qq, ps, s2) == GF_OK, "from again");
         GFT_NEAR(s2[0], s[0], 16 * EPS * scale, "s_xx round trip");
@@ -222,7 +222,7 @@ static void test_drift_return(void) {
         gf_stress_to_pqpsi(s, &pp, &qq, &ps);
         GFT_NEAR(gf_mc_yield(s, (gf_real)phi), 0.0, 16 * EPS * scale, "f = 0 after return");
         GFT_NEAR(pp, p, 16 * EPS * scale, "p kept");
-        GFT_NEAR(dpsi_mod_pi(ps, psi), 0.0, 16 * EPS * scale / (p * sin(phi)), "psi kept");
+        GFT_NEAR(dpsi_mod_pi(R(ps), psi), 0.0, 16 * EPS * scale / (p * sin(phi)), "psi kept");
     }
     {
         gf_real s[3] = {GF_R(1.0), GF_R(-0.5), GF_R(0.2)}; /* p = -0.25 < 0: tension */
@@ -313,7 +313,7 @@ static void test_bad_input(void) {
     gf_real nan_ = (gf_real)NAN, inf_ = (gf_real)INFINITY;
     double phis[6];
     int i;
-    phis[0] = 0.0; phis[1] = -0.1; phis[2] = PI / 2; phis[3] = 2.0; phis[4] = NAN; phis[5] = INFINITY;
+    phis[0] = 0.0; phis[1] = -0.1; phis[2] = PI / 2; phis[3] = 2.0; phis[4] = (double)NAN; phis[5] = (double)INFINITY;
     memcpy(bad, s, sizeof bad);
     bad[1] = nan_;
     GFT_CHECK(gf_stress_to_pqpsi(bad, &x, &y, &z) == GF_EINVAL && x == 5, "NaN stress");

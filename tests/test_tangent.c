@@ -137,8 +137,9 @@ static int solve_n(int n, long double *A, long double *b) {
      sin nu [(dp_xx - dp_yy) C + 2 dp_xy S] = cos(phi - nu)(dp_xx + dp_yy) (3.10)
      (dp_xx - dp_yy) S - 2 dp_xy C = 2 sin(phi-nu)/cos(nu) (w + Omega),
      w + Omega = [(s_xx - s_yy) sr_xy - s_xy (sr_xx - sr_yy)]/(4q^2)        (3.11), (3.46) */
-static int first_principles(const state *st, const double d[3], double xo[6]) {
-    long double A[36], x[6];
+static int first_principles(const state *st, const double d[3], double x[6]) {
+    double A[36];
+    long double Al[36], xl[6];
     int ok;
     double phi = R(st->phi), nu = R(st->nu), lam = st->lam, G = st->G, q = st->q;
     double dxy = st->sd[0] - st->sd[1], sxy = st->sd[2], trd = d[0] + d[1];
@@ -161,8 +162,10 @@ static int first_principles(const state *st, const double d[3], double xo[6]) {
     A[30 + 3] = S; A[30 + 4] = -S; A[30 + 5] = -2 * C;
     A[30 + 0] = k * sxy; A[30 + 1] = -k * sxy; A[30 + 2] = -k * dxy;
     x[5] = 0;
-    ok = solve_n(6, A, x);
-    for (i = 0; i < 6; ++i) xo[i] = (double)x[i];
+    for (i = 0; i < 36; ++i) Al[i] = (long double)A[i];
+    for (i = 0; i < 6; ++i) xl[i] = (long double)x[i];
+    ok = solve_n(6, Al, xl);
+    for (i = 0; i < 6; ++i) x[i] = (double)xl[i];
     return ok;
 }
 
