@@ -85,7 +85,7 @@
      outputs          OR of GF_MOC_OUT_* flags                                 WALL | AXIS
      regions          number of regions (> 0 overrides the domain rule)       from r_out
      max_iter         node-solver iteration limit                              50
-     tol              node-solver tolerance: estimated remaining error in      1e-14 (float 2e-6)
+     tol              node-solver tolerance: estimated remaining error in      1e-15 (float 2e-6)
                       |dp|/p and |dpsi| (rad)
      richardson       != 0: also run 2N, extrapolate wall/axis profiles        0
      panels           Simpson panels per node gap for (4.55), (4.72)           8
@@ -289,7 +289,7 @@ extern "C" {
 #ifdef GRANFLOW_REAL_FLOAT
 #define GF__MOC_TOL GF_R(2e-6)
 #else
-#define GF__MOC_TOL GF_R(1e-14)
+#define GF__MOC_TOL GF_R(1e-15)
 #endif
 #define GF__MOC_HTAB 1024 /* intervals of the exact-velocity table (EXACT_ERROR) */
 #define GF__MOC_COARSE_STEPS 64
@@ -1169,7 +1169,8 @@ GF__PRIVATE gf_status gf__moc_count_regions(const gf_moc_scene *s, int *regions,
     if (st == GF_OK && bytes > sizeof buf) st = GF_ETOOSMALL;
     if (st == GF_OK) st = gf_rsf_init(&par, &cfg, buf, sizeof buf, &rsf);
     if (st != GF_OK) {
-        gf__why(why, "radial stress field (coarse, for the region count): %s", gf_status_string(st));
+        gf__why(why, "no radial stress field for theta_w %g, phi %g, phi_w %g deg (%s)",
+                (double)gf_deg(s->theta_w), (double)gf_deg(s->phi), (double)gf_deg(s->phi_w), rsf.why);
         return st == GF_EDOMAIN ? GF_ENOSOLUTION : st;
     }
     st = gf__moc_pair_ratio(&rsf, s->phi, &lnl);
