@@ -267,7 +267,8 @@ GFDEF gf_status gf_mc_gradient(const gf_real s[3], gf_real phi, gf_real a[3]);
    Rules: p <= 0 (tension or zero mean stress; a cohesionless material carries none) -> s is set
    to the stress-free apex (0, 0, 0); q = 0 with p > 0 (psi undefined) -> psi = 0 is used.
    gf_mc_return_ex also reports *at_apex = 1 for the first rule (NULL allowed). Both return
-   GF_OK when s was corrected, GF_EINVAL for NaN/Inf or a bad phi (s untouched). */
+   GF_OK when s was corrected, GF_EINVAL for NaN/Inf or a bad phi, GF_ENONFINITE when the
+   corrected state overflows (|s| near the largest gf_real) (s untouched in both). */
 GFDEF gf_status gf_mc_return(gf_real s[3], gf_real phi);
 GFDEF gf_status gf_mc_return_ex(gf_real s[3], gf_real phi, int *at_apex);
 
@@ -834,7 +835,7 @@ GFDEF gf_status gf_mc_gradient(const gf_real s[3], gf_real phi, gf_real a[3]) {
 }
 
 GFDEF gf_status gf_mc_return_ex(gf_real s[3], gf_real phi, int *at_apex) {
-    gf_real p, q, C, S, qn;
+    gf_real p, q, C, S, qn, r[3];
     if (!s || !gf__finite3(s) || !gf__phi_ok(phi)) return GF_EINVAL;
     gf__pq_cs(s, &p, &q, &C, &S);
     if (at_apex) *at_apex = 0;
@@ -844,9 +845,13 @@ GFDEF gf_status gf_mc_return_ex(gf_real s[3], gf_real phi, int *at_apex) {
         return GF_OK;
     }
     qn = p * GF_SIN(phi); /* f = 0 at the same p; (C, S) keep psi (C = 1, S = 0 if q = 0) */
-    s[0] = -p + qn * C;   /* (2.1)-(2.3) without recomputing cos/sin of psi */
-    s[1] = -p - qn * C;
-    s[2] = qn * S;
+    r[0] = -p + qn * C;   /* (2.1)-(2.3) without recomputing cos/sin of psi */
+    r[1] = -p - qn * C;
+    r[2] = qn * S;
+    if (!gf__finite3(r)) return GF_ENONFINITE; /* |s| near overflow: s untouched */
+    s[0] = r[0];
+    s[1] = r[1];
+    s[2] = r[2];
     return GF_OK;
 }
 

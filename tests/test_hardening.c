@@ -50,11 +50,41 @@ static void test_elastic_matrix_overflowing_diagonal(void) {
     for (i = 0; i < 9; i++) GFT_CHECK(GF_ISFINITE(D[i]), "H[%d] = %g", i, (double)D[i]);
 }
 
+/* fuzz_core (float): gf_mc_return_ex returned GF_OK with s_yy = -inf: an isotropic state near
+   the largest gf_real, s = (-big, -big, 0), q = 0, returned to the cone q = p sin phi overflows
+   in s_yy = -p - q. It must say GF_ENONFINITE and leave s as it was. */
+static void test_mc_return_overflowing_state(void) {
+#ifdef GRANFLOW_REAL_FLOAT
+    gf_real big = GF_R(-3.0e38);
+#else
+    gf_real big = -1.7e308;
+#endif
+    gf_real s[3], phi = GF_R(1.41);
+    int apex = -7;
+    gf_status st;
+    s[0] = big;
+    s[1] = big;
+    s[2] = 0;
+    st = gf_mc_return_ex(s, phi, &apex);
+    GFT_CHECK(st == GF_ENONFINITE, "status %s", gf_status_name(st));
+    GFT_CHECK(s[0] == big && s[1] == big && s[2] == 0, "s untouched: %g %g %g", (double)s[0],
+              (double)s[1], (double)s[2]);
+    /* a thousand times smaller it is representable and lands on the cone: q = p sin phi to a few
+       roundings of p */
+    s[0] = big / 1000;
+    s[1] = big / 1000;
+    s[2] = 0;
+    st = gf_mc_return_ex(s, phi, &apex);
+    GFT_CHECK(st == GF_OK && apex == 0, "status %s apex %d", gf_status_name(st), apex);
+    GFT_REL((s[0] - s[1]) / 2, -(big / 1000) * GF_SIN(phi), 8 * GF_REAL_EPSILON, "q");
+}
+
 int main(void) {
     (void)gft_rand; /* gf_test.h helpers this file does not need */
     (void)gft_fail_alloc;
     (void)gft_fail_free;
     GFT_RUN(test_solve2_overflowing_solution);
     GFT_RUN(test_elastic_matrix_overflowing_diagonal);
+    GFT_RUN(test_mc_return_overflowing_state);
     return gft_summary("test_hardening");
 }
