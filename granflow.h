@@ -1457,33 +1457,61 @@ GF__PRIVATE gf_status gf__rsf_residual(const gf__rsf_phys *c, const gf__rsf_num 
     return st;
 }
 
-/* Shooting on gamma(0): log-spaced upward scan for the first sign change between two
-   neighbouring admissible integrations, then Brent's zeroin (inverse quadratic / secant steps
-   kept inside the bracket, bisection fallback). */
-GF__PRIVATE gf_status gf__rsf_shoot(const gf__rsf_phys *c, const gf__rsf_num *nm, gf_rsf *rsf,
-                                    gf_real *root, gf_real *slope) {
-    gf_real ga = GF_R(0.0), fa = GF_R(0.0), gb = GF_R(0.0), fb = GF_R(0.0), gc, fc, d, e;
+/* The bracketing scan: log-spaced gamma(0) upward from scan_gamma_min, the first sign change
+   between two neighbouring admissible integrations; an integration without a value (left the
+   admissible set, step limit) separates neighbours. Returns 1 with the bracket, else 0
+   (*step_limited counts the integrations that hit the step limit). */
+GF__PRIVATE int gf__rsf_scan(const gf__rsf_phys *c, const gf__rsf_num *nm, gf_rsf *rsf,
+                             gf_real *ga, gf_real *fa, gf_real *gb, gf_real *fb,
+                             int *step_limited) {
     gf_real ratio = GF_LOG(nm->scan_gamma_max / nm->scan_gamma_min);
-    int k, have_prev = 0, found = 0, iter, step_limited = 0;
-    for (k = 0; k < nm->scan_points && !found; ++k) {
+    gf_real gp = GF_R(0.0), fp = GF_R(0.0);
+    int k, have_prev = 0;
+    for (k = 0; k < nm->scan_points; ++k) {
         gf_real g = nm->scan_gamma_min *
                     GF_EXP(ratio * (gf_real)k / (gf_real)(nm->scan_points - 1));
         gf_real F;
         gf_status st = gf__rsf_residual(c, nm, g, &rsf->integrations, &F);
         if (st != GF_OK) {
             have_prev = 0; /* no value: a bracket must not straddle it */
-            step_limited += st == GF_ENOCONV;
+            *step_limited += st == GF_ENOCONV;
             continue;
         }
-        if (have_prev && (fb > GF_R(0.0)) != (F > GF_R(0.0))) {
-            ga = gb;
-            fa = fb;
-            found = 1;
+        if (have_prev && (fp > GF_R(0.0)) != (F > GF_R(0.0))) {
+            *ga = gp;
+            *fa = fp;
+            *gb = g;
+            *fb = F;
+            return 1;
         }
-        gb = g;
-        fb = F;
+        gp = g;
+        fp = F;
         have_prev = 1;
     }
+    return 0;
+}
+
+/* Shooting on gamma(0): the scan above, then Brent's zeroin (inverse quadratic / secant steps
+   kept inside the bracket, bisection fallback). The scan first runs with a coarse RK4 (32
+   steps, cheap: most scan integrations end in the inadmissible set, where an adaptive method
+   crawls); its bracket is accepted only if the chosen integrator confirms the sign change at
+   both ends, otherwise the scan is repeated with the chosen integrator. */
+GF__PRIVATE gf_status gf__rsf_shoot(const gf__rsf_phys *c, const gf__rsf_num *nm, gf_rsf *rsf,
+                                    gf_real *root, gf_real *slope) {
+    gf_real ga = GF_R(0.0), fa = GF_R(0.0), gb = GF_R(0.0), fb = GF_R(0.0), gc, fc, d, e;
+    int found = 0, iter, step_limited = 0;
+    if (!(nm->method == GF_RSF_RK4 && nm->steps <= 32)) {
+        gf__rsf_num coarse = *nm;
+        int unused = 0;
+        coarse.method = GF_RSF_RK4;
+        coarse.steps = 32;
+        if (gf__rsf_scan(c, &coarse, rsf, &ga, &fa, &gb, &fb, &unused)) {
+            found = gf__rsf_residual(c, nm, ga, &rsf->integrations, &fa) == GF_OK &&
+                    gf__rsf_residual(c, nm, gb, &rsf->integrations, &fb) == GF_OK &&
+                    (fa > GF_R(0.0)) != (fb > GF_R(0.0));
+        }
+    }
+    if (!found) found = gf__rsf_scan(c, nm, rsf, &ga, &fa, &gb, &fb, &step_limited);
     if (!found && step_limited) {
         gf__why(rsf->why,
                 "no bracket; %d scan integrations hit cfg.steps = %d accepted steps (raise "
