@@ -1,0 +1,553 @@
+/* hopper - stress and velocity fields in a wedge hopper by the method of characteristics
+   (thesis ch. 4, sec. 4.6-4.7, 4.9.1), compared with the exact radial stress field.
+
+   Prints ONE CSV line (after its header): n, nodes, regions, the maximum errors against the
+   radial stress field and radial velocity over all nodes, and the processor time of the march.
+   With --out DIR it writes nodes.csv, wall.csv, axis.csv, mesh.vtk (ParaView) and the SVGs of
+   the characteristic mesh, the principal stress field and the velocity field (thesis Figs
+   4.17-4.20), plus the wall and axis pressures against the radial field.
+
+     cc -O2 -I. examples/hopper.c -o build/hopper -lm
+     build/hopper --theta-w 23 --phi-w 11.5 --phi 30 --n 80 --velocity --out out/hopper
+
+   Angles on the command line are in degrees; the files use SI units and radians. */
+#define GRANFLOW_IMPLEMENTATION
+#include "granflow_moc.h"
+#include "gf_io.h"
+#include <math.h>
+
+#define HOPPER_PI 3.14159265358979323846
+
+static void usage(FILE *f) {
+    fprintf(f,
+            "usage: hopper [flags]\n"
+            "Stress (and velocity) field of a wedge hopper by the method of characteristics,\n"
+            "started from the beta-characteristic of the radial stress field (thesis ch. 4).\n"
+            "Prints a CSV header and one data line to stdout. No flags = thesis case 1.\n"
+            "  --theta-w DEG        hopper half-angle, 0 < DEG < 90 (default 23)\n"
+            "  --phi-w DEG          wall friction angle, 0 <= DEG <= phi (default 11.5)\n"
+            "  --phi DEG            internal friction angle, 0 < DEG < 90 (default 30)\n"
+            "  --n N                intervals on the initial curve, 1 <= N <= 100000 (default 80)\n"
+            "  --start top|outlet   march down from the top beta-line (default) or up from the\n"
+            "                       bottom one (thesis sec. 4.9.1)\n"
+            "  --solver newton|fixed-point  node solver (default newton; fixed-point = thesis\n"
+            "                       (4.26)-(4.33) with (4.32) corrected)\n"
+            "  --velocity           also compute the velocity field (sec. 4.7)\n"
+            "  --velocity-scheme second|thesis  second-order trapezoidal (default) or the thesis's\n"
+            "                       first-order (4.59)-(4.65); implies --velocity\n"
+            "  --richardson         also run 2N and extrapolate the wall and axis pressures\n"
+            "  --no-exact           skip the comparison with the radial field (error columns empty)\n"
+            "  --r-top R            axis point of the top beta-line, metres, R > 0 (default 7)\n"
+            "  --r-out R            outlet radius, metres, 0 < R < r-top (default 1): the march\n"
+            "                       covers M region pairs, M the least with r_top lambda^M <= R\n"
+            "  --out DIR            write nodes.csv, wall.csv, axis.csv, mesh.vtk, mesh.svg,\n"
+            "                       stress.svg, velocity.svg, pressure.svg (implies --velocity)\n"
+            "  --help               this text\n"
+            "Columns of the data line: n, nodes, regions, max_rel_err_p, max_abs_err_psi (rad),\n"
+            "max_rel_err_v (empty without --velocity), seconds (processor time of the march),\n"
+            "start, solver, iterations_per_node (interior nodes), max_rel_err_p_wall,\n"
+            "max_rel_err_p_axis, max_rel_err_p_wall_richardson, max_rel_err_p_axis_richardson\n"
+            "(empty without --richardson), max_normal_velocity (relative; empty without\n"
+            "--velocity), r_bottom_m (axis point of the bottom beta-line), lambda (region-pair\n"
+            "scale). Error columns are empty with --no-exact.\n"
+            "Bad flags or parameters: message on stderr, exit status 2 (1 if the march fails).\n");
+}
+
+typedef struct options {
+    double theta_w, phi_w, phi, r_top, r_out;
+    int n, start, solver, velocity, scheme, richardson, exact;
+    const char *out;
+} options;
+
+static int parse(int argc, char **argv, options *o) {
+    static const char *const starts[] = {"top", "outlet", NULL};
+    static const char *const solvers[] = {"newton", "fixed-point", NULL};
+    static const char *const schemes[] = {"second", "thesis", NULL};
+    int i;
+    for (i = 1; i < argc; i++) {
+        int r = 0;
+        if (gfio_is(argv[i], "--help") || gfio_is(argv[i], "-h")) return 1;
+        if (gfio_is(argv[i], "--velocity")) { o->velocity = 1; continue; }
+        if (gfio_is(argv[i], "--richardson")) { o->richardson = 1; continue; }
+        if (gfio_is(argv[i], "--no-exact")) { o->exact = 0; continue; }
+        if (!r) r = gfio_arg_double(argc, argv, &i, "--theta-w", 0.0, 1, 90.0, 1, &o->theta_w);
+        if (!r) r = gfio_arg_double(argc, argv, &i, "--phi-w", 0.0, 0, 90.0, 1, &o->phi_w);
+        if (!r) r = gfio_arg_double(argc, argv, &i, "--phi", 0.0, 1, 90.0, 1, &o->phi);
+        if (!r) r = gfio_arg_int(argc, argv, &i, "--n", 1, 100000, &o->n);
+        if (!r) r = gfio_arg_choice(argc, argv, &i, "--start", starts, &o->start);
+        if (!r) r = gfio_arg_choice(argc, argv, &i, "--solver", solvers, &o->solver);
+        if (!r && (r = gfio_arg_choice(argc, argv, &i, "--velocity-scheme", schemes, &o->scheme)) == 1) o->velocity = 1;
+        if (!r) r = gfio_arg_double(argc, argv, &i, "--r-top", 0.0, 1, 1e6, 0, &o->r_top);
+        if (!r) r = gfio_arg_double(argc, argv, &i, "--r-out", 0.0, 1, 1e6, 0, &o->r_out);
+        if (!r) r = gfio_arg_string(argc, argv, &i, "--out", &o->out);
+        if (r < 0) return -1;
+        if (r == 0) {
+            fprintf(stderr, "error: unknown flag '%s' (see --help)\n", argv[i]);
+            return -1;
+        }
+    }
+    if (o->phi_w > o->phi) {
+        fprintf(stderr, "error: --phi-w %g exceeds --phi %g: the wall condition (2.25) has no solution\n",
+                o->phi_w, o->phi);
+        return -1;
+    }
+    if (!(o->r_out < o->r_top)) {
+        fprintf(stderr, "error: --r-out %g must be below --r-top %g\n", o->r_out, o->r_top);
+        return -1;
+    }
+    return 0;
+}
+
+static double rad(double d) { return d * HOPPER_PI / 180.0; }
+
+/* exact radial field at (x, y) (4.56) */
+static void exact_at(const gf_rsf *rsf, double rho_g, double x, double y, double *p, double *psi) {
+    double r = sqrt(x * x + y * y), th = atan2(y, x);
+    gf_real pb = 0, g = 0;
+    if (th < 0) th = 0;
+    if (th > (double)rsf->par.theta_w) th = (double)rsf->par.theta_w;
+    gf_rsf_eval(rsf, (gf_real)th, &pb, &g);
+    *p = r * rho_g * (double)g / sin((double)rsf->par.phi);
+    *psi = (double)pb + th;
+}
+
+/* principal stresses (tension positive): s1 = -p + q at psi, s2 = -p - q at psi + 90 deg */
+static void wall_tractions(double p, double psi, double phi, double theta_w, double *sn, double *st) {
+    gf_real s[3], a = 0, b = 0;
+    gf_stress_from_pqpsi((gf_real)p, (gf_real)(p * sin(phi)), (gf_real)psi, s);
+    gf_wall_traction(s, (gf_real)theta_w, &a, &b);
+    *sn = (double)a;
+    *st = (double)b;
+}
+
+static int write_profiles(const options *o, const gf_moc *m, const gf_rsf *rsf) {
+    int pass;
+    double rho_g = (double)m->scene.rho * (double)m->scene.g;
+    for (pass = 0; pass < 2; pass++) {
+        const gf_moc_node *v = pass ? m->axis : m->wall, *rv = pass ? m->axis_richardson : m->wall_richardson;
+        int i, nv = pass ? m->n_axis : m->n_wall;
+        FILE *f = gfio_open(o->out, pass ? "axis.csv" : "wall.csv");
+        if (!f) return -1;
+        fprintf(f, "x_m,y_m,r_m,p_Pa,psi_rad,%s", pass ? "sigma_xx_Pa,sigma_yy_Pa" : "sigma_n_Pa,sigma_t_Pa");
+        if (o->velocity) fprintf(f, ",v_alpha_m_s,v_beta_m_s,vx_m_s,vy_m_s");
+        if (rsf) fprintf(f, ",p_exact_Pa,rel_err_p");
+        if (rv) fprintf(f, ",x_richardson_m,y_richardson_m,p_richardson_Pa");
+        fprintf(f, "\n");
+        for (i = 0; i < nv; i++) {
+            double x = (double)v[i].x, y = (double)v[i].y, p = (double)v[i].p, psi = (double)v[i].psi;
+            double a, b;
+            if (pass) {
+                gf_real s[3];
+                gf_stress_from_pqpsi(v[i].p, v[i].p * GF_SIN(m->scene.phi), v[i].psi, s);
+                a = (double)s[0];
+                b = (double)s[1];
+            } else
+                wall_tractions(p, psi, (double)m->scene.phi, (double)m->scene.theta_w, &a, &b);
+            gfio_num(f, x);
+            gfio_csv_num(f, y);
+            gfio_csv_num(f, sqrt(x * x + y * y));
+            gfio_csv_num(f, p);
+            gfio_csv_num(f, psi);
+            gfio_csv_num(f, a);
+            gfio_csv_num(f, b);
+            if (o->velocity) {
+                gf_real vx, vy;
+                gf_moc_velocity_xy(m, &v[i], &vx, &vy);
+                gfio_csv_num(f, (double)v[i].v_alpha);
+                gfio_csv_num(f, (double)v[i].v_beta);
+                gfio_csv_num(f, (double)vx);
+                gfio_csv_num(f, (double)vy);
+            }
+            if (rsf) {
+                double pe, pse;
+                exact_at(rsf, rho_g, x, y, &pe, &pse);
+                gfio_csv_num(f, pe);
+                gfio_csv_num(f, (p - pe) / pe);
+            }
+            if (rv) {
+                gfio_csv_num(f, (double)rv[i].x);
+                gfio_csv_num(f, (double)rv[i].y);
+                gfio_csv_num(f, (double)rv[i].p);
+            }
+            fputc('\n', f);
+        }
+        if (gfio_close(f)) return -1;
+    }
+    return 0;
+}
+
+static int write_nodes(const options *o, const gf_moc *m, const gf_rsf *rsf) {
+    FILE *f = gfio_open(o->out, "nodes.csv");
+    double rho_g = (double)m->scene.rho * (double)m->scene.g;
+    int r, j, k, n = m->n;
+    if (!f) return -1;
+    fprintf(f, "region,row,node,x_m,y_m,r_m,p_Pa,psi_rad");
+    if (o->velocity) fprintf(f, ",v_alpha_m_s,v_beta_m_s,vx_m_s,vy_m_s");
+    if (rsf) fprintf(f, ",p_exact_Pa,psi_exact_rad");
+    fprintf(f, "\n");
+    for (r = 0; r < m->regions; r++)
+        for (j = (r ? 1 : 0); j <= n; j++)
+            for (k = 0; k <= n - j; k++) {
+                size_t id = 0;
+                const gf_moc_node *v;
+                double x, y;
+                gf_moc_node_index(m, r, j, k, &id);
+                v = &m->mesh[id];
+                x = (double)v->x;
+                y = (double)v->y;
+                fprintf(f, "%d,%d,%d", r, j, k);
+                gfio_csv_num(f, x);
+                gfio_csv_num(f, y);
+                gfio_csv_num(f, sqrt(x * x + y * y));
+                gfio_csv_num(f, (double)v->p);
+                gfio_csv_num(f, (double)v->psi);
+                if (o->velocity) {
+                    gf_real vx, vy;
+                    gf_moc_velocity_xy(m, v, &vx, &vy);
+                    gfio_csv_num(f, (double)v->v_alpha);
+                    gfio_csv_num(f, (double)v->v_beta);
+                    gfio_csv_num(f, (double)vx);
+                    gfio_csv_num(f, (double)vy);
+                }
+                if (rsf) {
+                    double pe, pse;
+                    exact_at(rsf, rho_g, x, y, &pe, &pse);
+                    gfio_csv_num(f, pe);
+                    gfio_csv_num(f, pse);
+                }
+                fputc('\n', f);
+            }
+    return gfio_close(f);
+}
+
+/* legacy VTK: every node, triangles (two per characteristic quadrilateral, one at a boundary) */
+static int write_vtk(const options *o, const gf_moc *m) {
+    FILE *f = gfio_open(o->out, "mesh.vtk");
+    size_t i, nn = m->n_mesh, nt = (size_t)m->regions * (size_t)m->n * (size_t)m->n;
+    double *x = (double *)malloc(7 * nn * sizeof(double));
+    int *conn = (int *)malloc(3 * nt * sizeof(int));
+    int r, j, k, n = m->n, c = 0;
+    gfio_vtk v;
+    if (!f || !x || !conn) {
+        free(x);
+        free(conn);
+        if (f) fclose(f);
+        if (f) fprintf(stderr, "error: out of memory for the VTK file\n");
+        return -1;
+    }
+    for (i = 0; i < nn; i++) {
+        gf_real vx = 0, vy = 0;
+        x[i] = (double)m->mesh[i].x;
+        x[nn + i] = (double)m->mesh[i].y;
+        x[2 * nn + i] = (double)m->mesh[i].p;
+        x[3 * nn + i] = (double)m->mesh[i].psi;
+        if (o->velocity) gf_moc_velocity_xy(m, &m->mesh[i], &vx, &vy);
+        x[4 * nn + i] = (double)vx;
+        x[5 * nn + i] = (double)vy;
+    }
+    for (r = 0; r < m->regions; r++)
+        for (j = 1; j <= n; j++)
+            for (k = 0; k <= n - j; k++) {
+                size_t a, b, cc, d;
+                /* (j-1,k), (j-1,k+1), (j,k) and, for k >= 1, (j,k-1) */
+                gf_moc_node_index(m, r, j - 1, k, &a);
+                gf_moc_node_index(m, r, j - 1, k + 1, &b);
+                gf_moc_node_index(m, r, j, k, &cc);
+                conn[c++] = (int)a;
+                conn[c++] = (int)b;
+                conn[c++] = (int)cc;
+                if (k >= 1) {
+                    gf_moc_node_index(m, r, j, k - 1, &d);
+                    conn[c++] = (int)a;
+                    conn[c++] = (int)cc;
+                    conn[c++] = (int)d;
+                }
+            }
+    gfio_vtk_begin(&v, f, "granflow hopper MOC mesh", (int)nn, x, x + nn);
+    gfio_vtk_cells(&v, c / 3, 3, conn, 5 /* VTK_TRIANGLE */);
+    gfio_vtk_point_scalars(&v, "p_Pa", x + 2 * nn);
+    gfio_vtk_point_scalars(&v, "psi_rad", x + 3 * nn);
+    if (o->velocity) gfio_vtk_point_vectors(&v, "v_m_s", x + 4 * nn, x + 5 * nn);
+    free(x);
+    free(conn);
+    return gfio_close(f);
+}
+
+/* the hopper outline and the bounding box of the mesh */
+static void bbox(const gf_moc *m, double *x0, double *x1, double *y0, double *y1) {
+    size_t i;
+    *x0 = *y0 = 1e300;
+    *x1 = *y1 = -1e300;
+    for (i = 0; i < m->n_mesh; i++) {
+        double x = (double)m->mesh[i].x, y = (double)m->mesh[i].y;
+        if (x < *x0) *x0 = x;
+        if (x > *x1) *x1 = x;
+        if (y < *y0) *y0 = y;
+        if (y > *y1) *y1 = y;
+    }
+}
+
+/* plot in the thesis's orientation: horizontal y, vertical x (up the axis) */
+static void open_field(gfio_svg *s, FILE *f, const gf_moc *m, const char *title) {
+    double x0, x1, y0, y1, wx[3], wy[3];
+    bbox(m, &x0, &x1, &y0, &y1);
+    gfio_svg_begin(s, f, 700.0, 800.0, 0.0, y1 * 1.08, 0.0, x1 * 1.04, 1, title, "y (m)", "x (m), up the axis");
+    wx[0] = x1 * 1.04;
+    wy[0] = wx[0] * tan((double)m->scene.theta_w);
+    wx[1] = 0.0;
+    wy[1] = 0.0;
+    gfio_svg_polyline(s, 2, wy, wx, "#000000", 1.5, 0);
+    (void)wx[2];
+    (void)wy[2];
+}
+
+static int write_svgs(const options *o, const gf_moc *m, const gf_rsf *rsf) {
+    int n = m->n, r, j, k, step = n / 40 > 1 ? n / 40 : 1;
+    double *px = (double *)malloc(4 * (size_t)(n + 1) * sizeof(double)), *py = px ? px + (n + 1) : NULL;
+    double x0, x1, y0, y1, h;
+    char title[200];
+    gfio_svg s;
+    FILE *f;
+    if (!px) {
+        fprintf(stderr, "error: out of memory\n");
+        return -1;
+    }
+    bbox(m, &x0, &x1, &y0, &y1);
+    /* characteristic mesh (Fig. 4.18): rows and f-lines of every region */
+    if (!(f = gfio_open(o->out, "mesh.svg"))) goto fail;
+    snprintf(title, sizeof title, "characteristic mesh: theta_w %g, phi %g, phi_w %g deg, N %d, %d regions%s",
+             o->theta_w, o->phi, o->phi_w, n, m->regions, step > 1 ? " (every few lines)" : "");
+    open_field(&s, f, m, title);
+    for (r = 0; r < m->regions; r++) {
+        int wall_region = (r % 2 == 0) == (o->start == 0);
+        for (j = 0; j <= n; j += step) { /* rows: the family of the initial curve */
+            int c = 0;
+            for (k = 0; k <= n - j; k++) {
+                size_t id = 0;
+                gf_moc_node_index(m, r, j, k, &id);
+                px[c] = (double)m->mesh[id].y;
+                py[c++] = (double)m->mesh[id].x;
+            }
+            gfio_svg_polyline(&s, c, px, py, (r % 2 == 0) ? gfio_color(0) : gfio_color(1), 0.7, 0);
+        }
+        for (k = 0; k <= n; k += step) { /* f-lines j + node = k */
+            int c = 0;
+            for (j = 0; j <= k; j++) {
+                size_t id = 0;
+                gf_moc_node_index(m, r, j, k - j, &id);
+                px[c] = (double)m->mesh[id].y;
+                py[c++] = (double)m->mesh[id].x;
+            }
+            gfio_svg_polyline(&s, c, px, py, (r % 2 == 0) ? gfio_color(1) : gfio_color(0), 0.7, 0);
+        }
+        (void)wall_region;
+    }
+    gfio_svg_legend(&s, "beta-lines", gfio_color(0), 0);
+    gfio_svg_legend(&s, "alpha-lines", gfio_color(1), 0);
+    gfio_svg_close(&s);
+    if (gfio_close(f)) goto fail;
+
+    /* principal stress field (Fig. 4.19): crosses along s1 and s2, length ~ magnitude */
+    if (!(f = gfio_open(o->out, "stress.svg"))) goto fail;
+    snprintf(title, sizeof title, "principal stresses (compression; length ~ magnitude): theta_w %g, phi %g, phi_w %g deg",
+             o->theta_w, o->phi, o->phi_w);
+    open_field(&s, f, m, title);
+    {
+        int sub = n / 8 > 1 ? n / 8 : 1;
+        double pmax = 0.0, L = 0.35 * x1 / (double)(n / sub + 1) / (double)(m->regions > 4 ? 2 : 1);
+        size_t i;
+        for (i = 0; i < m->n_mesh; i++)
+            if ((double)m->mesh[i].p > pmax) pmax = (double)m->mesh[i].p;
+        for (r = 0; r < m->regions; r++)
+            for (j = 0; j <= n; j += sub)
+                for (k = 0; k <= n - j; k += sub) {
+                    size_t id = 0;
+                    const gf_moc_node *v;
+                    double c1, s1, a1, a2, X, Y, sph = sin((double)m->scene.phi);
+                    if (r && j == 0) continue;
+                    gf_moc_node_index(m, r, j, k, &id);
+                    v = &m->mesh[id];
+                    X = (double)v->y;
+                    Y = (double)v->x;
+                    c1 = cos((double)v->psi);
+                    s1 = sin((double)v->psi);
+                    a1 = L * (double)v->p * (1.0 - sph) / pmax; /* |s1| = p - q */
+                    a2 = L * (double)v->p * (1.0 + sph) / pmax; /* |s2| = p + q */
+                    /* s1 along (cos psi, sin psi) in (x, y); plotted as (y, x) */
+                    gfio_svg_segment(&s, X - a1 * s1, Y - a1 * c1, X + a1 * s1, Y + a1 * c1, gfio_color(1), 1.2);
+                    gfio_svg_segment(&s, X - a2 * c1, Y + a2 * s1, X + a2 * c1, Y - a2 * s1, gfio_color(0), 1.2);
+                }
+    }
+    gfio_svg_legend(&s, "major (s2, most compressive)", gfio_color(0), 0);
+    gfio_svg_legend(&s, "minor (s1)", gfio_color(1), 0);
+    gfio_svg_close(&s);
+    if (gfio_close(f)) goto fail;
+
+    /* velocity field (Fig. 4.20) */
+    if (o->velocity) {
+        int sub = n / 8 > 1 ? n / 8 : 1;
+        size_t i;
+        double vmax = 0.0, L = 0.6 * x1 / (double)(n / sub + 1) / (double)(m->regions > 4 ? 2 : 1);
+        if (!(f = gfio_open(o->out, "velocity.svg"))) goto fail;
+        snprintf(title, sizeof title, "velocity (arrows, length ~ speed): theta_w %g, phi %g, phi_w %g deg, %s scheme",
+                 o->theta_w, o->phi, o->phi_w, o->scheme ? "thesis" : "second-order");
+        open_field(&s, f, m, title);
+        for (i = 0; i < m->n_mesh; i++) {
+            gf_real vx, vy;
+            double sp;
+            gf_moc_velocity_xy(m, &m->mesh[i], &vx, &vy);
+            sp = sqrt((double)vx * (double)vx + (double)vy * (double)vy);
+            if ((double)m->mesh[i].x > 0.3 * x1 && sp > vmax) vmax = sp; /* speed ~ 1/r: scale away from the apex */
+        }
+        for (r = 0; r < m->regions; r++)
+            for (j = 0; j <= n; j += sub)
+                for (k = 0; k <= n - j; k += sub) {
+                    size_t id = 0;
+                    gf_real vx, vy;
+                    double sp, sc;
+                    if (r && j == 0) continue;
+                    gf_moc_node_index(m, r, j, k, &id);
+                    gf_moc_velocity_xy(m, &m->mesh[id], &vx, &vy);
+                    sp = sqrt((double)vx * (double)vx + (double)vy * (double)vy);
+                    sc = sp > vmax ? L / sp : L / vmax;
+                    gfio_svg_arrow(&s, (double)m->mesh[id].y, (double)m->mesh[id].x, sc * (double)vy, sc * (double)vx,
+                                   gfio_color(0), 1.0);
+                }
+        gfio_svg_close(&s);
+        if (gfio_close(f)) goto fail;
+    }
+
+    /* wall and axis pressure against the radial field (Fig. 4.17) */
+    if (!(f = gfio_open(o->out, "pressure.svg"))) goto fail;
+    {
+        int pass, cnt = m->n_wall > m->n_axis ? m->n_wall : m->n_axis;
+        double *a = (double *)malloc(4 * (size_t)cnt * sizeof(double)), pmax = 0.0;
+        double rho_g = (double)m->scene.rho * (double)m->scene.g;
+        if (!a) {
+            fclose(f);
+            goto fail;
+        }
+        for (pass = 0; pass < 2; pass++) {
+            const gf_moc_node *v = pass ? m->axis : m->wall;
+            int i, nv = pass ? m->n_axis : m->n_wall;
+            for (i = 0; i < nv; i++)
+                if ((double)v[i].p > pmax) pmax = (double)v[i].p;
+        }
+        snprintf(title, sizeof title, "pressure p on the wall and the axis: MOC (N %d) and radial field", n);
+        gfio_svg_begin(&s, f, 800.0, 520.0, 0.0, x1 * 1.25, 0.0, pmax * 1.05 / 1000.0, 0, title, "r (m)", "p (kPa)");
+        for (pass = 0; pass < 2; pass++) {
+            const gf_moc_node *v = pass ? m->axis : m->wall;
+            int i, nv = pass ? m->n_axis : m->n_wall;
+            for (i = 0; i < nv; i++) {
+                double x = (double)v[i].x, y = (double)v[i].y, pe = 0, pse = 0;
+                a[i] = sqrt(x * x + y * y);
+                a[cnt + i] = (double)v[i].p / 1000.0;
+                if (rsf) exact_at(rsf, rho_g, x, y, &pe, &pse);
+                a[2 * cnt + i] = rsf ? pe / 1000.0 : (double)NAN;
+            }
+            gfio_svg_points(&s, nv, a, a + cnt, 2.0, gfio_color(pass));
+            if (rsf) gfio_svg_polyline(&s, nv, a, a + 2 * cnt, gfio_color(pass + 2), 1.5, 1);
+            gfio_svg_legend(&s, pass ? "axis: MOC" : "wall: MOC", gfio_color(pass), 0);
+            if (rsf) gfio_svg_legend(&s, pass ? "axis: radial field" : "wall: radial field", gfio_color(pass + 2), 1);
+        }
+        free(a);
+        h = 0;
+        (void)h;
+    }
+    gfio_svg_close(&s);
+    if (gfio_close(f)) goto fail;
+    free(px);
+    return 0;
+fail:
+    free(px);
+    return -1;
+}
+
+int main(int argc, char **argv) {
+    options o;
+    gf_moc_scene sc = gf_moc_scene_defaults();
+    gf_moc m;
+    gf_rsf rsf;
+    int have_rsf = 0, rc;
+    gf_status st;
+    double t0, t1;
+    memset(&o, 0, sizeof o);
+    o.theta_w = 23.0;
+    o.phi_w = 11.5;
+    o.phi = 30.0;
+    o.n = 80;
+    o.r_top = 7.0;
+    o.r_out = 1.0;
+    o.exact = 1;
+    rc = parse(argc, argv, &o);
+    if (rc == 1) {
+        usage(stdout);
+        return 0;
+    }
+    if (rc < 0) return 2;
+    sc.theta_w = (gf_real)rad(o.theta_w);
+    sc.phi = (gf_real)rad(o.phi);
+    sc.phi_w = (gf_real)rad(o.phi_w);
+    sc.r_top = (gf_real)o.r_top;
+    sc.r_out = (gf_real)o.r_out;
+    sc.n = o.n;
+    sc.start = o.start;
+    sc.solver = o.solver;
+    sc.velocity_scheme = o.scheme;
+    sc.richardson = o.richardson;
+    sc.outputs = GF_MOC_OUT_WALL | GF_MOC_OUT_AXIS;
+    if (o.velocity) sc.outputs |= GF_MOC_OUT_VELOCITY;
+    if (o.exact) sc.outputs |= GF_MOC_OUT_EXACT_ERROR;
+    if (o.out) { /* the files include the velocity field (Fig. 4.20) */
+        o.velocity = 1;
+        sc.outputs |= GF_MOC_OUT_MESH | GF_MOC_OUT_VELOCITY;
+    }
+    t0 = gfio_seconds();
+    st = gf_moc_create(&sc, NULL, &m);
+    t1 = gfio_seconds();
+    if (st != GF_OK) {
+        fprintf(stderr, "error: %s: %s\n", gf_status_string(st), m.why);
+        gf_moc_destroy(&m);
+        return st == GF_EINVAL || st == GF_ENOSOLUTION || st == GF_EUNSUPPORTED ? 2 : 1;
+    }
+    if (o.exact && o.out) {
+        gf_rsf_params par;
+        gf_rsf_config cfg;
+        memset(&cfg, 0, sizeof cfg);
+        par.theta_w = sc.theta_w;
+        par.phi = sc.phi;
+        par.phi_w = sc.phi_w;
+        have_rsf = gf_rsf_create(&par, &cfg, NULL, &rsf) == GF_OK;
+    }
+    printf("n,nodes,regions,max_rel_err_p,max_abs_err_psi,max_rel_err_v,seconds,start,solver,"
+           "iterations_per_node,max_rel_err_p_wall,max_rel_err_p_axis,max_rel_err_p_wall_richardson,"
+           "max_rel_err_p_axis_richardson,max_normal_velocity,r_bottom_m,lambda\n");
+    printf("%d,%lu,%d", m.n, (unsigned long)m.nodes, m.regions);
+    gfio_csv_num(stdout, o.exact ? (double)m.max_rel_err_p : (double)NAN);
+    gfio_csv_num(stdout, o.exact ? (double)m.max_abs_err_psi : (double)NAN);
+    gfio_csv_num(stdout, o.exact && o.velocity ? (double)m.max_rel_err_v : (double)NAN);
+    gfio_csv_num(stdout, t1 - t0);
+    gfio_csv_str(stdout, o.start ? "outlet" : "top");
+    gfio_csv_str(stdout, o.solver ? "fixed-point" : "newton");
+    gfio_csv_num(stdout, m.interior_nodes ? (double)m.iterations / (double)m.interior_nodes : 0.0);
+    gfio_csv_num(stdout, o.exact ? (double)m.max_rel_err_p_wall : (double)NAN);
+    gfio_csv_num(stdout, o.exact ? (double)m.max_rel_err_p_axis : (double)NAN);
+    gfio_csv_num(stdout, o.exact && o.richardson ? (double)m.max_rel_err_p_wall_richardson : (double)NAN);
+    gfio_csv_num(stdout, o.exact && o.richardson ? (double)m.max_rel_err_p_axis_richardson : (double)NAN);
+    gfio_csv_num(stdout, o.velocity ? (double)m.max_abs_vn : (double)NAN);
+    gfio_csv_num(stdout, m.r_bottom > 0 ? (double)m.r_bottom : (double)NAN);
+    gfio_csv_num(stdout, (double)m.lambda);
+    printf("\n");
+    rc = 0;
+    if (o.out) {
+        if (write_nodes(&o, &m, have_rsf ? &rsf : NULL) || write_profiles(&o, &m, have_rsf ? &rsf : NULL) ||
+            write_vtk(&o, &m) || write_svgs(&o, &m, have_rsf ? &rsf : NULL))
+            rc = 1;
+        else
+            fprintf(stderr, "wrote %s/{nodes,wall,axis}.csv, mesh.vtk, mesh.svg, stress.svg,%s pressure.svg\n", o.out,
+                    o.velocity ? " velocity.svg," : "");
+    }
+    if (have_rsf) gf_rsf_destroy(&rsf);
+    gf_moc_destroy(&m);
+    return rc;
+}
