@@ -107,11 +107,20 @@
                    elastic-plastic H = Kn u w^T + Gn b b^T, gf_ds_loading its loading test
      (4.36)        gf_wall_psi               (psi_w = theta_w + psi_bar_w, passive and active)
      (4.73),(4.74) gf_stress_traction
-     (4.47)-(4.49) gf_rsf_polar_stress
-     (4.51),(4.52) gf_rsf_rhs                (right as printed; re-derived from polar equilibrium)
+     (2.24)        gf_rsf_wall_ratios        (the radial field's built-in check |s_rt/s_tt| =
+                                              tan phi_w at theta_w, from the integrated wall knot)
+     (4.47)-(4.50) gf_rsf_polar_stress, gf_rsf_eval (q = r rho g gamma; dense output)
+     (4.51),(4.52) gf_rsf_rhs                (right as printed; re-derived from polar equilibrium;
+                                              tests: Cartesian equilibrium by differences)
+     (4.53)        gf_rsf_init, gf_rsf_create (shooting on gamma(0): scan + Brent; RK4 or
+                                              DOPRI5, cubic Hermite dense output)
+     (4.54)        gf_rsf_beta_line          (the + sign is the beta family: tests check
+                                              d ln r/d theta = cot(psi_bar + pi/4 + phi/2))
      (4.55)        gf_rsf_beta_line          (composite Simpson, even panel count per node gap)
      (4.56)        gf_rsf_point
-     (4.72)        gf_rsf_velocity_h         (composite Simpson)
+     (4.72)        gf_rsf_velocity_h         (composite Simpson on the dense-output knot
+                                              intervals; right as printed, nu = 0 only: tests
+                                              check (2.21)/(2.22) by differences)
    (more rows are added with each section below)
 */
 #ifndef GRANFLOW_H
