@@ -358,20 +358,20 @@ GFDEF gf_moc_scene gf_moc_scene_defaults(void) {
    Small helpers
    ------------------------------------------------------------------------------------------ */
 
-/* rotate (c, s) = (cos t, sin t) to t + d; small d by Taylor series (no libm call). */
-GF__PRIVATE void gf__moc_rotate(gf_real *c, gf_real *s, gf_real d) {
-    gf_real cd, sd, c0 = *c, s0 = *s;
-    if (GF_FABS(d) < GF_R(0.03)) {
-        gf_real d2 = d * d;
-        /* truncation d^9/9! < 6e-20 for |d| < 0.03 */
-        sd = d * (GF_R(1.0) - d2 / GF_R(6.0) * (GF_R(1.0) - d2 / GF_R(20.0) * (GF_R(1.0) - d2 / GF_R(42.0))));
-        cd = GF_R(1.0) - d2 / GF_R(2.0) * (GF_R(1.0) - d2 / GF_R(12.0) * (GF_R(1.0) - d2 / GF_R(30.0) * (GF_R(1.0) - d2 / GF_R(56.0))));
+/* cos d, sin d for the small angle steps of the node solvers without a libm call: Taylor
+   series, truncation d^9/9! < 6e-20 for |d| < 0.03 (two terms suffice below 1e-6). */
+GF__PRIVATE void gf__moc_cis(gf_real d, gf_real *cd, gf_real *sd) {
+    gf_real d2 = d * d;
+    if (GF_FABS(d) < GF_R(1e-6)) {
+        *sd = d;
+        *cd = GF_R(1.0) - GF_R(0.5) * d2;
+    } else if (GF_FABS(d) < GF_R(0.03)) {
+        *sd = d * (GF_R(1.0) - d2 / GF_R(6.0) * (GF_R(1.0) - d2 / GF_R(20.0) * (GF_R(1.0) - d2 / GF_R(42.0))));
+        *cd = GF_R(1.0) - d2 / GF_R(2.0) * (GF_R(1.0) - d2 / GF_R(12.0) * (GF_R(1.0) - d2 / GF_R(30.0) * (GF_R(1.0) - d2 / GF_R(56.0))));
     } else {
-        sd = GF_SIN(d);
-        cd = GF_COS(d);
+        *sd = GF_SIN(d);
+        *cd = GF_COS(d);
     }
-    *c = c0 * cd - s0 * sd;
-    *s = s0 * cd + c0 * sd;
 }
 
 GF__PRIVATE gf_real gf__moc_max(gf_real a, gf_real b) { return a > b ? a : b; }
@@ -468,42 +468,55 @@ GF__PRIVATE void gf__moc_fixed_point_step(const gf__moc_k *k, const gf__moc_wn *
           ((qa + qb) * k->cphi); /* (4.33) */
 }
 
-/* Interior node R from P (alpha-parent) and Q (beta-parent). Initial guess (4.42). Stops when
-   the estimated remaining error (from the last two updates: quadratic for Newton, linear for the
-   fixed point) is below tol. Returns GF_OK, GF_ENOCONV, GF_ESINGULAR or GF_ENONFINITE. */
-GF__PRIVATE gf_status gf__moc_interior_node(const gf__moc_k *k, const gf__moc_wn *P,
-                                            const gf__moc_wn *Q, gf__moc_wn *R, int *iters) {
+/* Interior node R from P (alpha-parent) and Q (beta-parent). Initial guess: the parallelogram
+   rule p, psi = P + Q - S from the opposite corner S of the characteristic quadrilateral when S
+   is given (second-order accurate, one iteration fewer than (4.42)), else the midpoint (4.42).
+   Stops when the estimated remaining error (from the last two updates: quadratic for Newton,
+   linear for the fixed point) is below tol. Returns GF_OK, GF_ENOCONV, GF_ESINGULAR or
+   GF_ENONFINITE. */
+GF__PRIVATE gf_status gf__moc_interior_solve(const gf__moc_k *k, const gf__moc_wn *P,
+                                             const gf__moc_wn *Q, gf_real p0, gf_real psi0,
+                                             gf__moc_wn *R, int *iters) {
     gf__moc_ns s;
     gf_real a, b, D, e_prev = GF_R(0.0);
     int it;
-    s.p = GF_R(0.5) * (P->p + Q->p); /* (4.42) */
-    s.psi = GF_R(0.5) * (P->psi + Q->psi);
+    s.p = p0;
+    s.psi = psi0;
     a = GF_R(0.5) * (P->psi + s.psi) - k->eps;
     b = GF_R(0.5) * (Q->psi + s.psi) + k->eps;
     s.ca = GF_COS(a);
     s.sa = GF_SIN(a);
     s.cb = GF_COS(b);
     s.sb = GF_SIN(b);
-    D = GF_SIN(GF_R(0.5) * (P->psi - Q->psi) - GF_R(2.0) * k->eps); /* sin(a - b) */
+    D = s.sa * s.cb - s.ca * s.sb; /* sin(a - b), independent of psi_R */
+    *iters = 0;
     if (!(GF_FABS(D) > GF_R(1e-3))) return GF_ESINGULAR;
     for (it = 1; it <= k->max_iter; it++) {
-        gf_real dp, dpsi, e, est;
+        gf_real dp, dpsi, e, est, cd, sd, t;
         if (k->solver == GF_MOC_FIXED_POINT) {
             gf_real pn, psin;
             gf__moc_fixed_point_step(k, P, Q, &s, D, &pn, &psin);
             dp = pn - s.p;
             dpsi = psin - s.psi;
-        } else {
-            gf_real F[2], J[4];
+        } else { /* Newton: J (dp, dpsi) = -F by Cramer's rule */
+            gf_real F[2], J[4], det;
             gf__moc_interior_residual(k, P, Q, &s, D, F, J);
-            if (gf_solve2(J[0], J[1], J[2], J[3], -F[0], -F[1], &dp, &dpsi) != GF_OK)
+            det = J[0] * J[3] - J[1] * J[2];
+            if (!(GF_FABS(det) > GF_REAL_EPSILON * (GF_FABS(J[0] * J[3]) + GF_FABS(J[1] * J[2]))))
                 return GF_ESINGULAR;
+            dp = (-F[0] * J[3] + J[1] * F[1]) / det;
+            dpsi = (-J[0] * F[1] + F[0] * J[2]) / det;
         }
         if (!GF_ISFINITE(dp) || !GF_ISFINITE(dpsi)) return GF_ENONFINITE;
         s.p += dp;
         s.psi += dpsi;
-        gf__moc_rotate(&s.ca, &s.sa, GF_R(0.5) * dpsi);
-        gf__moc_rotate(&s.cb, &s.sb, GF_R(0.5) * dpsi);
+        gf__moc_cis(GF_R(0.5) * dpsi, &cd, &sd); /* a and b both turn by dpsi/2 */
+        t = s.ca * cd - s.sa * sd;
+        s.sa = s.sa * cd + s.ca * sd;
+        s.ca = t;
+        t = s.cb * cd - s.sb * sd;
+        s.sb = s.sb * cd + s.cb * sd;
+        s.cb = t;
         e = gf__moc_max(GF_FABS(dp) / gf__moc_max(GF_FABS(s.p), GF_REAL_EPSILON), GF_FABS(dpsi));
         if (e <= k->tol) est = e;
         else if (it >= 2 && e < e_prev) {
@@ -528,6 +541,22 @@ GF__PRIVATE gf_status gf__moc_interior_node(const gf__moc_k *k, const gf__moc_wn
     }
     *iters = k->max_iter;
     return GF_ENOCONV;
+}
+
+GF__PRIVATE gf_status gf__moc_interior_node(const gf__moc_k *k, const gf__moc_wn *P,
+                                            const gf__moc_wn *Q, const gf__moc_wn *S,
+                                            gf__moc_wn *R, int *iters) {
+    gf_status st;
+    int it2 = 0;
+    if (S) {
+        st = gf__moc_interior_solve(k, P, Q, P->p + Q->p - S->p, P->psi + Q->psi - S->psi, R, iters);
+        if (st == GF_OK || st == GF_ESINGULAR) return st;
+    } else
+        *iters = 0;
+    /* (4.42) */
+    st = gf__moc_interior_solve(k, P, Q, GF_R(0.5) * (P->p + Q->p), GF_R(0.5) * (P->psi + Q->psi), R, &it2);
+    *iters += it2;
+    return st;
 }
 
 /* ---------------------------------------------------------------------------------------------
@@ -771,11 +800,12 @@ GF__PRIVATE gf_status gf__moc_region_stress(gf__moc_run *run, const gf__moc_regi
         if (run->track) gf__moc_track_stress(run, &R);
         for (kk = 1; kk <= n - j; kk++) {
             const gf__moc_wn *Fp = GF__MOC_W(run, j - 1, kk + 1), *Op = GF__MOC_W(run, j, kk - 1);
+            const gf__moc_wn *S = GF__MOC_W(run, j - 1, kk); /* front: the slot R replaces */
             memset(&R, 0, sizeof R);
             if (rg->f_alpha) {
-                st = gf__moc_interior_node(k, Fp, Op, &R, &it);
+                st = gf__moc_interior_node(k, Fp, Op, S, &R, &it);
             } else {
-                st = gf__moc_interior_node(k, Op, Fp, &R, &it);
+                st = gf__moc_interior_node(k, Op, Fp, S, &R, &it);
                 if (st == GF_OK) { /* R.sf holds s_alpha (from Op), R.so s_beta (from Fp) */
                     gf_real t = R.sf;
                     R.sf = R.so;

@@ -47,7 +47,7 @@ static void test_defaults_and_validation(void) {
     gf_moc_destroy(&m);
     b = s; b.theta_w = 0.0;
     GFT_CHECK(gf_moc_create(&b, NULL, &m) == GF_EINVAL && strstr(m.why, "theta_w"), "theta_w 0: %s", m.why);
-    b = s; b.phi = NAN;
+    b = s; b.phi = (gf_real)NAN;
     GFT_CHECK(gf_moc_create(&b, NULL, &m) == GF_EINVAL && strstr(m.why, "phi"), "phi NaN");
     b = s; b.n = -3;
     GFT_CHECK(gf_moc_create(&b, NULL, &m) == GF_EINVAL && strstr(m.why, "n ="), "n < 0");
@@ -102,8 +102,8 @@ static void test_node_solvers(void) {
     kf.solver = GF_MOC_FIXED_POINT;
     exact_pq(&rsf, 5.0, 0.10, sc.rho * sc.g, &P);
     exact_pq(&rsf, 5.1, 0.12, sc.rho * sc.g, &Q);
-    GFT_CHECK(gf__moc_interior_node(&k, &P, &Q, &Rn, &itn) == GF_OK, "Newton");
-    GFT_CHECK(gf__moc_interior_node(&kf, &P, &Q, &Rf, &itf) == GF_OK, "fixed point");
+    GFT_CHECK(gf__moc_interior_node(&k, &P, &Q, NULL, &Rn, &itn) == GF_OK, "Newton");
+    GFT_CHECK(gf__moc_interior_node(&kf, &P, &Q, NULL, &Rf, &itf) == GF_OK, "fixed point");
     /* same discrete equations: agreement to rounding (a few ulps of p ~ 1e5 Pa) */
     GFT_REL(Rf.p, Rn.p, 1e-13, "p: fixed point = Newton");
     GFT_NEAR(Rf.psi, Rn.psi, 1e-13, "psi: fixed point = Newton");
@@ -410,7 +410,7 @@ static void test_user_curve(void) {
     for (i = 0; i < a.n_wall; i++) d = fmax(d, fabs(a.wall[i].p - b.wall[i].p) / a.wall[i].p + fabs(a.wall[i].v_beta - b.wall[i].v_beta));
     GFT_CHECK(d < 1e-13, "same march from the same curve: %.2e", d);
     /* a non-finite point is refused */
-    p[3] = NAN;
+    p[3] = (gf_real)NAN;
     GFT_CHECK(gf_moc_create(&s, NULL, &b) == GF_EINVAL && strstr(b.why, "point 3"), "NaN on the curve: %s", b.why);
     gf_moc_destroy(&a);
     gf_moc_destroy(&b);
