@@ -259,6 +259,28 @@ GFDEF gf_status gf_fem_rcm_profile(const gf_fem_rcm_desc *d, const int *new_of_o
                      Coulomb wall friction by stick/slip iteration with the slip friction force
                      in the matrix.
 
+   EXAMPLE: the static filling state of the thesis silo (Table 5.2, Fig. 5.8)
+     gf_fem_silo_geometry g = gf_fem_silo_geometry_defaults();  // b 2, bin 8, hopper 30 deg
+     gf_fem_static_params p = gf_fem_static_params_defaults();  // Table 5.2, mu_w 0.25
+     gf_fem_static_config c = {0};                              // zero = default numerics
+     gf_fem_mesh m;
+     gf_fem_static s;
+     int w;
+     if (gf_fem_mesh_silo_create(&g, NULL, &m) != GF_OK) { puts(m.why); return 1; }
+     if (gf_fem_static_create(&m, &p, &c, NULL, &s) != GF_OK) { puts(s.why); return 1; }
+     if (gf_fem_static_solve(&s) != GF_OK) puts(s.why);
+     for (w = 0; w < s.nwall; w++)   // wall pressure from the outlet up
+         printf("%g %g\n", s.mesh->y[s.wall_node[w]], s.wall_sigma_n[w]);
+     gf_fem_static_destroy(&s);
+     gf_fem_mesh_destroy(&m);
+
+   FOR A DYNAMIC (DISCHARGE) CODE built on these pieces: gf_fem_node_frames(m, 0, ...) opens the
+   outlet; gf_fem_q4_rotate turns any element matrix/vector to the wall frames; the equation
+   numbering of gf_fem_static (eq_[2n + k], k = 0: x or un, k = 1: y or ut; negative =
+   constrained) and its Gauss-point stresses sigma[27 e + 3 gp + c] are the initial state;
+   gf_fem_stress_update is the rate-free part of (5.36). The slip-row trick (row_t - s mu_w
+   row_n) applies to any matrix whose normal rows give the wall reaction.
+
    Gauss point order everywhere: gp = 3*j + i, xi = g[i], eta = g[j], g = (-sqrt(3/5), 0,
    +sqrt(3/5)); gp 4 is the centroid (xi = eta = 0), so "centroid stress" = Gauss point 4.
    Element DOF order (5.41): (u1x, u1y, u2x, u2y, u3x, u3y, u4x, u4y), nodes counter-clockwise.
@@ -278,6 +300,30 @@ GFDEF gf_status gf_fem_rcm_profile(const gf_fem_rcm_desc *d, const int *new_of_o
    reaction is tensile (R_n > 0, pulls on the wall) carries no friction.
    The closed outlet of static filling (and the flat floor of a flat-bottomed bin) is a
    FRICTIONLESS floor: v_y = 0 only. Corners floor/axis and floor/wall are fixed (u = 0). */
+
+/* EQUATION INDEX (elements and static silo; thesis equation -> function)
+     (5.5),(5.6),(5.14)  Coulomb wall friction: gf__fem_static_matrix (slip rows
+                         row_t - s mu_w row_n), gf__fem_static_contact (stick/slip/tension
+                         states), wall stresses in gf_fem_static_solve
+     (5.7),(5.22)        no penetration through rotated test functions: gf_fem_node_frames,
+                         gf_fem_wall_tangent, gf_fem_q4_rotate
+     (5.12),(5.13)       axis u_x = 0, closed outlet u_y = 0 (frictionless floor), top traction:
+                         gf_fem_node_frames, gf__fem_static_loads
+     (5.33),(5.54)       internal force r = int B^T sigma: gf_fem_q4_internal_force
+     (5.34),(5.55)       body force p = int phi^T X: gf_fem_q4_body_force
+     (5.38)-(5.39), sec. 5.5 shape functions: gf_fem_q4_shape
+     (5.46)              B (engineering shear): gf_fem_q4_b, strains gf_fem_q4_strains
+     (5.47)-(5.49)       Jacobian, inverse, det J > 0 check: gf_fem_q4_jacobian, gf_fem_mesh_check
+     (5.50), Table 5.1   3x3 Gauss: gf_fem_gauss3
+     (5.53)              K = int B^T C B (any C, also non-symmetric H): gf_fem_q4_stiffness
+     (5.57)-(5.60)       consistent edge loads of a linear traction: gf_fem_edge_load
+     (5.63), static case modified Newton-Raphson, A = elastic K (constant stiffness, not the
+                         printed A = K^(n+1): H is indefinite, DESIGN sec. 6): gf_fem_static_solve
+     (3.52) + sec. 3.3   Gauss-point stress update (elastic D, double-shearing H, drift
+                         correction): gf_fem_stress_update
+   Deviations from the thesis, on purpose: (5.63)'s convergence test on ||da||/||a|| is replaced
+   by the force residual ||r - p||_inf <= rtol ||p||_inf (DESIGN sec. 6); stresses are kept at
+   the 9 Gauss points (the centroid is Gauss point 4, the thesis's output point). */
 
 /* Node tags (bit flags; a corner node carries two). */
 #define GF_FEM_TAG_AXIS 1u        /* x = 0, axis of symmetry: v_x = 0, sigma_xy = 0 */
@@ -386,7 +432,18 @@ typedef enum gf_fem_node_kind {
 GFDEF gf_status gf_fem_node_frames(const gf_fem_mesh *m, int outlet_closed, int *kind,
                                    gf_real *nrm, gf_real *len, int *nwall);
 
+/* Unit tangent t up the wall from the outward normal n (t = (-n_y, n_x), turned so t_y > 0). */
+GFDEF void gf_fem_wall_tangent(const gf_real n[2], gf_real t[2]);
+/* Rotate an element matrix to the wall frames (5.22): ke := T^T ke T with T = diag(T_a),
+   T_a = [n_a t_a] (columns) where kind[node_a] == GF_FEM_NODE_WALL, the identity elsewhere; the
+   local DOFs of a wall node become (un, ut). nodes = the element's 4 node indices, kind/nrm as
+   filled by gf_fem_node_frames. fe (8 entries, NULL allowed) is rotated the same way:
+   fe := T^T fe. Any DOF-major 8x8 element matrix works (K, M, C of a dynamic code). */
+GFDEF void gf_fem_q4_rotate(const int nodes[4], const int *kind, const gf_real *nrm,
+                            gf_real ke[64], gf_real fe[8]);
+
 /* ---- static filling ----------------------------------------------------------------------- */
+
 /* Physical parameters: no silent defaults; gf_fem_static_params_defaults() = Table 5.2. */
 typedef struct gf_fem_static_params {
     gf_real rho;          /* density (kg/m^3) > 0 */
@@ -403,6 +460,20 @@ typedef struct gf_fem_static_params {
 /* Table 5.2: rho 1800, E 50 MPa, Poisson 0.3, phi 30 deg, dilatancy 0, mu_w 0.25, g 9.81,
    no surcharge, elastic-plastic. */
 GFDEF gf_fem_static_params gf_fem_static_params_defaults(void);
+
+/* Stress update at one Gauss point (sec. 3.3 and 5.1, a static increment):
+   sig = sig0 + the stress increment of the strain increment deps = (dxx, dyy, 2dxy).
+   Elastic predictor sig0 + D deps (d = the elastic D of gf_elastic_matrix); where the trial
+   state leaves the Mohr-Coulomb cone (f > yield_tol (|sig0| + |trial|), 1-norms), the elastic
+   part up to the cone (bisection: f is convex along the segment), then the rest in `substeps`
+   equal sub-increments with the double-shearing tangent H (gf_ds_tangent; D where
+   gf_ds_loading says unloading, and at the apex), each followed by the return to the yield
+   surface gf_mc_return (drift correction). par->elastic: the predictor only. Uses E, poisson,
+   phi, dilatancy, elastic of par. Returns 1 when the point ends plastic (on the cone), else 0.
+   Small strain: no Jaumann rotation term (a dynamic code adds sigma w - w sigma itself). */
+GFDEF int gf_fem_stress_update(const gf_fem_static_params *par, const gf_real d[9], int substeps,
+                               gf_real yield_tol, const gf_real sig0[3], const gf_real deps[3],
+                               gf_real sig[3]);
 
 /* Numerical options: zero = default (applied in gf__fem_static_config_resolve only):
      storage      GF_FEM_BANDED (dense, banded, skyline; skyline factors LDL^T when mu_w = 0)
@@ -2238,14 +2309,15 @@ GFDEF void gf_fem_mesh_destroy(gf_fem_mesh *m) {
 /* ---- Q4 element -------------------------------------------------------------------------------- */
 
 GFDEF void gf_fem_gauss3(int i, gf_real *point, gf_real *weight) {
-    /* Table 5.1: +-sqrt(3/5) with 5/9, 0 with 8/9 */
-    static const double pt[3] = {-0.77459666924148337704, 0.0, 0.77459666924148337704};
-    static const double wt[3] = {0.55555555555555555556, 0.88888888888888888889,
-                                 0.55555555555555555556};
-    if (i < 0) i = 0;
-    if (i > 2) i = 2;
-    if (point) *point = (gf_real)pt[i];
-    if (weight) *weight = (gf_real)wt[i];
+    /* Table 5.1: -+sqrt(3/5) with weight 5/9, 0 with 8/9 (no static table: reentrant) */
+    gf_real pt = GF_R(0.0), wt = GF_R(8.0) / GF_R(9.0);
+    if (i <= 0 || i >= 2) {
+        pt = GF_SQRT(GF_R(0.6));
+        if (i <= 0) pt = -pt;
+        wt = GF_R(5.0) / GF_R(9.0);
+    }
+    if (point) *point = pt;
+    if (weight) *weight = wt;
 }
 
 GFDEF void gf_fem_q4_shape(gf_real xi, gf_real eta, gf_real n[4], gf_real dn_dxi[4],
@@ -2522,14 +2594,42 @@ GFDEF gf_status gf_fem_node_frames(const gf_fem_mesh *m, int outlet_closed, int 
     return GF_OK;
 }
 
-/* Unit tangent up the wall from the outward normal: t = (-n_y, n_x) turned so that t_y > 0 (a
-   horizontal wall normal component ...: t_x > 0 breaks the tie). */
-GF__PRIVATE void gf__fem_tangent(const gf_real *n, gf_real *t) {
+GFDEF void gf_fem_wall_tangent(const gf_real n[2], gf_real t[2]) {
     t[0] = -n[1];
     t[1] = n[0];
-    if (t[1] < GF_R(0.0) || (t[1] == GF_R(0.0) && t[0] < GF_R(0.0))) {
+    if (t[1] < GF_R(0.0) || (t[1] == GF_R(0.0) && t[0] < GF_R(0.0))) { /* tie: t_x > 0 */
         t[0] = -t[0];
         t[1] = -t[1];
+    }
+}
+
+
+GFDEF void gf_fem_q4_rotate(const int nodes[4], const int *kind, const gf_real *nrm,
+                            gf_real ke[64], gf_real fe[8]) {
+    int a, r, c;
+    for (a = 0; a < 4; a++) {
+        int n = nodes[a];
+        gf_real t[2];
+        const gf_real *nv = nrm + 2 * n;
+        if (kind[n] != GF_FEM_NODE_WALL) continue;
+        gf_fem_wall_tangent(nv, t);
+        if (ke) {
+            for (c = 0; c < 8; c++) { /* rows 2a, 2a+1 <- T_a^T rows */
+                gf_real x0 = ke[(2 * a) * 8 + c], y0 = ke[(2 * a + 1) * 8 + c];
+                ke[(2 * a) * 8 + c] = nv[0] * x0 + nv[1] * y0;
+                ke[(2 * a + 1) * 8 + c] = t[0] * x0 + t[1] * y0;
+            }
+            for (r = 0; r < 8; r++) { /* columns 2a, 2a+1 <- T_a columns */
+                gf_real x0 = ke[r * 8 + 2 * a], y0 = ke[r * 8 + 2 * a + 1];
+                ke[r * 8 + 2 * a] = nv[0] * x0 + nv[1] * y0;
+                ke[r * 8 + 2 * a + 1] = t[0] * x0 + t[1] * y0;
+            }
+        }
+        if (fe) {
+            gf_real x0 = fe[2 * a], y0 = fe[2 * a + 1];
+            fe[2 * a] = nv[0] * x0 + nv[1] * y0;
+            fe[2 * a + 1] = t[0] * x0 + t[1] * y0;
+        }
     }
 }
 
@@ -2989,7 +3089,7 @@ GF__PRIVATE gf_real gf__fem_wall_mu(const gf_fem_static *s, int w) {
    (DESIGN sec. 6: never factor the indefinite double-shearing tangent). */
 GF__PRIVATE gf_status gf__fem_static_matrix(gf_fem_static *s, const gf_real dmat[9]) {
     const gf_fem_mesh *m = s->mesh;
-    int e, a, b, r, c;
+    int e, a, b, r;
     gf_status st;
     gf_fem_matrix_zero(&s->a_);
     for (e = 0; e < m->nelems; e++) {
@@ -3003,23 +3103,7 @@ GF__PRIVATE gf_status gf__fem_static_matrix(gf_fem_static *s, const gf_real dmat
         }
         /* K' = T^T K T, T = diag(T_a), T_a = [n t] at wall nodes, I elsewhere */
         for (r = 0; r < 64; r++) kr[r] = ke[r];
-        for (a = 0; a < 4; a++) {
-            int n = m->elem[4 * e + a];
-            gf_real t[2];
-            const gf_real *nv = s->nrm_ + 2 * n;
-            if (s->kind_[n] != GF_FEM_NODE_WALL) continue;
-            gf__fem_tangent(nv, t);
-            for (c = 0; c < 8; c++) { /* rows 2a, 2a+1 <- T_a^T rows */
-                gf_real x0 = kr[(2 * a) * 8 + c], y0 = kr[(2 * a + 1) * 8 + c];
-                kr[(2 * a) * 8 + c] = nv[0] * x0 + nv[1] * y0;
-                kr[(2 * a + 1) * 8 + c] = t[0] * x0 + t[1] * y0;
-            }
-            for (r = 0; r < 8; r++) { /* columns 2a, 2a+1 <- T_a columns */
-                gf_real x0 = kr[r * 8 + 2 * a], y0 = kr[r * 8 + 2 * a + 1];
-                kr[r * 8 + 2 * a] = nv[0] * x0 + nv[1] * y0;
-                kr[r * 8 + 2 * a + 1] = t[0] * x0 + t[1] * y0;
-            }
-        }
+        gf_fem_q4_rotate(m->elem + 4 * e, s->kind_, s->nrm_, kr, NULL);
         for (a = 0; a < 4; a++) {
             int n = m->elem[4 * e + a], w = s->wall_of_node_[n];
             gf_real smu;
@@ -3050,16 +3134,12 @@ GF__PRIVATE gf_status gf__fem_static_matrix(gf_fem_static *s, const gf_real dmat
     return st;
 }
 
-/* Stress update at one Gauss point (sec. 3.3, 5.1): elastic predictor sigma0 + D deps; where the
-   trial state leaves the Mohr-Coulomb cone, the elastic part up to the cone, then the rest
-   integrated with the double-shearing tangent H in `substeps` sub-increments (D where the
-   increment unloads, a^T D deps <= 0), each followed by the return to the yield surface (drift
-   correction). Returns 1 when the point ends plastic. */
-GF__PRIVATE int gf__fem_gp_update(const gf_fem_static *s, const gf_real dmat[9],
-                                  const gf_real sig0[3], const gf_real deps[3], gf_real sig[3]) {
-    const gf_fem_static_params *p = &s->par;
+GFDEF int gf_fem_stress_update(const gf_fem_static_params *p, const gf_real dmat[9], int substeps,
+                               gf_real yield_tol, const gf_real sig0[3], const gf_real deps[3],
+                               gf_real sig[3]) {
     gf_real dsig[3], trial[3], ftr, f0, pref, alpha, lo, hi, de[3], h[9], t[3];
     int i, k, it;
+    if (substeps < 1) substeps = 1;
     for (i = 0; i < 3; i++)
         dsig[i] = dmat[3 * i] * deps[0] + dmat[3 * i + 1] * deps[1] + dmat[3 * i + 2] * deps[2];
     for (i = 0; i < 3; i++) sig[i] = trial[i] = sig0[i] + dsig[i];
@@ -3068,11 +3148,11 @@ GF__PRIVATE int gf__fem_gp_update(const gf_fem_static *s, const gf_real dmat[9],
            GF_FABS(sig0[1]) + GF_FABS(sig0[2]);
     if (!(pref > GF_R(0.0))) return 0;
     ftr = gf_mc_yield(trial, p->phi);
-    if (ftr <= s->cfg.yield_tol * pref) return 0;
+    if (ftr <= yield_tol * pref) return 0;
     /* fraction alpha of the increment that stays elastic: f(sig0 + alpha dsig) = 0 */
     f0 = gf_mc_yield(sig0, p->phi);
     alpha = GF_R(0.0);
-    if (f0 < -s->cfg.yield_tol * pref) {
+    if (f0 < -yield_tol * pref) {
         lo = GF_R(0.0);
         hi = GF_R(1.0);
         for (it = 0; it < 60; it++) { /* bisection: f is convex along the line, one root */
@@ -3087,9 +3167,9 @@ GF__PRIVATE int gf__fem_gp_update(const gf_fem_static *s, const gf_real dmat[9],
     }
     for (i = 0; i < 3; i++) {
         sig[i] = sig0[i] + alpha * dsig[i];
-        de[i] = (GF_R(1.0) - alpha) * deps[i] / (gf_real)s->cfg.substeps;
+        de[i] = (GF_R(1.0) - alpha) * deps[i] / (gf_real)substeps;
     }
-    for (k = 0; k < s->cfg.substeps; k++) {
+    for (k = 0; k < substeps; k++) {
         int use_h = gf_ds_loading(sig, de, p->E, p->poisson, p->phi, p->dilatancy, GF_R(0.0)) == 1;
         /* at a singular H (apex, Gn unbounded) gf_ds_tangent writes D: use it then */
         if (use_h) gf_ds_tangent(sig, p->E, p->poisson, p->phi, p->dilatancy, h);
@@ -3121,7 +3201,8 @@ GF__PRIVATE gf_status gf__fem_static_internal(gf_fem_static *s, const gf_real dm
         if (st != GF_OK) return st;
         for (gp = 0; gp < 9; gp++) {
             int g = 9 * e + gp;
-            int pl = gf__fem_gp_update(s, dmat, s->sigma0_ + 3 * g, eps + 3 * gp, s->sigma + 3 * g);
+            int pl = gf_fem_stress_update(&s->par, dmat, s->cfg.substeps, s->cfg.yield_tol,
+                                          s->sigma0_ + 3 * g, eps + 3 * gp, s->sigma + 3 * g);
             s->plastic[g] = (unsigned char)(pl || (s->plastic0_[g] &&
                                                    !(gf_mc_yield(s->sigma + 3 * g, s->par.phi) <
                                                      -s->cfg.yield_tol *
@@ -3154,7 +3235,7 @@ GF__PRIVATE gf_real gf__fem_static_residual(gf_fem_static *s, gf_real lambda) {
         s->reaction[2 * n + 1] = gy;
         if (w >= 0) {
             gf_real t[2], gn, gt, r;
-            gf__fem_tangent(s->nrm_ + 2 * n, t);
+            gf_fem_wall_tangent(s->nrm_ + 2 * n, t);
             gn = s->nrm_[2 * n] * gx + s->nrm_[2 * n + 1] * gy;
             gt = t[0] * gx + t[1] * gy;
             r = s->wall_state[w] == GF_FEM_WALL_STICK ? GF_R(0.0) : gt - gf__fem_wall_mu(s, w) * gn;
@@ -3183,7 +3264,7 @@ GF__PRIVATE void gf__fem_static_apply(gf_fem_static *s) {
             gf_real t[2], d = s->du_[qy];
             int w = s->wall_of_node_[n];
             if (s->wall_state[w] == GF_FEM_WALL_STICK) continue;
-            gf__fem_tangent(s->nrm_ + 2 * n, t);
+            gf_fem_wall_tangent(s->nrm_ + 2 * n, t);
             s->u[2 * n] += d * t[0];
             s->u[2 * n + 1] += d * t[1];
             continue;
@@ -3199,7 +3280,7 @@ GF__PRIVATE int gf__fem_static_contact(gf_fem_static *s, gf_real ftol) {
     for (w = 0; w < s->nwall; w++) {
         int n = s->wall_node[w], st = s->wall_state[w], ns = st, sg = s->slip_sign_[w];
         gf_real t[2], rn, rt, nf, dut;
-        gf__fem_tangent(s->nrm_ + 2 * n, t);
+        gf_fem_wall_tangent(s->nrm_ + 2 * n, t);
         rn = s->nrm_[2 * n] * s->reaction[2 * n] + s->nrm_[2 * n + 1] * s->reaction[2 * n + 1];
         rt = t[0] * s->reaction[2 * n] + t[1] * s->reaction[2 * n + 1];
         nf = -rn; /* compressive normal force */
@@ -3315,7 +3396,7 @@ GFDEF gf_status gf_fem_static_solve(gf_fem_static *s) {
     for (i = 0; i < s->nwall; i++) {
         int n = s->wall_node[i];
         gf_real t[2], rn, rt, l = s->len_[n];
-        gf__fem_tangent(s->nrm_ + 2 * n, t);
+        gf_fem_wall_tangent(s->nrm_ + 2 * n, t);
         rn = s->nrm_[2 * n] * s->reaction[2 * n] + s->nrm_[2 * n + 1] * s->reaction[2 * n + 1];
         rt = t[0] * s->reaction[2 * n] + t[1] * s->reaction[2 * n + 1];
         s->wall_sigma_n[i] = -rn / l;

@@ -266,6 +266,136 @@ static void test_plastic_filling(void) {
     gf_fem_mesh_destroy(&m);
 }
 
+/* A very rough wall (mu_w = 2) on a flat-bottomed bin: adhesion near the floor, where the
+   Coulomb inequality |sigma_t| < mu_w sigma_n holds; equality at slipping nodes; the section
+   identity still holds. */
+static void test_adhesion_states(void) {
+    gf_fem_silo_geometry g = bin(1.0, 8.0, 8, 64);
+    gf_fem_static_params p = elastic_params(2.0);
+    gf_fem_static s;
+    gf_fem_mesh m;
+    int w, nstick = 0, nslip = 0;
+    GFT_CHECK(gf_fem_mesh_silo_create(&g, NULL, &m) == GF_OK, "mesh");
+    GFT_CHECK(gf_fem_static_create(&m, &p, NULL, NULL, &s) == GF_OK, "create: %s", s.why);
+    GFT_CHECK(gf_fem_static_solve(&s) == GF_OK, "solve: %s", s.why);
+    for (w = 0; w < s.nwall; w++) {
+        double sn = (double)s.wall_sigma_n[w], st = (double)s.wall_sigma_t[w];
+        if (s.wall_state[w] == GF_FEM_WALL_STICK) {
+            nstick++;
+            /* tolerance: the state test's force tolerance, ~1e-9 of the nodal load */
+            GFT_CHECK(fabs(st) <= 2.0 * sn * (1 + 1e-9) && sn > 0, "adhesion node %d: %g %g", w,
+                      st, sn);
+        } else if (s.wall_state[w] == GF_FEM_WALL_SLIP) {
+            nslip++;
+            GFT_REL(st, 2.0 * sn, 1e-10, "slip: tau = mu_w sigma_n");
+        } else {
+            GFT_CHECK(sn <= 0 && fabs(st) <= 1e-9 * (double)s.weight, "tension node %d", w);
+        }
+    }
+    GFT_CHECK(nstick >= 3 && nslip > 10, "states: %d adhesion, %d slip", nstick, nslip);
+    GFT_CHECK(s.contact_passes <= 6, "contact passes %d", s.contact_passes);
+    printf("# mu_w = 2 flat bin: %d adhesion, %d slip nodes, %d contact passes\n", nstick, nslip,
+           s.contact_passes);
+    check_sections(&s, "rough bin mu_w 2");
+    gf_fem_static_destroy(&s);
+    gf_fem_mesh_destroy(&m);
+}
+
+/* A caller-supplied (non-generated) mesh: the generator's arrays copied and the interior nodes
+   of the gravity column displaced vertically by a smooth map (columns stay vertical lines, so
+   the 1D exact solution is still representable... only nodally: we check equilibrium, not
+   exactness): reaction = weight, and the section helpers say GF_EUNSUPPORTED. */
+static void test_caller_mesh(void) {
+    gf_fem_silo_geometry g = bin(1.0, 4.0, 3, 8);
+    gf_fem_static_params p = elastic_params(0.3);
+    gf_fem_mesh gm, m;
+    gf_fem_static s;
+    gf_real x[36], y[36];
+    int n;
+    double ry = 0, area = 4.0;
+    gf_real sec, wall, load;
+    GFT_CHECK(gf_fem_mesh_silo_create(&g, NULL, &gm) == GF_OK, "mesh");
+    GFT_CHECK(gm.nnodes == 36, "nodes %d", gm.nnodes);
+    m = gm;
+    m.mem_ = NULL;
+    m.nx = m.nrows = m.transition_row = 0;
+    for (n = 0; n < 36; n++) {
+        int i = n % 4, j = n / 4;
+        x[n] = gm.x[n];
+        y[n] = gm.y[n];
+        if (i > 0 && i < 3 && j > 0 && j < 8) { /* shift interior nodes: a distorted mesh */
+            x[n] += (gf_real)0.05 * (gf_real)((i + j) % 2 ? 1 : -1);
+            y[n] += (gf_real)0.08 * (gf_real)((i * j) % 2 ? 1 : -1);
+        }
+    }
+    m.x = x;
+    m.y = y;
+    GFT_CHECK(gf_fem_static_create(&m, &p, NULL, NULL, &s) == GF_OK, "create: %s", s.why);
+    GFT_CHECK(gf_fem_static_solve(&s) == GF_OK, "solve: %s", s.why);
+    for (n = 0; n < 36; n++) ry += (double)s.reaction[2 * n + 1];
+    GFT_REL(ry, (double)(p.rho * p.g) * area, 1e-10, "reaction = weight (distorted mesh)");
+    GFT_CHECK(gf_fem_static_section(&s, 1, &sec, &wall, &load) == GF_EUNSUPPORTED, "section");
+    gf_fem_static_destroy(&s);
+    /* an inverted element in a caller mesh: GF_EMESH naming it */
+    y[5] = 2.0; /* node (1,1) above node (1,2) */
+    GFT_CHECK(gf_fem_static_create(&m, &p, NULL, NULL, &s) == GF_EMESH && strstr(s.why, "element"),
+              "inverted: %s", s.why);
+    gf_fem_mesh_destroy(&gm);
+}
+
+/* The Gauss-point stress update: an elastic increment is D deps exactly; a loading increment
+   from a state on the cone ends on the cone (drift correction: |f| <= 1e-9 * 2p); an increment
+   from inside that crosses the cone ends on it. */
+static void test_stress_update(void) {
+    gf_fem_static_params p = gf_fem_static_params_defaults();
+    gf_real D[9], s0[3], de[3], s1[3];
+    double pm;
+    int pl;
+    GFT_CHECK(gf_elastic_matrix(p.E, p.poisson, D) == GF_OK, "D");
+    s0[0] = -10000; s0[1] = -20000; s0[2] = 0; /* K0 = 0.5 > Ka = 1/3: inside the cone */
+    de[0] = 1e-6; de[1] = -2e-6; de[2] = 0;
+    pl = gf_fem_stress_update(&p, D, 8, 1e-9, s0, de, s1);
+    GFT_CHECK(pl == 0, "small increment should stay elastic");
+    GFT_REL(s1[1], s0[1] + D[3] * de[0] + D[4] * de[1], 1e-12, "elastic syy");
+    de[0] = 2e-4; de[1] = -2e-4; de[2] = 5e-5; /* strong shear: crosses the cone */
+    pl = gf_fem_stress_update(&p, D, 8, 1e-9, s0, de, s1);
+    pm = -0.5 * (double)(s1[0] + s1[1]);
+    GFT_CHECK(pl == 1 && pm > 0, "plastic %d p %g", pl, pm);
+    GFT_NEAR(gf_mc_yield(s1, p.phi), 0, 1e-9 * 2 * pm, "on the cone after crossing");
+    s0[0] = s1[0]; s0[1] = s1[1]; s0[2] = s1[2];
+    pl = gf_fem_stress_update(&p, D, 8, 1e-9, s0, de, s1);
+    pm = -0.5 * (double)(s1[0] + s1[1]);
+    GFT_CHECK(pl == 1, "loading from the cone stays plastic");
+    GFT_NEAR(gf_mc_yield(s1, p.phi), 0, 1e-9 * 2 * pm + 1e-9, "on the cone after loading");
+}
+
+/* Rotated frames: T^T K T with T orthogonal preserves the eigenvalues, so the trace of K and
+   u^T K u for u = T u' agree; rotating a load vector keeps its length. */
+static void test_rotation(void) {
+    gf_real xe[4] = {0, 1, 1, 0}, ye[4] = {0, 0, 1.2, 1}, D[9], ke[64], kr[64], fe[8], fr[8];
+    int nodes[4] = {0, 1, 2, 3}, kind[4] = {GF_FEM_NODE_FREE, GF_FEM_NODE_WALL,
+                                             GF_FEM_NODE_WALL, GF_FEM_NODE_FREE};
+    gf_real nrm[8] = {0, 0, 0.8, -0.6, 1, 0, 0, 0};
+    double tr0 = 0, tr1 = 0, l0 = 0, l1 = 0;
+    int i;
+    GFT_CHECK(gf_elastic_matrix(1e6, 0.3, D) == GF_OK, "D");
+    GFT_CHECK(gf_fem_q4_stiffness(xe, ye, D, ke) == GF_OK, "K");
+    for (i = 0; i < 64; i++) kr[i] = ke[i];
+    for (i = 0; i < 8; i++) fe[i] = fr[i] = (gf_real)(i + 1);
+    gf_fem_q4_rotate(nodes, kind, nrm, kr, fr);
+    for (i = 0; i < 8; i++) {
+        tr0 += (double)ke[9 * i];
+        tr1 += (double)kr[9 * i];
+        l0 += (double)(fe[i] * fe[i]);
+        l1 += (double)(fr[i] * fr[i]);
+    }
+    GFT_REL(tr1, tr0, 1e-12, "trace invariant");
+    GFT_REL(l1, l0, 1e-12, "load length invariant");
+    /* node 1 normal (0.8, -0.6): tangent (0.6, 0.8) (t_y > 0); un = n.f, ut = t.f */
+    GFT_NEAR(fr[2], 0.8 * 3 - 0.6 * 4, 1e-12, "un");
+    GFT_REL(fr[3], 0.6 * 3 + 0.8 * 4, 1e-12, "ut");
+}
+
 static void test_bad_input(void) {
     gf_fem_silo_geometry g = gf_fem_silo_geometry_defaults();
     gf_fem_mesh m;
@@ -276,7 +406,7 @@ static void test_bad_input(void) {
     g.ny = 4;
     GFT_CHECK(gf_fem_mesh_silo_create(&g, NULL, &m) == GF_OK, "mesh");
     p = gf_fem_static_params_defaults();
-    p.mu_w = -0.1f;
+    p.mu_w = -0.1;
     GFT_CHECK(gf_fem_static_create(&m, &p, NULL, NULL, &s) == GF_EINVAL && strstr(s.why, "mu_w"),
               "mu_w < 0: %s", s.why);
     p = gf_fem_static_params_defaults();
@@ -285,7 +415,7 @@ static void test_bad_input(void) {
                   strstr(why, "E"),
               "E = 0: %s", why);
     p = gf_fem_static_params_defaults();
-    p.poisson = 0.5f;
+    p.poisson = 0.5;
     GFT_CHECK(gf_fem_static_create(&m, &p, NULL, NULL, &s) == GF_EINVAL &&
                   strstr(s.why, "poisson"),
               "poisson 0.5: %s", s.why);
@@ -330,6 +460,10 @@ int main(void) {
     GFT_RUN(test_mu_ordering);
     GFT_RUN(test_storages_agree);
     GFT_RUN(test_plastic_filling);
+    GFT_RUN(test_adhesion_states);
+    GFT_RUN(test_caller_mesh);
+    GFT_RUN(test_stress_update);
+    GFT_RUN(test_rotation);
     GFT_RUN(test_bad_input);
     return gft_summary("test_fem_static");
 }
