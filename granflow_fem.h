@@ -1059,7 +1059,7 @@ GFDEF gf_status gf_fem_matrix_mul(const gf_fem_matrix *m, const gf_real *x, gf_r
         for (i = 0; i < n; ++i) y[i] = GF_R(0.0);
         for (j = 0; j < n; ++j) {
             int i0 = j - m->ku < 0 ? 0 : j - m->ku, i1 = j + m->kl > n - 1 ? n - 1 : j + m->kl;
-            const gf_real *col = m->a + (size_t)j * (size_t)m->ldab + (size_t)(m->kl + m->ku - j);
+            const gf_real *col = m->a + (size_t)j * (size_t)(m->ldab - 1) + (size_t)(m->kl + m->ku); /* j ldab + kl + ku - j without a negative size_t */
             gf_real xj = x[j];
             for (i = i0; i <= i1; ++i) y[i] += col[i] * xj;
         }
@@ -1118,7 +1118,7 @@ GF__PRIVATE gf_status gf__la_scan(gf_fem_matrix *m, gf_real *anorm) {
         } else if (m->storage == GF_FEM_BANDED) {
             i0 = j - m->ku < 0 ? 0 : j - m->ku;
             i1 = j + m->kl > n - 1 ? n - 1 : j + m->kl;
-            col = m->a + (size_t)j * (size_t)m->ldab + (size_t)(m->kl + m->ku - j);
+            col = m->a + (size_t)j * (size_t)(m->ldab - 1) + (size_t)(m->kl + m->ku); /* no negative size_t */
             for (i = i0; i <= i1; ++i) {
                 if (!GF_ISFINITE(col[i])) goto bad;
                 if (GF_FABS(col[i]) > mx) mx = GF_FABS(col[i]);
@@ -1445,7 +1445,7 @@ GFDEF gf_status gf_fem_matrix_solve(const gf_fem_matrix *m, const gf_real *b, gf
         }
         for (j = n - 1; j >= 0; --j) {
             int i0 = j - kv < 0 ? 0 : j - kv;
-            const gf_real *col = ab + (size_t)j * ldab + (size_t)(kv - j); /* col[i] = U(i,j) */
+            const gf_real *col = ab + (size_t)j * (ldab - 1) + (size_t)kv; /* col[i] = U(i,j) */
             gf_real xj = x[j] / col[j];
             x[j] = xj;
             if (xj != GF_R(0.0))

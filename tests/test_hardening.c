@@ -2,7 +2,7 @@
    one case per bug, named after it; the fuzzer's input is also kept under
    tests/fuzz/regressions/<harness>/ and replayed by tests/check_fuzz.sh. gf-test-float */
 #define GRANFLOW_IMPLEMENTATION
-#include "granflow.h"
+#include "granflow_fem.h"
 #include "gf_test.h"
 
 /* fuzz_core: gf_solve2 returned GF_OK with x = -inf for a regular diagonal system whose
@@ -79,6 +79,47 @@ static void test_mc_return_overflowing_state(void) {
     GFT_REL((s[0] - s[1]) / 2, -(big / 1000) * GF_SIN(phi), 8 * GF_REAL_EPSILON, "q");
 }
 
+/* fuzz_fem_linalg (UBSan): banded mul, the finiteness scan of factor and the banded back
+   substitution formed the column pointer as a + j ldab + (size_t)(kl + ku - j): for j > kl + ku
+   the size_t wraps, "addition of unsigned offset overflowed" (undefined behaviour; the result
+   was right only because the wrap cancelled). Rearranged as j (ldab - 1) + kl + ku. This case
+   runs those paths with j up to 11 > kl + ku = 2 (the sanitizer pass of tests/run.sh catches
+   the old code); the values check the tridiagonal [-1 2 -1] system against its exact solution
+   x = (1, ..., 1): b = (1, 0, ..., 0, 1). */
+static void test_banded_column_pointer(void) {
+    gf_fem_matrix_desc desc;
+    gf_fem_matrix m;
+    gf_real x[12], b[12], y[12];
+    int i;
+    gf_status st;
+    memset(&desc, 0, sizeof desc);
+    desc.storage = GF_FEM_BANDED;
+    desc.n = 12;
+    desc.bandwidth = 1;
+    st = gf_fem_matrix_create(&desc, NULL, &m);
+    GFT_CHECK(st == GF_OK, "create %s", gf_status_name(st));
+    if (st != GF_OK) return;
+    for (i = 0; i < 12; i++) {
+        gf_fem_matrix_add(&m, i, i, 2);
+        if (i > 0) gf_fem_matrix_add(&m, i, i - 1, -1);
+        if (i < 11) gf_fem_matrix_add(&m, i, i + 1, -1);
+        x[i] = 1;
+    }
+    st = gf_fem_matrix_mul(&m, x, y);
+    GFT_CHECK(st == GF_OK, "mul %s", gf_status_name(st));
+    for (i = 0; i < 12; i++) {
+        b[i] = (i == 0 || i == 11) ? 1 : 0;
+        GFT_NEAR(y[i], b[i], 0, "A x, exact in floating point (small integers)");
+    }
+    st = gf_fem_matrix_factor(&m, NULL);
+    GFT_CHECK(st == GF_OK, "factor %s", gf_status_name(st));
+    st = gf_fem_matrix_solve(&m, b, x);
+    GFT_CHECK(st == GF_OK, "solve %s", gf_status_name(st));
+    /* LU of an SPD tridiagonal with condition ~ 60: error a few hundred eps */
+    for (i = 0; i < 12; i++) GFT_NEAR(x[i], 1.0, 1000 * GF_REAL_EPSILON, "x");
+    gf_fem_matrix_destroy(&m);
+}
+
 int main(void) {
     (void)gft_rand; /* gf_test.h helpers this file does not need */
     (void)gft_fail_alloc;
@@ -86,5 +127,6 @@ int main(void) {
     GFT_RUN(test_solve2_overflowing_solution);
     GFT_RUN(test_elastic_matrix_overflowing_diagonal);
     GFT_RUN(test_mc_return_overflowing_state);
+    GFT_RUN(test_banded_column_pointer);
     return gft_summary("test_hardening");
 }

@@ -1,0 +1,140 @@
+/* libFuzzer harness: the method of characteristics (granflow_moc.h): a decoded scene (physics
+   near and far from the thesis cases, NaN/Inf/huge/tiny values, every start, solver, velocity
+   scheme, output flag and Richardson, tiny N, a caller-supplied initial curve), run by
+   gf_moc_create or by gf_moc_workspace_size + gf_moc_init on an exact-size misaligned buffer and
+   a short one. Sizes capped so one input runs well under 5 s (n <= 48, regions <= 12, r_out >=
+   r_top/1e4 unless the fuzzer sets a special value). Oracle: see gf_fuzz.h; on GF_OK every
+   output node and error figure is finite; on failure outputs are NULL or finite. */
+#define GRANFLOW_IMPLEMENTATION
+#include "granflow_moc.h"
+#include "gf_fuzz.h"
+
+static void check_nodes(const gf_moc_node *nd, size_t n, const char *what) {
+    size_t k;
+    if (!nd) return;
+    for (k = 0; k < n; k++) gff_finite(&nd[k].x, 6, what);
+}
+
+static void check_moc(const gf_moc *moc, int ok) {
+    if (ok) {
+        check_nodes(moc->wall, (size_t)moc->n_wall, "moc.wall");
+        check_nodes(moc->axis, (size_t)moc->n_axis, "moc.axis");
+        check_nodes(moc->mesh, moc->n_mesh, "moc.mesh");
+        check_nodes(moc->wall_richardson, (size_t)moc->n_wall, "moc.wall_richardson");
+        check_nodes(moc->axis_richardson, (size_t)moc->n_axis, "moc.axis_richardson");
+        gff_finite(&moc->psi_w, 1, "moc.psi_w");
+        gff_finite(&moc->lambda, 1, "moc.lambda");
+        gff_finite(&moc->r_bottom, 1, "moc.r_bottom");
+        gff_finite(&moc->max_rel_err_p, 1, "moc.max_rel_err_p");
+        gff_finite(&moc->max_abs_err_psi, 1, "moc.max_abs_err_psi");
+        gff_finite(&moc->max_rel_err_v, 1, "moc.max_rel_err_v");
+        gff_finite(&moc->max_rel_err_p_wall, 1, "moc.max_rel_err_p_wall");
+        gff_finite(&moc->max_rel_err_p_axis, 1, "moc.max_rel_err_p_axis");
+        gff_finite(&moc->max_rel_err_p_wall_richardson, 1, "moc.max_rel_err_p_wall_richardson");
+        gff_finite(&moc->max_rel_err_p_axis_richardson, 1, "moc.max_rel_err_p_axis_richardson");
+        gff_finite(&moc->max_abs_vn, 1, "moc.max_abs_vn");
+    }
+    gff_why(moc->why, "gf_moc");
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
+    gff_in in = gff_begin(data, size);
+    gf_moc_scene sc = gf_moc_scene_defaults();
+    gf_real ix[49], iy[49], ip[49], ipsi[49], iva[49], ivb[49];
+    gf_moc moc;
+    gf_status st;
+    unsigned mode = gff_u8(&in), phys = gff_u8(&in);
+    int k;
+    if (phys & 1u) sc.theta_w = gff_real(&in, 0, 1.6);
+    if (phys & 2u) sc.phi = gff_real(&in, 0, 1.6);
+    if (phys & 4u) sc.phi_w = gff_real(&in, 0, 1.6);
+    if (phys & 8u) { sc.rho = gff_real(&in, 0, 1e4); sc.g = gff_real(&in, 0, 20); }
+    if (phys & 16u) sc.nu = gff_real(&in, 0, 1.6);
+    if (phys & 32u) {
+        sc.r_top = gff_real(&in, 0, 100);
+        sc.r_out = gff_real(&in, 0, 100);
+        if (GF_ISFINITE(sc.r_top) && GF_ISFINITE(sc.r_out) && sc.r_out > GF_R(0.0) &&
+            sc.r_out < sc.r_top * GF_R(1e-4))
+            sc.r_out = sc.r_top * GF_R(1e-4); /* bounds the region count (run time) */
+    }
+    sc.n = gff_int(&in, 0, 48);
+    if (sc.n > 48) sc.n = 48;
+    sc.start = gff_int(&in, 0, 1);
+    sc.solver = gff_int(&in, 0, 1);
+    sc.velocity_scheme = gff_int(&in, 0, 1);
+    sc.outputs = (int)(gff_u8(&in) & 31u);
+    if (mode & 4u) {
+        sc.regions = gff_int(&in, 0, 12);
+        if (sc.regions > 12) sc.regions = 12;
+        sc.max_iter = gff_int(&in, 0, 100);
+        if (sc.max_iter > 100) sc.max_iter = 100;
+        sc.tol = gff_real(&in, 0, 1e-3);
+        sc.panels = gff_int(&in, 0, 32);
+        if (sc.panels > 32) sc.panels = 32;
+    }
+    sc.richardson = (int)(gff_u8(&in) & 1u);
+    if ((mode & 8u) && sc.n >= 0 && sc.n <= 48) { /* a caller-supplied initial curve */
+        gf_real r0 = gff_real(&in, 0, 10), tw = sc.theta_w;
+        for (k = 0; k <= sc.n; k++) {
+            gf_real th = sc.n > 0 ? tw * (gf_real)k / (gf_real)sc.n : GF_R(0.0);
+            gf_real jit = gff_real(&in, -0.05, 0.05);
+            ix[k] = r0 * GF_COS(th) * (GF_R(1.0) + jit);
+            iy[k] = r0 * GF_SIN(th) * (GF_R(1.0) + jit);
+            ip[k] = gff_real(&in, 0, 1e5);
+            ipsi[k] = gff_real(&in, -0.2, 1.2);
+            iva[k] = gff_real(&in, -2, 2);
+            ivb[k] = gff_real(&in, -2, 2);
+        }
+        sc.init_x = ix;
+        sc.init_y = iy;
+        sc.init_p = ip;
+        sc.init_psi = ipsi;
+        if (gff_u8(&in) & 1u) { sc.init_va = iva; sc.init_vb = ivb; }
+        if (sc.regions <= 0) sc.regions = 2;
+    }
+    GFF_T("moc mode %u tw %a phi %a phiw %a rho %a g %a nu %a rtop %a rout %a n %d start %d solver %d vel %d out %d regions %d it %d tol %a panels %d rich %d\n",
+          mode, (double)sc.theta_w, (double)sc.phi, (double)sc.phi_w, (double)sc.rho, (double)sc.g,
+          (double)sc.nu, (double)sc.r_top, (double)sc.r_out, sc.n, sc.start, sc.solver,
+          sc.velocity_scheme, sc.outputs, sc.regions, sc.max_iter, (double)sc.tol, sc.panels,
+          sc.richardson);
+    if (mode & 1u) { /* ask, then fill */
+        size_t bytes = 0;
+        char *buf;
+        st = gf_moc_workspace_size(&sc, &bytes);
+        gff_status(st, "gf_moc_workspace_size");
+        if (st != GF_OK || bytes > ((size_t)256 << 20)) return 0;
+        buf = (char *)malloc(bytes + 1);
+        if (!buf) return 0;
+        memset(&moc, 0, sizeof moc);
+        if (bytes > 0 && (mode & 2u)) {
+            st = gf_moc_init(&sc, buf + 1, bytes - 1, &moc);
+            gff_status(st, "gf_moc_init (short)");
+            if (st == GF_OK) gff_fail("%s%s: GF_OK on a buffer 1 byte short of %ld (%g)", "gf_moc_init", "", (long)bytes, 0.0);
+            check_moc(&moc, 0);
+        }
+        memset(&moc, 0, sizeof moc);
+        st = gf_moc_init(&sc, buf + 1, bytes, &moc);
+        gff_status(st, "gf_moc_init");
+        check_moc(&moc, st == GF_OK);
+        free(buf);
+        return 0;
+    }
+    st = gf_moc_create(&sc, NULL, &moc);
+    gff_status(st, "gf_moc_create");
+    check_moc(&moc, st == GF_OK);
+    if (st == GF_OK && moc.mesh && moc.regions > 0) {
+        size_t idx = 0;
+        int reg = gff_int(&in, 0, moc.regions), row = gff_int(&in, 0, moc.n), node = gff_int(&in, 0, moc.n);
+        st = gf_moc_node_index(&moc, reg, row, node, &idx);
+        gff_status(st, "gf_moc_node_index");
+        if (st == GF_OK) {
+            gf_real v[2];
+            if (idx >= moc.n_mesh) gff_fail("%s%s: index %ld out of the mesh (%g)", "gf_moc_node_index", "", (long)idx, 0.0);
+            gf_moc_velocity_xy(&moc, &moc.mesh[idx], &v[0], &v[1]);
+            if (sc.outputs & GF_MOC_OUT_VELOCITY) gff_finite(v, 2, "gf_moc_velocity_xy");
+        }
+    }
+    gf_moc_destroy(&moc);
+    gf_moc_destroy(&moc);
+    return 0;
+}
