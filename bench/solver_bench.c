@@ -1,0 +1,736 @@
+/* solver_bench.c - granflow_fem.h linear solvers on silo-like FE matrices, beside LAPACK dgbtrf
+   (reference and OpenBLAS) and SuiteSparse UMFPACK, on the same matrices in the same run.
+
+     build/solver_bench [--max-dofs N] [--min-dofs N] [--budget-gflop G] [--out FILE]
+                        [--out-dir DIR]
+
+   Matrices: the half-mesh of a silo bin, nx x 5nx square Q4 elements (height 5 x half-width),
+   2 DOF/node, bottom row fixed; element matrix = plane-strain Q4 stiffness (E = 1, nu_P = 0.3) +
+   0.5 I (the M/dt of A = M/dt + Mc + C + dt K, thesis sec. 5.6) + a fixed non-symmetric part
+   (H and the friction rows make A non-symmetric): a non-symmetric matrix with a symmetric
+   pattern, as the discharge solver factors it. Sizes ~1,000 to ~200,000 DOF.
+   Orderings: natural = nodes numbered up each vertical line (column by column), the numbering
+   that a generator walking along the wall produces and the worst case for a tall silo; rcm =
+   gf_fem_rcm (pseudo-peripheral start).
+   Storages: dense (small sizes), banded, skyline (granflow); lapack_dgbtrf (reference LAPACK
+   and reference BLAS, loaded with dlmopen into their own namespace from the Debian paths below),
+   openblas_dgbtrf (-lopenblas, 1 thread), umfpack (-lumfpack, its own fill-reducing ordering;
+   factor = symbolic + numeric). The library behind each peer row is in the `library` column.
+   A (storage, ordering, size) whose estimated flop count exceeds --budget-gflop (default 80) is
+   skipped (said on stdout), so the default run takes a few minutes.
+   Times: process CPU time (CLOCK_PROCESS_CPUTIME_ID; every solver runs on one thread), median
+   of up to 5 runs (fewer once 2 s are spent);
+   the matrix is re-assembled before each factorisation, outside the timer.
+   GFLOP/s: the operations of the algorithm (granflow's count for dense/banded/skyline; the banded
+   count for dgbtrf, the same algorithm; UMFPACK's own Info[UMFPACK_FLOPS]).
+   Output: CSV (default bench/out/solver.csv), an SVG of factor time vs DOF next to it
+   (solver.svg), a note with the ratios (solver.md), and a table on stdout.
+
+   gf-bench-peer: GF_HAVE_DLMOPEN -ldl
+   gf-bench-peer: GF_HAVE_OPENBLAS -lopenblas
+   gf-bench-peer: GF_HAVE_UMFPACK -lumfpack
+*/
+#define _GNU_SOURCE
+#define GRANFLOW_IMPLEMENTATION
+#include "../granflow_fem.h"
+#include "../examples/gf_io.h"
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+#if defined(GF_HAVE_DLMOPEN) || defined(GF_HAVE_OPENBLAS)
+#include <dlfcn.h>
+#endif
+#ifdef GF_HAVE_UMFPACK
+#include <suitesparse/umfpack.h>
+#endif
+
+#define REF_BLAS "/usr/lib/x86_64-linux-gnu/blas/libblas.so.3"
+#define REF_LAPACK "/usr/lib/x86_64-linux-gnu/lapack/liblapack.so.3"
+
+typedef void (*dgbtrf_fn)(const int *m, const int *n, const int *kl, const int *ku, double *ab,
+                          const int *ldab, int *ipiv, int *info);
+typedef void (*dgbtrs_fn)(const char *trans, const int *n, const int *kl, const int *ku,
+                          const int *nrhs, const double *ab, const int *ldab, const int *ipiv,
+                          double *b, const int *ldb, int *info, size_t trans_len);
+#ifdef GF_HAVE_OPENBLAS
+extern void dgbtrf_(const int *m, const int *n, const int *kl, const int *ku, double *ab,
+                    const int *ldab, int *ipiv, int *info);
+extern void dgbtrs_(const char *trans, const int *n, const int *kl, const int *ku, const int *nrhs,
+                    const double *ab, const int *ldab, const int *ipiv, double *b, const int *ldb,
+                    int *info, size_t trans_len);
+extern void openblas_set_num_threads(int n);
+#endif
+
+/* CPU time of the process: every solver here runs on one thread (OpenBLAS is set to 1), and on
+   a shared machine CPU time is far less noisy than wall time. */
+static double now(void) {
+    struct timespec t;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* ---- the silo mesh -------------------------------------------------------------------------- */
+typedef struct silo {
+    int nx, ny, nnode, nel, n; /* n = equations */
+    int *conn;                 /* nel x 4 */
+    int *eq;                   /* nel x 8 for the current numbering */
+    double ke[64];             /* the element matrix (all elements equal: uniform mesh) */
+} silo;
+
+static void q4_stiffness_unit(double ke[64]) {
+    const double nu = 0.3, c = 1.0 / ((1.0 + nu) * (1.0 - 2.0 * nu));
+    const double D[3][3] = {{c * (1 - nu), c * nu, 0}, {c * nu, c * (1 - nu), 0},
+                            {0, 0, c * (1 - 2 * nu) / 2}};
+    const double xi[4] = {-1, 1, 1, -1}, et[4] = {-1, -1, 1, 1}, g = 0.5773502691896257;
+    int gp, a, b, r, s;
+    memset(ke, 0, sizeof(double) * 64);
+    for (gp = 0; gp < 4; ++gp) { /* unit square: J = I/2, det J = 1/4 */
+        double p = xi[gp] * g, q = et[gp] * g, B[3][8];
+        memset(B, 0, sizeof B);
+        for (a = 0; a < 4; ++a) {
+            double nx = 0.5 * xi[a] * (1 + et[a] * q), ny = 0.5 * et[a] * (1 + xi[a] * p);
+            B[0][2 * a] = nx;
+            B[1][2 * a + 1] = ny;
+            B[2][2 * a] = ny;
+            B[2][2 * a + 1] = nx;
+        }
+        for (a = 0; a < 8; ++a)
+            for (b = 0; b < 8; ++b) {
+                double sum = 0;
+                for (r = 0; r < 3; ++r)
+                    for (s = 0; s < 3; ++s) sum += B[r][a] * D[r][s] * B[s][b];
+                ke[8 * a + b] += 0.25 * sum;
+            }
+    }
+    for (a = 0; a < 8; ++a) {
+        ke[9 * a] += 0.5;
+        for (b = 0; b < 8; ++b) ke[8 * a + b] += 0.05 * (double)((3 * a + 5 * b) % 7 - 3) / 3.0;
+    }
+}
+
+static int silo_make(silo *s, int nx) {
+    int i, j, e = 0;
+    memset(s, 0, sizeof *s);
+    s->nx = nx;
+    s->ny = 5 * nx;
+    s->nnode = (nx + 1) * (s->ny + 1);
+    s->nel = nx * s->ny;
+    s->conn = (int *)malloc(sizeof(int) * 4 * (size_t)s->nel);
+    s->eq = (int *)malloc(sizeof(int) * 8 * (size_t)s->nel);
+    if (!s->conn || !s->eq) return 0;
+    /* natural numbering: node (i, j) = i * (ny + 1) + j, up each vertical line */
+    for (j = 0; j < s->ny; ++j)
+        for (i = 0; i < nx; ++i) {
+            int *c = s->conn + 4 * e++;
+            c[0] = i * (s->ny + 1) + j;
+            c[1] = (i + 1) * (s->ny + 1) + j;
+            c[2] = (i + 1) * (s->ny + 1) + j + 1;
+            c[3] = i * (s->ny + 1) + j + 1;
+        }
+    q4_stiffness_unit(s->ke);
+    return 1;
+}
+
+/* Equation numbers for a node numbering (new_of_old NULL = natural); bottom nodes (j = 0) fixed. */
+static void silo_number(silo *s, const int *new_of_old) {
+    int *order = (int *)malloc(sizeof(int) * (size_t)s->nnode);
+    int *num = (int *)malloc(sizeof(int) * (size_t)s->nnode);
+    int v, k = 0, e, a;
+    for (v = 0; v < s->nnode; ++v) order[new_of_old ? new_of_old[v] : v] = v;
+    for (v = 0; v < s->nnode; ++v) {
+        int node = order[v];
+        if (node % (s->ny + 1) == 0) {
+            num[node] = -1;
+        } else {
+            num[node] = k;
+            k += 2;
+        }
+    }
+    s->n = k;
+    for (e = 0; e < s->nel; ++e)
+        for (a = 0; a < 4; ++a) {
+            int nd = num[s->conn[4 * e + a]];
+            s->eq[8 * e + 2 * a] = nd < 0 ? -1 : nd;
+            s->eq[8 * e + 2 * a + 1] = nd < 0 ? -1 : nd + 1;
+        }
+    free(order);
+    free(num);
+}
+
+static gf_status silo_assemble(const silo *s, gf_fem_matrix *A) {
+    int e;
+    gf_status st;
+    gf_fem_matrix_zero(A);
+    for (e = 0; e < s->nel; ++e) {
+        st = gf_fem_matrix_add_element(A, 8, s->eq + 8 * e, s->ke);
+        if (st != GF_OK) return st;
+    }
+    return GF_OK;
+}
+
+/* ---- peers ---------------------------------------------------------------------------------- */
+typedef struct peer {
+    const char *name;
+    dgbtrf_fn trf;
+    dgbtrs_fn trs;
+    char library[512];
+} peer;
+
+#if defined(GF_HAVE_DLMOPEN) || defined(GF_HAVE_OPENBLAS)
+static void library_of(const void *fn_addr_holder, size_t sz, char *out, size_t cap) {
+    Dl_info di;
+    void *addr = NULL;
+    memcpy(&addr, fn_addr_holder, sz < sizeof addr ? sz : sizeof addr);
+    if (addr && dladdr(addr, &di) && di.dli_fname) {
+        char real[512];
+        if (realpath(di.dli_fname, real)) snprintf(out, cap, "%s", real);
+        else snprintf(out, cap, "%s", di.dli_fname);
+    } else {
+        snprintf(out, cap, "unknown");
+    }
+}
+#endif
+
+#ifdef GF_HAVE_DLMOPEN
+/* Reference LAPACK over reference BLAS in a fresh link-map namespace, so Debian's alternatives
+   (which route libblas.so.3/liblapack.so.3 to OpenBLAS) and the OpenBLAS linked into this
+   program cannot interpose. Returns 0 when the files are missing. */
+static int load_reference_lapack(peer *p) {
+    void *hb, *hl, *sym;
+    Lmid_t lm;
+    void *dgemm_addr;
+    char blaslib[512];
+    if (access(REF_BLAS, R_OK) != 0 || access(REF_LAPACK, R_OK) != 0) return 0;
+    hb = dlmopen(LM_ID_NEWLM, REF_BLAS, RTLD_NOW | RTLD_LOCAL);
+    if (!hb || dlinfo(hb, RTLD_DI_LMID, &lm) != 0) return 0;
+    hl = dlmopen(lm, REF_LAPACK, RTLD_NOW | RTLD_LOCAL);
+    if (!hl) return 0;
+    sym = dlsym(hl, "dgbtrf_");
+    if (!sym) return 0;
+    memcpy(&p->trf, &sym, sizeof sym);
+    sym = dlsym(hl, "dgbtrs_");
+    if (!sym) return 0;
+    memcpy(&p->trs, &sym, sizeof sym);
+    dgemm_addr = dlsym(hl, "dgemm_"); /* the dgemm that dgbtrf will call */
+    library_of(&p->trf, sizeof p->trf, p->library, sizeof p->library);
+    library_of(&dgemm_addr, sizeof dgemm_addr, blaslib, sizeof blaslib);
+    if (strlen(p->library) + strlen(blaslib) + 8 < sizeof p->library) {
+        strcat(p->library, " + ");
+        strcat(p->library, blaslib);
+    }
+    p->name = "lapack_dgbtrf";
+    return 1;
+}
+#endif
+
+/* ---- one measurement ------------------------------------------------------------------------ */
+typedef struct row {
+    int dofs;
+    const char *ordering, *storage;
+    double profile, bandwidth, flops, factor_s, solve_s, rel_residual;
+    int repeats;
+    char library[512];
+} row;
+
+static FILE *g_csv;
+static row g_rows[512];
+static int g_nrows;
+
+static void emit(const row *r) {
+    double gflops = r->factor_s > 0 ? r->flops / r->factor_s * 1e-9 : -1;
+    printf("%8d  %-8s %-16s %12.0f %6.0f %10.3e %10.4f %10.5f %7.2f %9.2e  %s\n", r->dofs,
+           r->ordering, r->storage, r->profile, r->bandwidth, r->flops, r->factor_s, r->solve_s,
+           gflops, r->rel_residual, r->library);
+    fflush(stdout);
+    fprintf(g_csv, "%d,%s,%s", r->dofs, r->ordering, r->storage);
+    gfio_csv_num(g_csv, r->profile);
+    gfio_csv_num(g_csv, r->bandwidth);
+    gfio_csv_num(g_csv, r->flops);
+    gfio_csv_num(g_csv, r->factor_s);
+    gfio_csv_num(g_csv, r->solve_s);
+    if (gflops > 0) gfio_csv_num(g_csv, gflops);
+    else fputc(',', g_csv);
+    gfio_csv_num(g_csv, r->rel_residual);
+    gfio_csv_int(g_csv, r->repeats);
+    fprintf(g_csv, ",\"%s\"\n", r->library);
+    fflush(g_csv);
+    if (g_nrows < 512) g_rows[g_nrows++] = *r;
+}
+
+/* ||b - A x||_inf / (||A||_max-ish scale): relative to ||b||_inf + ||A x||_inf, with the
+   pristine matrix (skyline copy). */
+static double rel_residual(const gf_fem_matrix *A0, const double *x, const double *b) {
+    int n = A0->n, i;
+    double *r = (double *)malloc(sizeof(double) * (size_t)n), nr, nb = 0, res = -1;
+    if (gf_fem_matrix_residual(A0, x, b, r, &nr) == GF_OK) {
+        for (i = 0; i < n; ++i)
+            if (fabs(b[i]) > nb) nb = fabs(b[i]);
+        res = nr / nb;
+    }
+    free(r);
+    return res;
+}
+
+#define MAXREP 5
+static int reps_done(int k, double spent) { return k >= MAXREP || (k >= 1 && spent > 2.0); }
+
+/* granflow storage */
+static void run_granflow(const silo *s, const gf_fem_pattern *p, int storage, const char *ord,
+                         const gf_fem_matrix *A0, const double *b, double budget) {
+    gf_fem_matrix A;
+    gf_fem_matrix_desc d;
+    row r;
+    double tf[MAXREP], ts[MAXREP], spent = 0, est;
+    double *x = (double *)malloc(sizeof(double) * (size_t)s->n);
+    int k = 0;
+    size_t prof;
+    double fl;
+    memset(&r, 0, sizeof r);
+    memset(&d, 0, sizeof d);
+    d.storage = storage;
+    d.pattern = p;
+    gf_fem_pattern_profile(p, &prof, &fl);
+    est = storage == GF_FEM_DENSE ? 2.0 / 3.0 * (double)s->n * (double)s->n * (double)s->n
+          : storage == GF_FEM_BANDED ? 4.0 * (double)s->n * (double)p->bandwidth * (double)p->bandwidth
+                                     : 2.0 * fl;
+    r.dofs = s->n;
+    r.ordering = ord;
+    r.storage = storage == GF_FEM_DENSE ? "dense" : storage == GF_FEM_BANDED ? "banded" : "skyline";
+    if (est > budget) {
+        printf("%8d  %-8s %-16s skipped: ~%.2g flop > budget %.2g\n", s->n, ord, r.storage, est,
+               budget);
+        free(x);
+        return;
+    }
+    if (gf_fem_matrix_create(&d, NULL, &A) != GF_OK) {
+        printf("%8d  %-8s %-16s skipped: %s\n", s->n, ord, r.storage, A.why);
+        free(x);
+        return;
+    }
+    while (!reps_done(k, spent)) {
+        double t0;
+        gf_fem_factor_info info;
+        silo_assemble(s, &A);
+        t0 = now();
+        if (gf_fem_matrix_factor(&A, &info) != GF_OK) {
+            printf("factor failed: %s\n", A.why);
+            break;
+        }
+        tf[k] = now() - t0;
+        t0 = now();
+        gf_fem_matrix_solve(&A, b, x);
+        ts[k] = now() - t0;
+        spent += tf[k];
+        r.flops = info.flops;
+        k++;
+    }
+    r.repeats = k;
+    r.factor_s = k ? gfio_median(tf, k) : -1;
+    r.solve_s = k ? gfio_median(ts, k) : -1;
+    r.profile = (double)A.profile;
+    r.bandwidth = (double)p->bandwidth;
+    r.rel_residual = rel_residual(A0, x, b);
+    snprintf(r.library, sizeof r.library, "granflow_fem.h");
+    emit(&r);
+    gf_fem_matrix_destroy(&A);
+    free(x);
+}
+
+/* LAPACK dgbtrf/dgbtrs on granflow's band array (the same layout). */
+static void run_dgbtrf(const silo *s, const gf_fem_pattern *p, const peer *pe, const char *ord,
+                       const gf_fem_matrix *A0, const double *b, double budget) {
+    gf_fem_matrix A;
+    gf_fem_matrix_desc d;
+    row r;
+    double tf[MAXREP], ts[MAXREP], spent = 0, est;
+    double *x = (double *)malloc(sizeof(double) * (size_t)s->n);
+    int k = 0, n = s->n, kl, ku, ldab, info, one = 1;
+    int *ipiv = (int *)malloc(sizeof(int) * (size_t)n);
+    memset(&r, 0, sizeof r);
+    memset(&d, 0, sizeof d);
+    d.storage = GF_FEM_BANDED;
+    d.pattern = p;
+    r.dofs = n;
+    r.ordering = ord;
+    r.storage = pe->name;
+    est = 4.0 * (double)n * (double)p->bandwidth * (double)p->bandwidth;
+    if (est > budget) {
+        printf("%8d  %-8s %-16s skipped: ~%.2g flop > budget %.2g\n", n, ord, r.storage, est, budget);
+        free(x);
+        free(ipiv);
+        return;
+    }
+    if (gf_fem_matrix_create(&d, NULL, &A) != GF_OK) {
+        free(x);
+        free(ipiv);
+        return;
+    }
+    kl = A.kl;
+    ku = A.ku;
+    ldab = A.ldab;
+    while (!reps_done(k, spent)) {
+        double t0;
+        silo_assemble(s, &A);
+        t0 = now();
+        pe->trf(&n, &n, &kl, &ku, A.a, &ldab, ipiv, &info);
+        tf[k] = now() - t0;
+        if (info != 0) {
+            printf("dgbtrf info %d\n", info);
+            break;
+        }
+        memcpy(x, b, sizeof(double) * (size_t)n);
+        t0 = now();
+        pe->trs("N", &n, &kl, &ku, &one, A.a, &ldab, ipiv, x, &n, &info, 1);
+        ts[k] = now() - t0;
+        spent += tf[k];
+        k++;
+    }
+    { /* flops: granflow's banded count of the same algorithm on the same matrix */
+        gf_fem_factor_info fi;
+        silo_assemble(s, &A);
+        gf_fem_matrix_factor(&A, &fi);
+        r.flops = fi.flops;
+    }
+    r.repeats = k;
+    r.factor_s = k ? gfio_median(tf, k) : -1;
+    r.solve_s = k ? gfio_median(ts, k) : -1;
+    r.profile = (double)A.profile;
+    r.bandwidth = (double)p->bandwidth;
+    r.rel_residual = rel_residual(A0, x, b);
+    snprintf(r.library, sizeof r.library, "%s", pe->library);
+    emit(&r);
+    gf_fem_matrix_destroy(&A);
+    free(x);
+    free(ipiv);
+}
+
+#ifdef GF_HAVE_UMFPACK
+static void run_umfpack(const silo *s, const char *ord, const gf_fem_matrix *A0, const double *b) {
+    int n = s->n, k = 0, i;
+    size_t nnz, *rp;
+    int *col, *Ap;
+    double *val, tf[MAXREP], ts[MAXREP], spent = 0, Control[UMFPACK_CONTROL], Info[UMFPACK_INFO];
+    double *x = (double *)malloc(sizeof(double) * (size_t)n);
+    row r;
+    memset(&r, 0, sizeof r);
+    gf_fem_matrix_csr(A0, 0, NULL, NULL, NULL, &nnz);
+    rp = (size_t *)malloc(sizeof(size_t) * ((size_t)n + 1));
+    Ap = (int *)malloc(sizeof(int) * ((size_t)n + 1));
+    col = (int *)malloc(sizeof(int) * nnz);
+    val = (double *)malloc(sizeof(double) * nnz);
+    gf_fem_matrix_csr(A0, nnz, rp, col, val, &nnz);
+    for (i = 0; i <= n; ++i) Ap[i] = (int)rp[i];
+    umfpack_di_defaults(Control);
+    r.dofs = n;
+    r.ordering = ord;
+    r.storage = "umfpack";
+    while (!reps_done(k, spent)) {
+        void *sym = NULL, *num = NULL;
+        double t0 = now();
+        /* CSR of A = CSC of A^T: factor A^T, solve with UMFPACK_At, i.e. A x = b */
+        int st = umfpack_di_symbolic(n, n, Ap, col, val, &sym, Control, Info);
+        if (st == UMFPACK_OK) st = umfpack_di_numeric(Ap, col, val, sym, &num, Control, Info);
+        tf[k] = now() - t0;
+        if (st != UMFPACK_OK) {
+            printf("umfpack status %d\n", st);
+            if (sym) umfpack_di_free_symbolic(&sym);
+            break;
+        }
+        r.flops = Info[UMFPACK_FLOPS];
+        {
+            int lnz, unz, nr, nc, nzud;
+            umfpack_di_get_lunz(&lnz, &unz, &nr, &nc, &nzud, num);
+            r.profile = (double)lnz + (double)unz;
+        }
+        t0 = now();
+        umfpack_di_solve(UMFPACK_At, Ap, col, val, x, b, num, Control, Info);
+        ts[k] = now() - t0;
+        spent += tf[k];
+        umfpack_di_free_symbolic(&sym);
+        umfpack_di_free_numeric(&num);
+        k++;
+    }
+    r.repeats = k;
+    r.factor_s = k ? gfio_median(tf, k) : -1;
+    r.solve_s = k ? gfio_median(ts, k) : -1;
+    r.bandwidth = -1;
+    r.rel_residual = rel_residual(A0, x, b);
+    {
+        void *addr;
+        int (*fn)(int, int, const int *, const int *, const double *, void **, const double *,
+                  double *) = umfpack_di_symbolic;
+        memcpy(&addr, &fn, sizeof addr);
+#if defined(GF_HAVE_DLMOPEN) || defined(GF_HAVE_OPENBLAS)
+        library_of(&addr, sizeof addr, r.library, sizeof r.library);
+#else
+        snprintf(r.library, sizeof r.library, "libumfpack");
+#endif
+    }
+    emit(&r);
+    free(rp);
+    free(Ap);
+    free(col);
+    free(val);
+    free(x);
+}
+#endif
+
+static void usage(void) {
+    printf("usage: solver_bench [--max-dofs N] [--min-dofs N] [--budget-gflop G] [--out FILE] "
+           "[--out-dir DIR]\n"
+           "  silo-like Q4 matrices ~1,000..200,000 DOF (default --max-dofs 200000), natural vs\n"
+           "  RCM order; granflow dense/banded/skyline vs LAPACK dgbtrf (reference, OpenBLAS)\n"
+           "  and UMFPACK. Writes DIR/solver.csv (default bench/out), solver.svg, solver.md.\n");
+}
+
+static void write_svg(const char *path) {
+    FILE *f = fopen(path, "w");
+    gfio_svg s;
+    const char *st[6] = {"dense", "banded", "skyline", "lapack_dgbtrf", "openblas_dgbtrf", "umfpack"};
+    double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+    int i, k, o;
+    if (!f) return;
+    for (i = 0; i < g_nrows; ++i) {
+        double X = log10((double)g_rows[i].dofs), Y = log10(g_rows[i].factor_s);
+        if (X < xmin) xmin = X;
+        if (X > xmax) xmax = X;
+        if (Y < ymin) ymin = Y;
+        if (Y > ymax) ymax = Y;
+    }
+    if (g_nrows == 0) {
+        xmin = 3;
+        xmax = 5;
+        ymin = -3;
+        ymax = 1;
+    }
+    gfio_svg_begin(&s, f, 820, 560, xmin - 0.05, xmax + 0.05, ymin - 0.2, ymax + 0.2, 0,
+                   "factorisation time vs size (solid: RCM order, dashed: natural)",
+                   "log10 DOFs", "log10 factor seconds (median)");
+    for (k = 0; k < 6; ++k) {
+        int any = 0;
+        for (o = 0; o < 2; ++o) {
+            double X[64], Y[64];
+            int m = 0;
+            for (i = 0; i < g_nrows && m < 64; ++i)
+                if (!strcmp(g_rows[i].storage, st[k]) &&
+                    !strcmp(g_rows[i].ordering, o ? "natural" : "rcm") && g_rows[i].factor_s > 0) {
+                    X[m] = log10((double)g_rows[i].dofs);
+                    Y[m] = log10(g_rows[i].factor_s);
+                    m++;
+                }
+            if (m) {
+                gfio_svg_polyline(&s, m, X, Y, gfio_color(k), 2.0, o);
+                gfio_svg_points(&s, m, X, Y, 3.0, gfio_color(k));
+                any = 1;
+            }
+        }
+        if (any) gfio_svg_legend(&s, st[k], gfio_color(k), 0);
+    }
+    gfio_svg_close(&s);
+    fclose(f);
+}
+
+static const row *find_row(int dofs, const char *ord, const char *storage) {
+    int i;
+    for (i = 0; i < g_nrows; ++i)
+        if (g_rows[i].dofs == dofs && !strcmp(g_rows[i].ordering, ord) &&
+            !strcmp(g_rows[i].storage, storage))
+            return &g_rows[i];
+    return NULL;
+}
+
+static void write_note(const char *path, int argc, char **argv) {
+    FILE *f = fopen(path, "w");
+    int i;
+    if (!f) return;
+    fprintf(f, "## solver_bench: skyline factorisation against LAPACK dgbtrf and UMFPACK\n\n");
+    fprintf(f, "Command:");
+    for (i = 0; i < argc; ++i) fprintf(f, " %s", argv[i]);
+    fprintf(f, "\n\nSilo-like non-symmetric Q4 matrices (2 DOF/node), RCM order; ratio = median "
+               "factor time of the peer / granflow skyline (> 1: skyline faster).\n\n");
+    fprintf(f, "| DOFs | skyline s | ref. LAPACK dgbtrf / skyline | OpenBLAS dgbtrf / skyline | "
+               "UMFPACK / skyline | natural/RCM profile |\n|---|---|---|---|---|---|\n");
+    for (i = 0; i < g_nrows; ++i) {
+        const row *sk = &g_rows[i], *a, *o, *u, *nat;
+        char ra[32] = "-", ro[32] = "-", ru[32] = "-", rn[32] = "-";
+        if (strcmp(sk->storage, "skyline") || strcmp(sk->ordering, "rcm")) continue;
+        a = find_row(sk->dofs, "rcm", "lapack_dgbtrf");
+        o = find_row(sk->dofs, "rcm", "openblas_dgbtrf");
+        u = find_row(sk->dofs, "rcm", "umfpack");
+        nat = find_row(sk->dofs, "natural", "skyline");
+        if (a) snprintf(ra, sizeof ra, "%.2f", a->factor_s / sk->factor_s);
+        if (o) snprintf(ro, sizeof ro, "%.2f", o->factor_s / sk->factor_s);
+        if (u) snprintf(ru, sizeof ru, "%.2f", u->factor_s / sk->factor_s);
+        if (nat) snprintf(rn, sizeof rn, "%.2f", nat->profile / sk->profile);
+        fprintf(f, "| %d | %.4f | %s | %s | %s | %s |\n", sk->dofs, sk->factor_s, ra, ro, ru, rn);
+    }
+    fprintf(f, "\nPeers: reference LAPACK over reference BLAS via dlmopen (%s, %s); OpenBLAS with "
+               "1 thread; UMFPACK factor time = symbolic + numeric with its default ordering. "
+               "Process CPU-time medians (one thread each) on a shared 2-core machine.\n", REF_LAPACK, REF_BLAS);
+    fclose(f);
+}
+
+int main(int argc, char **argv) {
+    int max_dofs = 200000, min_dofs = 1000, i, si;
+    double budget_gflop = 80.0;
+    const char *out = NULL, *out_dir = "bench/out";
+    char csv_path[1024], svg_path[1024], md_path[1024];
+    const int nx_list[] = {10, 14, 22, 32, 45, 71, 100, 141};
+    peer peers[2];
+    int npeers = 0;
+    for (i = 1; i < argc; ++i) {
+        int r;
+        if (gfio_is(argv[i], "--help") || gfio_is(argv[i], "-h")) {
+            usage();
+            return 0;
+        }
+        if ((r = gfio_arg_int(argc, argv, &i, "--max-dofs", 100, 2000000, &max_dofs))) {
+            if (r < 0) return 2;
+            continue;
+        }
+        if ((r = gfio_arg_int(argc, argv, &i, "--min-dofs", 1, 2000000, &min_dofs))) {
+            if (r < 0) return 2;
+            continue;
+        }
+        if ((r = gfio_arg_double(argc, argv, &i, "--budget-gflop", 0.0, 1, 1e6, 0, &budget_gflop))) {
+            if (r < 0) return 2;
+            continue;
+        }
+        if ((r = gfio_arg_string(argc, argv, &i, "--out", &out))) {
+            if (r < 0) return 2;
+            continue;
+        }
+        if ((r = gfio_arg_string(argc, argv, &i, "--out-dir", &out_dir))) {
+            if (r < 0) return 2;
+            continue;
+        }
+        fprintf(stderr, "error: unknown argument '%s' (see --help)\n", argv[i]);
+        return 2;
+    }
+#if defined(GF_HAVE_OPENBLAS) || defined(GF_HAVE_UMFPACK)
+    /* OpenBLAS reads its thread count when it loads: re-run with one thread (our solvers are
+       single-threaded; the machine is shared). */
+    if (!getenv("OPENBLAS_NUM_THREADS")) {
+        setenv("OPENBLAS_NUM_THREADS", "1", 1);
+        execv("/proc/self/exe", argv);
+    }
+#endif
+#ifdef GF_HAVE_OPENBLAS
+    openblas_set_num_threads(1);
+#endif
+    if (out) {
+        size_t L = strlen(out);
+        snprintf(csv_path, sizeof csv_path, "%s", out);
+        if (L > 4 && !strcmp(out + L - 4, ".csv")) L -= 4;
+        snprintf(svg_path, sizeof svg_path, "%.*s.svg", (int)L, out);
+        snprintf(md_path, sizeof md_path, "%.*s.md", (int)L, out);
+        g_csv = fopen(csv_path, "w");
+    } else {
+        snprintf(csv_path, sizeof csv_path, "%s/solver.csv", out_dir);
+        snprintf(svg_path, sizeof svg_path, "%s/solver.svg", out_dir);
+        snprintf(md_path, sizeof md_path, "%s/solver.md", out_dir);
+        g_csv = gfio_open(out_dir, "solver.csv");
+    }
+    if (!g_csv) {
+        fprintf(stderr, "error: cannot write %s\n", csv_path);
+        return 1;
+    }
+    fprintf(g_csv, "dofs,ordering,storage,profile,bandwidth,flops,factor_seconds,solve_seconds,"
+                   "gflops,rel_residual,repeats,library\n");
+#ifdef GF_HAVE_DLMOPEN
+    if (load_reference_lapack(&peers[npeers])) npeers++;
+    else printf("skipped: lapack_dgbtrf (cannot load %s over %s)\n", REF_LAPACK, REF_BLAS);
+#else
+    printf("skipped: lapack_dgbtrf (built without dlmopen)\n");
+#endif
+#ifdef GF_HAVE_OPENBLAS
+    peers[npeers].name = "openblas_dgbtrf";
+    peers[npeers].trf = dgbtrf_;
+    peers[npeers].trs = dgbtrs_;
+    library_of(&peers[npeers].trf, sizeof peers[npeers].trf, peers[npeers].library,
+               sizeof peers[npeers].library);
+    npeers++;
+#else
+    printf("skipped: openblas_dgbtrf (not linked)\n");
+#endif
+#ifndef GF_HAVE_UMFPACK
+    printf("skipped: umfpack (not linked)\n");
+#endif
+    printf("    dofs  ordering storage               profile   bw      flops   factor_s    solve_s  "
+           "GFLOP/s  rel_resid  library\n");
+    for (si = 0; si < (int)(sizeof nx_list / sizeof nx_list[0]); ++si) {
+        silo s;
+        int ord;
+        int *perm;
+        if (!silo_make(&s, nx_list[si])) return 1;
+        silo_number(&s, NULL);
+        if (s.n > max_dofs) {
+            free(s.conn);
+            free(s.eq);
+            break;
+        }
+        if (s.n < min_dofs) {
+            free(s.conn);
+            free(s.eq);
+            continue;
+        }
+        perm = (int *)malloc(sizeof(int) * (size_t)s.nnode);
+        {
+            gf_fem_rcm_desc rd;
+            gf_fem_rcm_report rep;
+            memset(&rd, 0, sizeof rd);
+            rd.nverts = s.nnode;
+            rd.nel = s.nel;
+            rd.npe = 4;
+            rd.conn = s.conn;
+            rd.dofs_per_node = 2;
+            if (gf_fem_rcm_alloc(&rd, NULL, perm, &rep) != GF_OK) {
+                fprintf(stderr, "rcm: %s\n", rep.why);
+                return 1;
+            }
+        }
+        for (ord = 0; ord < 2; ++ord) {
+            const char *oname = ord ? "rcm" : "natural";
+            gf_fem_pattern p;
+            gf_fem_matrix A0;
+            gf_fem_matrix_desc d;
+            double *b, budget = budget_gflop * 1e9;
+            int k;
+            silo_number(&s, ord ? perm : NULL);
+            gf_fem_pattern_create(s.n, NULL, &p);
+            gf_fem_pattern_add_elements(&p, s.nel, 8, s.eq);
+            memset(&d, 0, sizeof d);
+            d.storage = GF_FEM_SKYLINE;
+            d.pattern = &p;
+            if (gf_fem_matrix_create(&d, NULL, &A0) != GF_OK) {
+                printf("%8d  %-8s skipped: %s\n", s.n, oname, A0.why);
+                gf_fem_pattern_destroy(&p);
+                continue;
+            }
+            silo_assemble(&s, &A0);
+            b = (double *)malloc(sizeof(double) * (size_t)s.n);
+            for (k = 0; k < s.n; ++k) b[k] = (k % 2 ? -1.0 : 0.5) * (1.0 + (double)(k % 7) / 7.0);
+            if (s.n <= 3000) run_granflow(&s, &p, GF_FEM_DENSE, oname, &A0, b, budget);
+            run_granflow(&s, &p, GF_FEM_BANDED, oname, &A0, b, budget);
+            run_granflow(&s, &p, GF_FEM_SKYLINE, oname, &A0, b, budget);
+            for (k = 0; k < npeers; ++k) run_dgbtrf(&s, &p, &peers[k], oname, &A0, b, budget);
+#ifdef GF_HAVE_UMFPACK
+            run_umfpack(&s, oname, &A0, b);
+#endif
+            free(b);
+            gf_fem_matrix_destroy(&A0);
+            gf_fem_pattern_destroy(&p);
+        }
+        free(perm);
+        free(s.conn);
+        free(s.eq);
+    }
+    gfio_close(g_csv);
+    write_svg(svg_path);
+    write_note(md_path, argc, argv);
+    printf("wrote %s, %s, %s\n", csv_path, svg_path, md_path);
+    return 0;
+}
