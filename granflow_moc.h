@@ -172,7 +172,8 @@
                                              psi = const along the boundary, d psi/ds_beta =
                                              rho d psi/ds_alpha (DESIGN sec. 5)
      (3.30),(3.31) gf__moc_vel_interior      second-order trapezoidal scheme (DESIGN sec. 5)
-     (4.72)        gf__moc_initial_curve     via gf_rsf_velocity_h
+     (4.72)        gf__moc_h_line            composite Simpson from gap to gap (the rule of
+                                             gf_rsf_velocity_h, O(N) instead of O(N^2))
 */
 #ifndef GRANFLOW_MOC_H
 #define GRANFLOW_MOC_H
@@ -1307,6 +1308,29 @@ GFDEF gf_status gf_moc_workspace_size(const gf_moc_scene *scene, size_t *bytes) 
     return st;
 }
 
+/* (4.72) at the increasing angles th[0] = 0 .. th[n]: h = -exp(L), L accumulated from gap to
+   gap by composite Simpson (`panels` panels per gap) on the dense output, O(n panels) - the same
+   rule as gf_rsf_velocity_h, which starts every angle from 0 (O(n^2) here). */
+GF__PRIVATE gf_status gf__moc_h_line(const gf_rsf *rsf, int n, const gf_real *th, int panels,
+                                     gf_real *h) {
+    gf_real L = GF_R(0.0), sphi = GF_SIN(rsf->par.phi);
+    int i, q;
+    h[0] = GF_R(-1.0);
+    for (i = 1; i <= n; i++) {
+        gf_real dt = (th[i] - th[i - 1]) / (gf_real)panels, sum = GF_R(0.0);
+        for (q = 0; q <= panels; q++) {
+            gf_real pb = GF_R(0.0), w = (q == 0 || q == panels) ? GF_R(1.0) : (q % 2 ? GF_R(4.0) : GF_R(2.0));
+            gf_status st = gf_rsf_eval(rsf, th[i - 1] + dt * (gf_real)q, &pb, NULL);
+            if (st != GF_OK) return st;
+            sum += w * GF_R(-2.0) * GF_SIN(GF_R(2.0) * pb) / (GF_COS(GF_R(2.0) * pb) + sphi);
+        }
+        L += sum * dt / GF_R(3.0);
+        h[i] = -GF_EXP(L);
+        if (!GF_ISFINITE(h[i])) return GF_ENONFINITE;
+    }
+    return GF_OK;
+}
+
 /* The initial curve into run->w (u_0 on the first region's boundary): from the radial field at
    axis point r0 ((4.55), (4.56), (4.72)), or the caller's arrays. */
 GF__PRIVATE gf_status gf__moc_initial_curve(gf__moc_run *run, const gf_moc_scene *s,
@@ -1319,7 +1343,7 @@ GF__PRIVATE gf_status gf__moc_initial_curve(gf__moc_run *run, const gf_moc_scene
         st = gf_rsf_beta_line(rsf, r0, n, s->panels, th, rr);
         if (st != GF_OK) return st;
         if (run->velocity) {
-            st = gf_rsf_velocity_h(rsf, n + 1, th, s->panels, hh);
+            st = gf__moc_h_line(rsf, n, th, s->panels, hh);
             if (st != GF_OK) return st;
         }
     }
