@@ -1,0 +1,154 @@
+/* Reentrancy (issue 8): two threads solving different scenes at the same time give results
+   bit-identical to serial runs (memcmp of every output array). Each thread runs its own radial
+   stress field, MOC march (mesh + velocity) and static silo (FEM, elastic-plastic with wall
+   friction), several times. tests/check_tsan.sh builds this file with -fsanitize=thread as well.
+   gf-test-ldflags: -lpthread
+   gf-test-float */
+#define GRANFLOW_IMPLEMENTATION
+#include "granflow_moc.h"
+#include "granflow_fem.h"
+#include "gf_test.h"
+#include <pthread.h>
+#include <stdlib.h>
+
+#define REPEAT 3
+
+typedef struct result {
+    gf_status st_rsf, st_moc, st_fem;
+    gf_real gamma0;
+    size_t n_mesh, n_u, n_sigma;
+    gf_moc_node *mesh;  /* malloc'd copies of the outputs */
+    gf_real *u, *sigma;
+} result;
+
+typedef struct job {
+    int scene;          /* 0 or 1 */
+    int repeat;
+    int mismatches;     /* against the serial result */
+    const result *serial;
+    result last;
+} job;
+
+static void free_result(result *r) {
+    free(r->mesh);
+    free(r->u);
+    free(r->sigma);
+    memset(r, 0, sizeof *r);
+}
+
+static void *dup_bytes(const void *p, size_t n) {
+    void *q = malloc(n ? n : 1);
+    if (q && n) memcpy(q, p, n);
+    return q;
+}
+
+/* Scene 0 is thesis case 1; scene 1 differs in every module (geometry, friction, N). */
+static void solve(int scene, result *r) {
+    gf_rsf_params rp = gf_rsf_params_defaults();
+    gf_moc_scene ms = gf_moc_scene_defaults();
+    gf_fem_silo_geometry g = gf_fem_silo_geometry_defaults();
+    gf_fem_static_params fp = gf_fem_static_params_defaults();
+    gf_rsf rsf;
+    gf_moc moc;
+    gf_fem_mesh mesh;
+    gf_fem_static st;
+    memset(r, 0, sizeof *r);
+    if (scene == 1) {
+        rp.theta_w = gf_rad(GF_R(30.0));
+        rp.phi = gf_rad(GF_R(40.0));
+        rp.phi_w = gf_rad(GF_R(20.0));
+        ms.theta_w = rp.theta_w;
+        ms.phi = rp.phi;
+        ms.phi_w = rp.phi_w;
+        ms.start = GF_MOC_START_OUTLET;
+        g.half_width = GF_R(1.5);
+        fp.mu_w = GF_R(0.4);
+    }
+    r->st_rsf = gf_rsf_create(&rp, NULL, NULL, &rsf);
+    if (r->st_rsf == GF_OK) r->gamma0 = rsf.gamma0;
+    gf_rsf_destroy(&rsf);
+
+    ms.n = scene == 0 ? 24 : 20;
+    ms.outputs = GF_MOC_OUT_WALL | GF_MOC_OUT_AXIS | GF_MOC_OUT_MESH | GF_MOC_OUT_VELOCITY;
+    r->st_moc = gf_moc_create(&ms, NULL, &moc);
+    if (r->st_moc == GF_OK) {
+        r->n_mesh = moc.n_mesh;
+        r->mesh = (gf_moc_node *)dup_bytes(moc.mesh, moc.n_mesh * sizeof(gf_moc_node));
+    }
+    gf_moc_destroy(&moc);
+
+    g.nx = 3;
+    g.ny = scene == 0 ? 8 : 6;
+    g.nh = 3;
+    r->st_fem = gf_fem_mesh_silo_create(&g, NULL, &mesh);
+    if (r->st_fem == GF_OK) {
+        r->st_fem = gf_fem_static_create(&mesh, &fp, NULL, NULL, &st);
+        if (r->st_fem == GF_OK) r->st_fem = gf_fem_static_solve(&st);
+        if (r->st_fem == GF_OK) {
+            r->n_u = 2 * (size_t)mesh.nnodes;
+            r->n_sigma = 27 * (size_t)mesh.nelems;
+            r->u = (gf_real *)dup_bytes(st.u, r->n_u * sizeof(gf_real));
+            r->sigma = (gf_real *)dup_bytes(st.sigma, r->n_sigma * sizeof(gf_real));
+        }
+        gf_fem_static_destroy(&st);
+    }
+    gf_fem_mesh_destroy(&mesh);
+}
+
+static int same(const result *a, const result *b) {
+    return a->st_rsf == b->st_rsf && a->st_moc == b->st_moc && a->st_fem == b->st_fem &&
+           memcmp(&a->gamma0, &b->gamma0, sizeof a->gamma0) == 0 && a->n_mesh == b->n_mesh &&
+           a->n_u == b->n_u && a->n_sigma == b->n_sigma &&
+           (!a->mesh || memcmp(a->mesh, b->mesh, a->n_mesh * sizeof(gf_moc_node)) == 0) &&
+           (!a->u || memcmp(a->u, b->u, a->n_u * sizeof(gf_real)) == 0) &&
+           (!a->sigma || memcmp(a->sigma, b->sigma, a->n_sigma * sizeof(gf_real)) == 0);
+}
+
+static void *run_job(void *arg) {
+    job *j = (job *)arg;
+    int k;
+    for (k = 0; k < j->repeat; k++) {
+        free_result(&j->last);
+        solve(j->scene, &j->last);
+        if (!same(&j->last, j->serial)) j->mismatches++;
+    }
+    return NULL;
+}
+
+static void test_two_threads_bit_identical(void) {
+    result serial[2];
+    job jobs[2];
+    pthread_t th[2];
+    int k, started[2] = {0, 0};
+    for (k = 0; k < 2; k++) {
+        solve(k, &serial[k]);
+        GFT_CHECK(serial[k].st_rsf == GF_OK && serial[k].st_moc == GF_OK && serial[k].st_fem == GF_OK,
+                  "scene %d serial: rsf %s moc %s fem %s", k, gf_status_name(serial[k].st_rsf),
+                  gf_status_name(serial[k].st_moc), gf_status_name(serial[k].st_fem));
+    }
+    GFT_CHECK(!same(&serial[0], &serial[1]), "the two scenes must differ (else the test is void)");
+    for (k = 0; k < 2; k++) {
+        memset(&jobs[k], 0, sizeof jobs[k]);
+        jobs[k].scene = k;
+        jobs[k].repeat = REPEAT;
+        jobs[k].serial = &serial[k];
+    }
+    for (k = 0; k < 2; k++) started[k] = pthread_create(&th[k], NULL, run_job, &jobs[k]) == 0;
+    for (k = 0; k < 2; k++)
+        if (started[k]) pthread_join(th[k], NULL);
+    for (k = 0; k < 2; k++) {
+        GFT_CHECK(started[k], "thread %d not started", k);
+        GFT_CHECK(jobs[k].mismatches == 0, "scene %d: %d of %d concurrent runs differ from serial",
+                  k, jobs[k].mismatches, REPEAT);
+        free_result(&jobs[k].last);
+        free_result(&serial[k]);
+    }
+}
+
+int main(void) {
+    GFT_RUN(test_two_threads_bit_identical);
+    (void)gft_rand;
+    (void)gft_fail_alloc;
+    (void)gft_fail_free;
+    return gft_summary("test_threads");
+}
