@@ -409,8 +409,14 @@ GFDEF gf_status gf_ds_stress_rate(const gf_real s[3], const gf_real e[3], gf_rea
    proportional to r, (4.47)-(4.50): psi = psi_bar(theta) + theta, q = r rho g gamma(theta). The
    two-point problem psi_bar(0) = 0, psi_bar(theta_w) = psi_bar_w (2.26) is solved by shooting on
    gamma(0): a scan upward from small gamma(0) takes the first sign change, integrations that
-   leave the admissible set (gamma <= 0 or sin phi + cos 2 psi_bar <= 0) counting as "no value";
-   then a safeguarded secant/bisection. Dense output by cubic Hermite on the accepted steps. */
+   leave the admissible set (gamma <= 0 or sin phi + cos 2 psi_bar <= 0) counting as "no value"
+   (the scan runs with a coarse 32-step RK4 first; its bracket is used only when the chosen
+   integrator confirms the sign change at both ends, else the scan is repeated with it); then
+   Brent's safeguarded secant / inverse quadratic / bisection. Every accepted root is an
+   admissible integration over all of [0, theta_w]. A final integration stores the knots (with
+   DOPRI5 its steps also control the dense-output error; up to 4 secant polish steps keep
+   |psi_bar(theta_w) - psi_bar_w| <= shoot_tol). Dense output: cubic Hermite with the RHS slopes
+   at the knots (~3e-14 at the default rtol 1e-13, ~7e-15 at rtol 1e-14: bench/rsf_bench). */
 typedef struct gf_rsf_params {
     gf_real theta_w; /* hopper half-angle, 0 < theta_w < pi/2 (rad) */
     gf_real phi;     /* internal (effective) angle of friction, 0 < phi < pi/2 (rad) */
@@ -464,8 +470,8 @@ typedef struct gf_rsf {
     gf_real gamma0;        /* gamma(0), (4.50) */
     gf_real gamma_w;       /* gamma(theta_w) */
     gf_real residual;      /* psi_bar(theta_w) - psi_bar_w reached */
-    int shoot_iterations;  /* secant/bisection iterations after the scan */
-    int integrations;      /* ODE integrations in all (scan + shooting) */
+    int shoot_iterations;  /* Brent iterations after the scan */
+    int integrations;      /* ODE integrations in all (scans, shooting, slope, final) */
     int nknots;            /* dense-output knots (accepted steps + 1) */
     int max_knots;         /* capacity of the knot arrays */
     gf_real *theta, *psi_bar, *gamma, *dpsi_bar, *dgamma; /* knots: values and slopes */
