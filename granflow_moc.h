@@ -288,7 +288,7 @@ extern "C" {
 #endif
 
 #ifdef GRANFLOW_REAL_FLOAT
-#define GF__MOC_TOL GF_R(2e-6)
+#define GF__MOC_TOL GF_R(2.5e-7)
 #else
 #define GF__MOC_TOL GF_R(1e-15)
 #endif

@@ -410,6 +410,7 @@ static void test_user_curve(void) {
     for (i = 0; i < a.n_wall; i++) d = fmax(d, fabs(a.wall[i].p - b.wall[i].p) / a.wall[i].p + fabs(a.wall[i].v_beta - b.wall[i].v_beta));
     GFT_CHECK(d < 1e-13, "same march from the same curve: %.2e", d);
     /* a non-finite point is refused */
+    gf_moc_destroy(&b);
     p[3] = (gf_real)NAN;
     GFT_CHECK(gf_moc_create(&s, NULL, &b) == GF_EINVAL && strstr(b.why, "point 3"), "NaN on the curve: %s", b.why);
     gf_moc_destroy(&a);
