@@ -576,6 +576,211 @@ GFDEF gf_status gf_fem_static_section_centroids(const gf_fem_static *s, int j, g
    BEGIN SECTION: DISCHARGE declarations (dynamic viscous elasto-plastic flow)
    ========================================================================================== */
 
+/* ---- overview --------------------------------------------------------------------------------
+   Silo discharge, thesis sec. 5.1, 5.3-5.4, 5.6-5.7: the viscous elasto-plastic double-shearing
+   flow of the material on the FIXED (Eulerian) mesh of the static filling state, unknowns the
+   nodal velocities a (5.18). Per step (backward Euler, (5.35)):
+     Psi(a) = p - M (a - a^n)/dt - Mc(a) a - r(sigma^(n+1)(a)) = 0                    (5.61)
+   p = gravity + the released outlet forces (ramped), r = int B^T sigma (5.33), M consistent
+   (5.31), Mc = int rho phi^T (v.grad) phi (5.32), and the stress update (5.36)
+     sigma_s^(n+1) = sigma_s^n + dt [Hh d - (sigma_s^n w - w sigma_s^n) - v.grad sigma_s^n]
+     sigma^(n+1)   = sigma_s^(n+1) + Gv d^(n+1)
+   (Hh = the double-shearing H (gf_ds_tangent) at points loading plastically, D elsewhere;
+   sigma_s is returned to the yield surface at plastic points (drift) and at elastic points
+   whose trial state leaves the cone; Gv d is the viscous stress of (5.3), so the increment of
+   sigma is (5.36)'s Hh d dt + G (d^(n+1) - d^n) + tau dt). Solved by modified Newton-Raphson
+   (5.63) with one matrix per step, A = M/dt + Mc^n + C + dt K_D, C = int B^T Gv B, K_D the
+   ELASTIC stiffness (not K from H: H is indefinite, DESIGN sec. 6), accelerated by Anderson
+   mixing, converged on the force residual AND the velocity correction.
+
+   THE MODEL'S LIMITS (stated, not hidden):
+   - The silo stays full: the mesh is fixed, the top surface is a free (traction-free) boundary
+     that the material crosses; there is no density evolution, so the inflow through the top
+     is not forced to equal the outflow (gf_fem_discharge.top_flow vs outlet_flow report it).
+   - Gv = viscosity * diag(2, 2, 1) (sigma_v = 2 mu d in (xx, yy, 2xy) Voigt form): the thesis
+     names the viscous matrix G of (5.3) but does not print it; Table 5.2's mu = 0.001 s MPa
+     = 1000 Pa s. The viscous part's own Jaumann/convective terms (the G(...) of tau) are
+     dropped: they are O(mu |d| |w| dt), below 1e-3 of the stress at Table 5.2 rates.
+   - tau (the spin and convective terms) is evaluated with the step-start stresses sigma_s^n
+     (the nodal values for the gradient: area-weighted element means), which keeps the
+     residual linear in a apart from the return to the cone; first order like backward Euler.
+   - The loading/unloading decision (H or D) is frozen for a step (DESIGN sec. 6: re-testing
+     it every iterate makes the residual jump and modified NR stall).
+   - Wall friction (5.6)/(5.14): exact Coulomb by default with a stick/slip/open state per wall
+     node kept between iterations and steps: SLIP R_t = s mu_w R_n with s = sign(v_t) (the
+     slip-row trick of the static solver in A), STICK v_t = 0 (adhesion, |R_t| <= mu_w |R_n|),
+     OPEN where the wall would pull (R_n > 0). States are checked after each converged Newton
+     pass and the pass repeated (up to max_passes) when one changes. The optional
+     regularisation (friction = GF_FEM_FRICTION_SMOOTH) replaces sign(v_t) by
+     v_t / sqrt(v_t^2 + eps^2), eps = smooth_v: it has no adhesion, so a resting silo creeps
+     (tests show both).
+   - Outlet: closed (frictionless floor v_y = 0, the static constraint) for t < 0, the settle
+     phase of settle_time; at t = 0 it opens and the floor reaction forces of the settled state
+     (consistent nodal forces, so opening causes no force jump) are applied as external loads
+     ramped linearly to zero over ramp_time (sec. 5.7), then the outlet is traction-free.
+
+   EXAMPLE (after the static example above: s solved)
+     gf_fem_discharge_params dp = gf_fem_discharge_params_defaults(); // mu 1000 Pa s, ramp 0.2
+     gf_fem_discharge_config dc = {0};                                // dt 1e-3, Anderson 5
+     gf_fem_discharge d;
+     if (gf_fem_discharge_create(&s, &dp, &dc, NULL, &d) != GF_OK) { puts(d.why); return 1; }
+     while (d.t < 1.0)
+         if (gf_fem_discharge_step(&d, dc.dt > 0 ? dc.dt : 1e-3) != GF_OK) { puts(d.why); break; }
+     printf("Q = %g m^2/s, p_transition = %g Pa\n", d.outlet_flow, d.probe_sigma_n[0]);
+     gf_fem_discharge_destroy(&d);
+
+   EQUATION INDEX (discharge)
+     (5.2),(5.36) tau  Jaumann + convective stress terms: gf__fem_dis_element (gf_stress_spin,
+                       nodal gradient of sigma_s^n, sec. 5.5.4)
+     (5.3)             viscous stress Gv d, Gv = mu diag(2,2,1): gf__fem_dis_element
+     (5.4),(5.10)      sigma_ring_s = H d (plastic, frozen per step) or D d: gf__fem_dis_element,
+                       gf__fem_dis_accept (loading test gf_ds_loading, H from gf_ds_tangent)
+     (5.6),(5.14)      Coulomb friction during flow, stick/slip/open: gf__fem_dis_contact;
+                       regularised sign: gf__fem_dis_residual (friction = SMOOTH)
+     (5.25)-(5.27)     M da/dt + Mc a + r = p: gf__fem_dis_element (inertia, convection, B^T sigma)
+     (5.31)/(5.51)     consistent mass, (5.32)/(5.52) convective mass: gf__fem_dis_matrix
+     (5.35),(5.61)     backward-Euler residual Psi: gf__fem_dis_residual
+     (5.37)            A = M/dt + Mc^n + C + dt K with the ELASTIC D in K: gf__fem_dis_matrix
+     (5.62)-(5.63)     modified Newton-Raphson (A kept for the step) + Anderson acceleration:
+                       gf__fem_dis_newton
+   Deviations: convergence on ||Psi||_inf <= rtol ||p||_inf AND ||da|| <= vtol ||a|| + vabs
+   (the thesis tests only ||da||/||a||, which passes while the residual is still large). */
+
+/* Physical scene parameters (no silent defaults; gf_fem_discharge_params_defaults = sec. 5.7). */
+typedef struct gf_fem_discharge_params {
+    gf_real viscosity;   /* mu of (5.3) (Pa s) >= 0; Table 5.2: 0.001 s MPa = 1000 Pa s */
+    gf_real ramp_time;   /* s >= 0: the outlet forces fall linearly to zero over it (0: at once) */
+    gf_real settle_time; /* s >= 0: closed-outlet dynamic steps before the opening at t = 0 */
+    int keep_closed;     /* nonzero: the outlet never opens (the dynamic state must stay static) */
+} gf_fem_discharge_params;
+
+/* Table 5.2 viscosity 1000 Pa s, ramp 0.2 s, settle 0.1 s, outlet opening. */
+GFDEF gf_fem_discharge_params gf_fem_discharge_params_defaults(void);
+
+/* Wall friction models. */
+#define GF_FEM_FRICTION_EXACT 0  /* Coulomb with stick/slip/open states (default) */
+#define GF_FEM_FRICTION_SMOOTH 1 /* regularised sign v_t/sqrt(v_t^2 + smooth_v^2), no adhesion */
+/* Wall node states during flow (the static GF_FEM_WALL_SLIP/STICK/TENSION values). */
+/* noskip bits: turn a skip OFF (for the bench that measures what each skip saves). */
+#define GF_FEM_NOSKIP_REST 1u     /* closed outlet at rest: still assemble and factor A (with M,
+                                     Mc) and iterate every step */
+#define GF_FEM_NOSKIP_PLASTIC 2u  /* evaluate the loading test and H at every Gauss point */
+#define GF_FEM_NOSKIP_FRICTION 4u /* run the stick/slip check also on a frictionless wall */
+
+/* Numerical options: zero = default, applied in gf__fem_dis_config_resolve only:
+     storage      0 = the static solver's storage (dense, banded, skyline: non-symmetric LU)
+     dt           1e-3 s: the step gf_fem_discharge_run uses
+     dt_min       dt / 1024: the smallest cut-back step; below it the step fails with a status
+     max_iter     300 modified NR iterations per contact pass
+     rtol         1e-6 (float 1e-4): ||Psi||_inf <= rtol ||p||_inf (p = gravity nodal forces)
+     vtol, vabs   1e-6, 1e-12 m/s (float 1e-4, 1e-7): ||da||_2 <= vtol ||a||_2 + vabs sqrt(n)
+     anderson     5 (depth of the Anderson mixing; negative = plain modified NR)
+     max_passes   10 stick/slip passes per step
+     friction     GF_FEM_FRICTION_EXACT
+     smooth_v     1e-3 m/s (regularisation width of the SMOOTH model)
+     convective   on (negative: drop Mc and v.grad sigma, e.g. for a linear test problem)
+     mc_in_matrix on (negative: Mc^n not in A)
+     yield_tol    1e-9 (float 1e-4): |f| <= yield_tol * 2p counts as on the cone
+     noskip       0 (all skips on; GF_FEM_NOSKIP_* bits turn them off)
+     clock        NULL: no timing; else a clock in seconds the solver calls to split its time
+                  into assembly/factorisation/solves/residuals (the library never reads a clock
+                  itself) */
+typedef struct gf_fem_discharge_config {
+    int storage;
+    gf_real dt, dt_min;
+    int max_iter;
+    gf_real rtol, vtol, vabs;
+    int anderson;
+    int max_passes;
+    int friction;
+    gf_real smooth_v;
+    int convective;
+    int mc_in_matrix;
+    gf_real yield_tol;
+    unsigned noskip;
+    double (*clock)(void *user);
+    void *clock_user;
+} gf_fem_discharge_config;
+
+typedef struct gf_fem_discharge {
+    const gf_fem_mesh *mesh;     /* the static solver's mesh (not owned) */
+    gf_fem_static_params par;    /* material, from the static solver */
+    gf_fem_discharge_params dpar;
+    gf_fem_discharge_config cfg; /* resolved */
+    int ndof;                    /* equations (open-outlet numbering) */
+    gf_real t;                   /* time (s): -settle_time at the start, 0 at the opening */
+    int opened;                  /* 1 once the outlet has opened */
+    /* state (after each accepted step) */
+    gf_real *v;                  /* 2 nnodes velocities (x, y) (m/s) */
+    gf_real *v_prev;             /* 2 nnodes velocities of the previous accepted step */
+    gf_real *sigma;              /* 27 nelems total Gauss-point stresses sigma_s + Gv d (Pa) */
+    gf_real *sigma_s;            /* 27 nelems rate-independent part (on or inside the cone) */
+    gf_real *strain_rate;        /* 27 nelems d = (dxx, dyy, 2dxy) (1/s) */
+    unsigned char *plastic;      /* 9 nelems: 1 = loading plastically in the next step (H) */
+    gf_real *reaction;           /* 2 nnodes: R = M (a - a^n)/dt + Mc a + r - p (x, y), the
+                                    constraint force on the material (zero at free DOFs up to
+                                    the residual) */
+    gf_real *f_outlet;           /* 2 nnodes: released outlet forces at full magnitude (N/m) */
+    int nwall;                   /* wall nodes (open-outlet frames: includes the outlet corner) */
+    int *wall_node;              /* nwall node indices, by node index (generated mesh: upward) */
+    gf_real *wall_sigma_n;       /* normal pressure on the wall (compression +) (Pa) */
+    gf_real *wall_sigma_t;       /* upward friction on the material (Pa) */
+    gf_real *wall_vt;            /* tangential velocity (up the wall +) (m/s) */
+    int *wall_state;             /* GF_FEM_WALL_SLIP / STICK / TENSION (= open) */
+    int probe_wall[2];           /* wall indices: hopper wall just below the transition, and
+                                    the hopper wall node next to the outlet (-1: none) */
+    gf_real probe_sigma_n[2];    /* their sigma_n (Pa) */
+    gf_real outlet_flow;         /* int_outlet -v_y dx over the half mesh (m^2/s); the full
+                                    symmetric silo discharges twice this */
+    gf_real top_flow;            /* inflow through the top surface (m^2/s, half mesh) */
+    gf_real axis_outlet_speed;   /* |v| at the outlet node on the axis */
+    gf_real max_outlet_speed;    /* max |v| over the outlet nodes */
+    gf_real step_change;         /* ||a^(n+1) - a^n||_2 / ||a^(n+1)||_2 of the last step */
+    gf_real residual;            /* ||Psi||_inf / ||p||_inf at the last accepted step */
+    /* counters (in all) */
+    int steps, iterations, factorizations, cutbacks, contact_passes, unsettled_steps;
+    int plastic_points;          /* Gauss points flagged plastic after the last step */
+    int returns;                 /* returns to the cone in the last step's final residual */
+    double time_assembly, time_factor, time_solve, time_residual; /* with cfg.clock */
+    /* internal */
+    int *kind_, *eq_, *wall_of_node_, *slip_sign_, *state0_, *sign0_;
+    unsigned char *closed_dof_;  /* 2 nnodes: constrained while the outlet is closed */
+    gf_real *nrm_, *len_, *fext_, *geo_, *hmat_, *snode_, *sig_s_it_, *d_it_, *sig_it_;
+    gf_real *force_, *a_, *da_, *psi_, *hist_, *wall_fn0_, *vtmp_;
+    gf_real fscale_, h_matrix_;
+    int matrix_ok_, matrix_open_, at_rest_;
+    gf_fem_pattern pattern_;
+    gf_fem_matrix a_mat_;
+    void *mem_;
+    gf_allocator alloc_;
+    char why[128];
+} gf_fem_discharge;
+
+/* Ask, then fill. s must be a solved gf_fem_static (its mesh, material, equation order, Gauss
+   stresses, reactions and wall states are the initial state; s must outlive nothing: its data
+   are copied, only its mesh must outlive the discharge solver). Bad parameters: GF_EINVAL with
+   why (NULL allowed). */
+GFDEF gf_status gf_fem_discharge_workspace_size(const gf_fem_static *s,
+                                                const gf_fem_discharge_params *par,
+                                                const gf_fem_discharge_config *cfg,
+                                                size_t *bytes, char *why);
+GFDEF gf_status gf_fem_discharge_init(const gf_fem_static *s, const gf_fem_discharge_params *par,
+                                      const gf_fem_discharge_config *cfg, void *buf, size_t bytes,
+                                      gf_fem_discharge *d);
+GFDEF gf_status gf_fem_discharge_create(const gf_fem_static *s,
+                                        const gf_fem_discharge_params *par,
+                                        const gf_fem_discharge_config *cfg,
+                                        const gf_allocator *alloc, gf_fem_discharge *d);
+GFDEF void gf_fem_discharge_destroy(gf_fem_discharge *d);
+/* Advance the time by h > 0 (one backward-Euler step; on failure it is retried as halves, down
+   to cfg.dt_min). A step never crosses t = 0 (the opening): h is shortened to land on it.
+   Returns GF_OK, or GF_ENOCONV / GF_ESINGULAR (why names the step, the equation or the
+   residual) with the state of the last accepted step kept; never NaN/Inf. */
+GFDEF gf_status gf_fem_discharge_step(gf_fem_discharge *d, gf_real h);
+/* Steps of cfg.dt until t_end (the last one shortened to land on it). */
+GFDEF gf_status gf_fem_discharge_run(gf_fem_discharge *d, gf_real t_end);
+
+
 /* ===== END SECTION: DISCHARGE declarations ===== */
 
 #ifdef __cplusplus
@@ -3484,6 +3689,1117 @@ GFDEF gf_status gf_fem_static_section_centroids(const gf_fem_static *s, int j, g
 /* =============================================================================================
    BEGIN SECTION: DISCHARGE implementation
    ========================================================================================== */
+
+/* ---- parameters and configuration ------------------------------------------------------------ */
+
+GFDEF gf_fem_discharge_params gf_fem_discharge_params_defaults(void) {
+    gf_fem_discharge_params p;
+    p.viscosity = GF_R(1000.0); /* Table 5.2: 0.001 s MPa */
+    p.ramp_time = GF_R(0.2);
+    p.settle_time = GF_R(0.1);
+    p.keep_closed = 0;
+    return p;
+}
+
+GF__PRIVATE gf_status gf__fem_dis_params_check(const gf_fem_discharge_params *p, char *why) {
+    if (!p) {
+        gf__why(why, "discharge params is NULL");
+        return GF_EINVAL;
+    }
+    if (!GF_ISFINITE(p->viscosity) || p->viscosity < GF_R(0.0)) {
+        gf__why(why, "viscosity must be finite and >= 0 (got %g)", (double)p->viscosity);
+        return GF_EINVAL;
+    }
+    if (!GF_ISFINITE(p->ramp_time) || p->ramp_time < GF_R(0.0)) {
+        gf__why(why, "ramp_time must be finite and >= 0 (got %g)", (double)p->ramp_time);
+        return GF_EINVAL;
+    }
+    if (!GF_ISFINITE(p->settle_time) || p->settle_time < GF_R(0.0)) {
+        gf__why(why, "settle_time must be finite and >= 0 (got %g)", (double)p->settle_time);
+        return GF_EINVAL;
+    }
+    return GF_OK;
+}
+
+/* The one place the discharge defaults are applied. */
+GF__PRIVATE gf_status gf__fem_dis_config_resolve(const gf_fem_discharge_config *in,
+                                                 const gf_fem_static *s,
+                                                 gf_fem_discharge_config *out, char *why) {
+    gf_fem_discharge_config c;
+    if (in)
+        c = *in;
+    else
+        memset(&c, 0, sizeof(c));
+    if (c.storage == GF_FEM_STORAGE_DEFAULT) c.storage = s->cfg.storage;
+    if (c.storage != GF_FEM_DENSE && c.storage != GF_FEM_BANDED && c.storage != GF_FEM_SKYLINE) {
+        gf__why(why, "storage %d unknown", c.storage);
+        return GF_EINVAL;
+    }
+    if (c.dt == GF_R(0.0)) c.dt = GF_R(1e-3);
+    if (c.dt_min == GF_R(0.0)) c.dt_min = c.dt / GF_R(1024.0);
+    if (c.max_iter == 0) c.max_iter = 300;
+#ifdef GRANFLOW_REAL_FLOAT
+    if (c.rtol == GF_R(0.0)) c.rtol = GF_R(1e-4);
+    if (c.vtol == GF_R(0.0)) c.vtol = GF_R(1e-4);
+    if (c.vabs == GF_R(0.0)) c.vabs = GF_R(1e-7);
+    if (c.yield_tol == GF_R(0.0)) c.yield_tol = GF_R(1e-4);
+#else
+    if (c.rtol == GF_R(0.0)) c.rtol = GF_R(1e-6);
+    if (c.vtol == GF_R(0.0)) c.vtol = GF_R(1e-6);
+    if (c.vabs == GF_R(0.0)) c.vabs = GF_R(1e-12);
+    if (c.yield_tol == GF_R(0.0)) c.yield_tol = GF_R(1e-9);
+#endif
+    if (c.anderson == 0) c.anderson = 5;
+    if (c.anderson < 0) c.anderson = 0;
+    if (c.anderson > 20) c.anderson = 20;
+    if (c.max_passes == 0) c.max_passes = 10;
+    if (c.smooth_v == GF_R(0.0)) c.smooth_v = GF_R(1e-3);
+    if (!GF_ISFINITE(c.dt) || !(c.dt > GF_R(0.0)) || !GF_ISFINITE(c.dt_min) ||
+        !(c.dt_min > GF_R(0.0)) || c.max_iter < 1 || c.max_passes < 1 || !GF_ISFINITE(c.rtol) ||
+        !(c.rtol > GF_R(0.0)) || !GF_ISFINITE(c.vtol) || !(c.vtol > GF_R(0.0)) ||
+        !GF_ISFINITE(c.vabs) || !(c.vabs > GF_R(0.0)) || !GF_ISFINITE(c.smooth_v) ||
+        !(c.smooth_v > GF_R(0.0)) || !GF_ISFINITE(c.yield_tol) || !(c.yield_tol > GF_R(0.0))) {
+        gf__why(why, "discharge config: dt, dt_min, max_iter, max_passes, rtol, vtol, vabs, "
+                     "smooth_v, yield_tol must be positive (or 0 = default)");
+        return GF_EINVAL;
+    }
+    if (c.friction != GF_FEM_FRICTION_EXACT && c.friction != GF_FEM_FRICTION_SMOOTH) {
+        gf__why(why, "friction model %d unknown", c.friction);
+        return GF_EINVAL;
+    }
+    *out = c;
+    return GF_OK;
+}
+
+/* Equations of the open-outlet numbering and the band bound of the node order. */
+GF__PRIVATE void gf__fem_dis_counts(const gf_fem_mesh *m, const int *order, int *ndof, int *nwall,
+                                    int *band) {
+    int n, e, a, nd = 0, nw = 0, bw = 0;
+    for (n = 0; n < m->nnodes; n++) {
+        int k = gf__fem_node_kind(m->tag[n], 0);
+        nd += (k == GF_FEM_NODE_FREE) ? 2 : (k == GF_FEM_NODE_FIXED) ? 0 : 1;
+        if (k == GF_FEM_NODE_WALL) nw++;
+    }
+    for (e = 0; e < m->nelems; e++) {
+        int lo = m->nnodes, hi = -1;
+        for (a = 0; a < 4; a++) {
+            int v = m->elem[4 * e + a], p = order ? order[v] : v;
+            if (p < lo) lo = p;
+            if (p > hi) hi = p;
+        }
+        if (2 * (hi - lo) + 1 > bw) bw = 2 * (hi - lo) + 1;
+    }
+    if (bw < 2) bw = 2;
+    if (bw > nd) bw = nd;
+    *ndof = nd;
+    *nwall = nw;
+    *band = bw;
+}
+
+GF__PRIVATE gf_status gf__fem_dis_layout(gf_fem_discharge *d, unsigned char *base,
+                                         const gf_fem_mesh *m, int storage, int nd, int nw,
+                                         int band, int depth, size_t *used, size_t *pat_bytes,
+                                         void **pat_buf, size_t *mat_bytes, void **mat_buf) {
+    int of = 0;
+    size_t nn = (size_t)m->nnodes, ne = (size_t)m->nelems, pb = 0, mb = 0, hist;
+    gf_fem_matrix_desc md;
+    gf_status st;
+    *used = 0;
+#define GF__DIS_CARVE(field, type, count)                                                      \
+    do {                                                                                       \
+        type *p_ = (type *)gf__fem_carve(base, used, (count), sizeof(type), &of);              \
+        if (d) d->field = p_;                                                                  \
+    } while (0)
+    GF__DIS_CARVE(v, gf_real, 2 * nn);
+    GF__DIS_CARVE(v_prev, gf_real, 2 * nn);
+    GF__DIS_CARVE(vtmp_, gf_real, 2 * nn);
+    GF__DIS_CARVE(sigma, gf_real, 27 * ne);
+    GF__DIS_CARVE(sigma_s, gf_real, 27 * ne);
+    GF__DIS_CARVE(strain_rate, gf_real, 27 * ne);
+    GF__DIS_CARVE(sig_s_it_, gf_real, 27 * ne);
+    GF__DIS_CARVE(d_it_, gf_real, 27 * ne);
+    GF__DIS_CARVE(sig_it_, gf_real, 27 * ne);
+    GF__DIS_CARVE(hmat_, gf_real, 81 * ne);
+    GF__DIS_CARVE(geo_, gf_real, 117 * ne);
+    GF__DIS_CARVE(plastic, unsigned char, 9 * ne);
+    GF__DIS_CARVE(reaction, gf_real, 2 * nn);
+    GF__DIS_CARVE(f_outlet, gf_real, 2 * nn);
+    GF__DIS_CARVE(fext_, gf_real, 2 * nn);
+    GF__DIS_CARVE(force_, gf_real, 2 * nn);
+    GF__DIS_CARVE(snode_, gf_real, 4 * nn);
+    GF__DIS_CARVE(nrm_, gf_real, 2 * nn);
+    GF__DIS_CARVE(len_, gf_real, nn);
+    GF__DIS_CARVE(kind_, int, nn);
+    GF__DIS_CARVE(eq_, int, 2 * nn);
+    GF__DIS_CARVE(wall_of_node_, int, nn);
+    GF__DIS_CARVE(closed_dof_, unsigned char, 2 * nn);
+    GF__DIS_CARVE(wall_node, int, (size_t)nw + 1);
+    GF__DIS_CARVE(wall_sigma_n, gf_real, (size_t)nw + 1);
+    GF__DIS_CARVE(wall_sigma_t, gf_real, (size_t)nw + 1);
+    GF__DIS_CARVE(wall_vt, gf_real, (size_t)nw + 1);
+    GF__DIS_CARVE(wall_fn0_, gf_real, (size_t)nw + 1);
+    GF__DIS_CARVE(wall_state, int, (size_t)nw + 1);
+    GF__DIS_CARVE(slip_sign_, int, (size_t)nw + 1);
+    GF__DIS_CARVE(state0_, int, (size_t)nw + 1);
+    GF__DIS_CARVE(sign0_, int, (size_t)nw + 1);
+    GF__DIS_CARVE(a_, gf_real, (size_t)nd + 1);
+    GF__DIS_CARVE(da_, gf_real, (size_t)nd + 1);
+    GF__DIS_CARVE(psi_, gf_real, (size_t)nd + 1);
+    /* Anderson history: iterates and corrections, depth + 1 each */
+    if (!gf_size_mul((size_t)(2 * (depth + 1)), (size_t)nd + 1, &hist)) return GF_ENOMEM;
+    GF__DIS_CARVE(hist_, gf_real, hist);
+#undef GF__DIS_CARVE
+    st = gf_fem_pattern_workspace_size(nd, &pb);
+    if (st != GF_OK) return st;
+    *pat_bytes = pb;
+    *pat_buf = gf__fem_carve(base, used, pb, 1, &of);
+    /* matrix: bounded by the banded storage of the same band (as the static solver does) */
+    memset(&md, 0, sizeof(md));
+    md.storage = storage == GF_FEM_DENSE ? GF_FEM_DENSE : GF_FEM_BANDED;
+    md.n = nd;
+    md.bandwidth = band;
+    st = gf_fem_matrix_workspace_size(&md, &mb);
+    if (st != GF_OK) return st;
+    if (storage == GF_FEM_SKYLINE) mb += 256u;
+    *mat_bytes = mb;
+    *mat_buf = gf__fem_carve(base, used, mb, 1, &of);
+    return of ? GF_ENOMEM : GF_OK;
+}
+
+GF__PRIVATE gf_status gf__fem_dis_check_static(const gf_fem_static *s, char *why) {
+    if (!s || !s->mesh || !s->sigma) {
+        gf__why(why, "static solver is NULL or not initialised");
+        return GF_EINVAL;
+    }
+    if (s->factorizations < 1) {
+        gf__why(why, "static solver not solved (call gf_fem_static_solve first)");
+        return GF_EINVAL;
+    }
+    return GF_OK;
+}
+
+GFDEF gf_status gf_fem_discharge_workspace_size(const gf_fem_static *s,
+                                                const gf_fem_discharge_params *par,
+                                                const gf_fem_discharge_config *cfg,
+                                                size_t *bytes, char *why) {
+    gf_fem_discharge_config c;
+    int nd, nw, band;
+    size_t pb, mb;
+    void *pp, *mp;
+    gf_status st;
+    if (!bytes) return GF_EINVAL;
+    *bytes = 0;
+    st = gf__fem_dis_check_static(s, why);
+    if (st != GF_OK) return st;
+    st = gf__fem_dis_params_check(par, why);
+    if (st != GF_OK) return st;
+    st = gf__fem_dis_config_resolve(cfg, s, &c, why);
+    if (st != GF_OK) return st;
+    gf__fem_dis_counts(s->mesh, s->cfg.node_order, &nd, &nw, &band);
+    if (nd < 1) {
+        gf__why(why, "no free degree of freedom");
+        return GF_EINVAL;
+    }
+    st = gf__fem_dis_layout(NULL, NULL, s->mesh, c.storage, nd, nw, band, c.anderson, bytes, &pb,
+                            &pp, &mb, &mp);
+    if (st != GF_OK) gf__why(why, "workspace size overflows size_t");
+    return st;
+}
+
+/* Geometry cache per element and Gauss point: N[4], dN/dx[4], dN/dy[4], |J| w (13 reals). */
+GF__PRIVATE gf_status gf__fem_dis_geometry(gf_fem_discharge *d) {
+    const gf_fem_mesh *m = d->mesh;
+    int e, gp, a;
+    for (e = 0; e < m->nelems; e++) {
+        gf_real xe[4], ye[4], b[24], n[4], djw;
+        gf__fem_elem_xy(m, e, xe, ye);
+        for (gp = 0; gp < 9; gp++) {
+            gf_real *g = d->geo_ + 117 * e + 13 * gp;
+            gf_status st = gf__fem_q4_gp(xe, ye, gp, b, &djw, n);
+            if (st != GF_OK) {
+                gf__why(d->why, "element %d: det J <= 0", e);
+                return st;
+            }
+            for (a = 0; a < 4; a++) {
+                g[a] = n[a];
+                g[4 + a] = b[2 * a];          /* dN_a/dx: row d_xx */
+                g[8 + a] = b[8 + 2 * a + 1];  /* dN_a/dy: row d_yy */
+            }
+            g[12] = djw;
+        }
+    }
+    return GF_OK;
+}
+
+/* Wall stresses, flows and probes from the reaction R and the velocities. */
+GF__PRIVATE void gf__fem_dis_outputs(gf_fem_discharge *d) {
+    const gf_fem_mesh *m = d->mesh;
+    int w, k, n;
+    gf_real q = GF_R(0.0), top = GF_R(0.0), vmax = GF_R(0.0), vaxis = GF_R(0.0);
+    for (w = 0; w < d->nwall; w++) {
+        gf_real t[2], rn, rt, l;
+        n = d->wall_node[w];
+        l = d->len_[n];
+        gf_fem_wall_tangent(d->nrm_ + 2 * n, t);
+        rn = d->nrm_[2 * n] * d->reaction[2 * n] + d->nrm_[2 * n + 1] * d->reaction[2 * n + 1];
+        rt = t[0] * d->reaction[2 * n] + t[1] * d->reaction[2 * n + 1];
+        d->wall_sigma_n[w] = -rn / l;
+        d->wall_sigma_t[w] = rt / l;
+        d->wall_vt[w] = t[0] * d->v[2 * n] + t[1] * d->v[2 * n + 1];
+    }
+    for (k = 0; k < 2; k++)
+        d->probe_sigma_n[k] = d->probe_wall[k] >= 0 ? d->wall_sigma_n[d->probe_wall[k]] : GF_R(0.0);
+    for (k = 0; k < m->nedges; k++) {
+        int a = m->edge[2 * k], b = m->edge[2 * k + 1];
+        /* flux out through the edge a -> b (material on the left, outward normal (dy, -dx)/l) */
+        gf_real flux = GF_R(0.5) * ((d->v[2 * a] + d->v[2 * b]) * (m->y[b] - m->y[a]) -
+                                    (d->v[2 * a + 1] + d->v[2 * b + 1]) * (m->x[b] - m->x[a]));
+        if (m->edge_tag[k] == GF_FEM_TAG_OUTLET) q += flux;
+        if (m->edge_tag[k] == GF_FEM_TAG_TOP) top -= flux;
+    }
+    for (n = 0; n < m->nnodes; n++) {
+        gf_real sp;
+        if (!(m->tag[n] & GF_FEM_TAG_OUTLET)) continue;
+        sp = GF_SQRT(d->v[2 * n] * d->v[2 * n] + d->v[2 * n + 1] * d->v[2 * n + 1]);
+        if (sp > vmax) vmax = sp;
+        if (m->tag[n] & GF_FEM_TAG_AXIS) vaxis = sp;
+    }
+    d->outlet_flow = q;
+    d->top_flow = top;
+    d->max_outlet_speed = vmax;
+    d->axis_outlet_speed = vaxis;
+}
+
+/* The plastic flags and frozen tangents H for the next step (DESIGN sec. 6: decided once per
+   step from the step-start state sigma_s^n and strain rate d^n). */
+GF__PRIVATE void gf__fem_dis_flags(gf_fem_discharge *d) {
+    const gf_fem_static_params *p = &d->par;
+    int g, ng = 9 * d->mesh->nelems, all = (d->cfg.noskip & GF_FEM_NOSKIP_PLASTIC) != 0;
+    d->plastic_points = 0;
+    for (g = 0; g < ng; g++) {
+        int pl = 0;
+        if (!p->elastic)
+            pl = gf_ds_loading(d->sigma_s + 3 * g, d->strain_rate + 3 * g, p->E, p->poisson,
+                               p->phi, p->dilatancy, GF_R(0.0)) == 1;
+        d->plastic[g] = (unsigned char)pl;
+        d->plastic_points += pl;
+        if (pl || all) /* skip: H only where it is used */
+            gf_ds_tangent(d->sigma_s + 3 * g, p->E, p->poisson, p->phi, p->dilatancy,
+                          d->hmat_ + 9 * g);
+    }
+}
+
+GFDEF gf_status gf_fem_discharge_init(const gf_fem_static *s, const gf_fem_discharge_params *par,
+                                      const gf_fem_discharge_config *cfg, void *buf, size_t bytes,
+                                      gf_fem_discharge *d) {
+    gf_fem_discharge_config c;
+    const gf_fem_mesh *m;
+    int nd, nw, band, n, e, a, p, eq, w, *old_of_new;
+    size_t need, pb, mb, exact;
+    void *pbuf, *mbuf;
+    gf_fem_matrix_desc md;
+    gf_real ylo = GF_R(0.0), yhi = GF_R(0.0);
+    gf_status st;
+    if (!d) return GF_EINVAL;
+    memset(d, 0, sizeof(*d));
+    st = gf_fem_discharge_workspace_size(s, par, cfg, &need, d->why);
+    if (st != GF_OK) return st;
+    if (!buf || bytes < need) {
+        gf__why(d->why, "buffer of %lu bytes, need %lu", (unsigned long)bytes,
+                (unsigned long)need);
+        return GF_ETOOSMALL;
+    }
+    m = s->mesh;
+    gf__fem_dis_config_resolve(cfg, s, &c, NULL);
+    gf__fem_dis_counts(m, s->cfg.node_order, &nd, &nw, &band);
+    gf__fem_dis_layout(d, (unsigned char *)buf, m, c.storage, nd, nw, band, c.anderson, &need,
+                       &pb, &pbuf, &mb, &mbuf);
+    d->mesh = m;
+    d->par = s->par;
+    d->dpar = *par;
+    d->cfg = c;
+    d->ndof = nd;
+    d->nwall = nw;
+    st = gf_fem_node_frames(m, 0, d->kind_, d->nrm_, d->len_, NULL);
+    if (st != GF_OK) {
+        gf__why(d->why, "a node tagged as wall has no wall edge");
+        return st;
+    }
+    /* wall list in node order; the released DOFs of the closed outlet */
+    w = 0;
+    for (n = 0; n < m->nnodes; n++) {
+        int k = d->kind_[n];
+        d->wall_of_node_[n] = -1;
+        d->closed_dof_[2 * n] = d->closed_dof_[2 * n + 1] = 0;
+        if (k == GF_FEM_NODE_WALL) {
+            d->wall_of_node_[n] = w;
+            d->wall_node[w++] = n;
+        }
+        /* outlet nodes: v_y (or, at the wall corner, v_t) = 0 while closed */
+        if ((m->tag[n] & GF_FEM_TAG_OUTLET) && k != GF_FEM_NODE_FIXED && k != GF_FEM_NODE_FLOOR)
+            d->closed_dof_[2 * n + 1] = 1;
+    }
+    /* equations in the static solver's node order: (x, y), or (ut) at wall nodes */
+    old_of_new = (int *)(void *)d->force_; /* nnodes ints fit in 2 nnodes reals */
+    for (n = 0; n < m->nnodes; n++) old_of_new[n] = -1;
+    for (n = 0; n < m->nnodes; n++) {
+        p = s->cfg.node_order ? s->cfg.node_order[n] : n;
+        if (p < 0 || p >= m->nnodes || old_of_new[p] != -1) {
+            gf__why(d->why, "node order of the static solver is not a permutation");
+            return GF_EINVAL;
+        }
+        old_of_new[p] = n;
+    }
+    eq = 0;
+    for (p = 0; p < m->nnodes; p++) {
+        int k;
+        n = old_of_new[p];
+        k = d->kind_[n];
+        d->eq_[2 * n] = (k == GF_FEM_NODE_FREE || k == GF_FEM_NODE_FLOOR) ? eq++ : -1;
+        d->eq_[2 * n + 1] =
+            (k == GF_FEM_NODE_FREE || k == GF_FEM_NODE_AXIS || k == GF_FEM_NODE_WALL) ? eq++ : -1;
+    }
+    st = gf_fem_pattern_init(nd, pbuf, pb, &d->pattern_);
+    for (e = 0; e < m->nelems && st == GF_OK; e++) {
+        int eqs[8];
+        for (a = 0; a < 4; a++) {
+            eqs[2 * a] = d->eq_[2 * m->elem[4 * e + a]];
+            eqs[2 * a + 1] = d->eq_[2 * m->elem[4 * e + a] + 1];
+        }
+        st = gf_fem_pattern_add_element(&d->pattern_, 8, eqs);
+    }
+    if (st != GF_OK) {
+        gf__why(d->why, "pattern: %s", d->pattern_.why);
+        return st;
+    }
+    memset(&md, 0, sizeof(md));
+    md.storage = c.storage;
+    md.symmetric = 0; /* A is non-symmetric: Mc, friction rows */
+    md.pattern = &d->pattern_;
+    st = gf_fem_matrix_workspace_size(&md, &exact);
+    if (st != GF_OK || exact > mb) {
+        gf__why(d->why, "matrix storage: need %lu bytes, reserved %lu", (unsigned long)exact,
+                (unsigned long)mb);
+        return st != GF_OK ? st : GF_ETOOSMALL;
+    }
+    st = gf_fem_matrix_init(&md, mbuf, mb, &d->a_mat_);
+    if (st != GF_OK) {
+        gf__why(d->why, "matrix: %s", d->a_mat_.why);
+        return st;
+    }
+    st = gf__fem_dis_geometry(d);
+    if (st != GF_OK) return st;
+    /* initial state: the static filling state at rest */
+    d->fscale_ = GF_R(0.0);
+    for (n = 0; n < 2 * m->nnodes; n++) {
+        d->fext_[n] = s->fext_[n]; /* gravity + surcharge at full load */
+        d->v[n] = d->v_prev[n] = d->vtmp_[n] = GF_R(0.0);
+        d->reaction[n] = s->reaction[n];
+        d->f_outlet[n] = GF_R(0.0);
+        if (GF_FABS(d->fext_[n]) > d->fscale_) d->fscale_ = GF_FABS(d->fext_[n]);
+    }
+    if (!(d->fscale_ > GF_R(0.0))) d->fscale_ = GF_R(1.0);
+    for (n = 0; n < 27 * m->nelems; n++) {
+        d->sigma[n] = d->sigma_s[n] = d->sig_it_[n] = d->sig_s_it_[n] = s->sigma[n];
+        d->strain_rate[n] = d->d_it_[n] = GF_R(0.0);
+    }
+    for (w = 0; w < nw; w++) {
+        int ws = s->wall_of_node_[d->wall_node[w]];
+        d->wall_state[w] = ws >= 0 ? s->wall_state[ws] : GF_FEM_WALL_STICK;
+        d->slip_sign_[w] = ws >= 0 ? s->slip_sign_[ws] : -1;
+        d->wall_fn0_[w] = GF_R(0.0);
+    }
+    /* probes: the hopper wall node just below the transition, and the one next to the outlet */
+    d->probe_wall[0] = d->probe_wall[1] = -1;
+    for (w = 0; w < nw; w++) {
+        unsigned tg = m->tag[d->wall_node[w]];
+        gf_real y = m->y[d->wall_node[w]];
+        if (!(tg & GF_FEM_TAG_HOPPER_WALL) || (tg & (GF_FEM_TAG_BIN_WALL | GF_FEM_TAG_OUTLET)))
+            continue;
+        if (d->probe_wall[0] < 0 || y > yhi) {
+            d->probe_wall[0] = w;
+            yhi = y;
+        }
+        if (d->probe_wall[1] < 0 || y < ylo) {
+            d->probe_wall[1] = w;
+            ylo = y;
+        }
+    }
+    d->t = -par->settle_time;
+    d->at_rest_ = 1;
+    gf__fem_dis_flags(d);
+    gf__fem_dis_outputs(d);
+    d->why[0] = '\0';
+    return GF_OK;
+}
+
+GFDEF gf_status gf_fem_discharge_create(const gf_fem_static *s,
+                                        const gf_fem_discharge_params *par,
+                                        const gf_fem_discharge_config *cfg,
+                                        const gf_allocator *alloc, gf_fem_discharge *d) {
+    size_t bytes;
+    void *buf;
+    gf_status st;
+    if (!d) return GF_EINVAL;
+    memset(d, 0, sizeof(*d));
+    st = gf_fem_discharge_workspace_size(s, par, cfg, &bytes, d->why);
+    if (st != GF_OK) return st;
+    buf = gf_alloc(alloc, bytes);
+    if (!buf) {
+        gf__why(d->why, "allocation of %lu bytes failed", (unsigned long)bytes);
+        return GF_ENOMEM;
+    }
+    st = gf_fem_discharge_init(s, par, cfg, buf, bytes, d);
+    d->mem_ = buf;
+    if (alloc) d->alloc_ = *alloc;
+    if (st != GF_OK) {
+        char why[128];
+        memcpy(why, d->why, sizeof(why));
+        gf_fem_discharge_destroy(d);
+        memcpy(d->why, why, sizeof(why));
+    }
+    return st;
+}
+
+GFDEF void gf_fem_discharge_destroy(gf_fem_discharge *d) {
+    gf_allocator a;
+    if (!d) return;
+    a = d->alloc_;
+    if (d->mem_) gf_free(&a, d->mem_);
+    memset(d, 0, sizeof(*d));
+}
+
+/* ---- one step ---------------------------------------------------------------------------------- */
+
+GF__PRIVATE double gf__fem_dis_clock(const gf_fem_discharge *d) {
+    return d->cfg.clock ? d->cfg.clock(d->cfg.clock_user) : 0.0;
+}
+
+/* Nodal values of the step-start stresses sigma_s^n for the convective gradient (sec. 5.5.4):
+   area-weighted element means. */
+GF__PRIVATE void gf__fem_dis_project(gf_fem_discharge *d) {
+    const gf_fem_mesh *m = d->mesh;
+    int n, e, gp, a, c;
+    for (n = 0; n < 4 * m->nnodes; n++) d->snode_[n] = GF_R(0.0);
+    for (e = 0; e < m->nelems; e++) {
+        gf_real mean[3] = {GF_R(0.0), GF_R(0.0), GF_R(0.0)}, area = GF_R(0.0);
+        for (gp = 0; gp < 9; gp++) {
+            gf_real djw = d->geo_[117 * e + 13 * gp + 12];
+            for (c = 0; c < 3; c++) mean[c] += d->sigma_s[27 * e + 3 * gp + c] * djw;
+            area += djw;
+        }
+        for (a = 0; a < 4; a++) {
+            n = m->elem[4 * e + a];
+            for (c = 0; c < 3; c++) d->snode_[4 * n + c] += mean[c];
+            d->snode_[4 * n + 3] += area;
+        }
+    }
+    for (n = 0; n < m->nnodes; n++)
+        if (d->snode_[4 * n + 3] > GF_R(0.0))
+            for (c = 0; c < 3; c++) d->snode_[4 * n + c] /= d->snode_[4 * n + 3];
+}
+
+/* One element: stress update (5.36) at its 9 Gauss points from the iterate v, and its force
+   contribution -(int B^T sigma + int rho phi^T (dv/dt + v.grad v)) (5.25) added to force_.
+   Returns the number of returns to the cone. */
+GF__PRIVATE int gf__fem_dis_element(gf_fem_discharge *d, int e, gf_real h, const gf_real dmat[9],
+                                    int moving) {
+    const gf_fem_mesh *m = d->mesh;
+    const gf_fem_static_params *p = &d->par;
+    const int *en = m->elem + 4 * e;
+    gf_real ve[8], v0[8], fe[8], mu = d->dpar.viscosity, rho = p->rho;
+    int a, gp, c, returns = 0, conv = moving && d->cfg.convective >= 0;
+    for (a = 0; a < 4; a++) {
+        ve[2 * a] = d->v[2 * en[a]];
+        ve[2 * a + 1] = d->v[2 * en[a] + 1];
+        v0[2 * a] = d->vtmp_[2 * en[a]];
+        v0[2 * a + 1] = d->vtmp_[2 * en[a] + 1];
+    }
+    for (a = 0; a < 8; a++) fe[a] = GF_R(0.0);
+    for (gp = 0; gp < 9; gp++) {
+        const gf_real *g = d->geo_ + 117 * e + 13 * gp, *nn = g, *dx = g + 4, *dy = g + 8;
+        int gi = 9 * e + gp;
+        const gf_real *s0 = d->sigma_s + 3 * gi;
+        gf_real *sn = d->sig_s_it_ + 3 * gi, *st = d->sig_it_ + 3 * gi, *dd = d->d_it_ + 3 * gi;
+        gf_real vx = 0, vy = 0, ax = 0, ay = 0, uxx = 0, uxy = 0, uyx = 0, uyy = 0, wxy, inc[3],
+                sw[3], cv[3] = {GF_R(0.0), GF_R(0.0), GF_R(0.0)}, f, pm;
+        const gf_real *hh = d->plastic[gi] ? d->hmat_ + 9 * gi : dmat;
+        gf_real djw = g[12];
+        for (a = 0; a < 4; a++) {
+            vx += nn[a] * ve[2 * a];
+            vy += nn[a] * ve[2 * a + 1];
+            ax += nn[a] * (ve[2 * a] - v0[2 * a]);
+            ay += nn[a] * (ve[2 * a + 1] - v0[2 * a + 1]);
+            uxx += dx[a] * ve[2 * a];
+            uxy += dy[a] * ve[2 * a];
+            uyx += dx[a] * ve[2 * a + 1];
+            uyy += dy[a] * ve[2 * a + 1];
+        }
+        dd[0] = uxx; /* (5.46) */
+        dd[1] = uyy;
+        dd[2] = uxy + uyx;
+        wxy = GF_R(0.5) * (uxy - uyx); /* sec. 5.5.3 */
+        for (c = 0; c < 3; c++) inc[c] = hh[3 * c] * dd[0] + hh[3 * c + 1] * dd[1] + hh[3 * c + 2] * dd[2];
+        gf_stress_spin(s0, wxy, sw); /* sigma w - w sigma (5.2) */
+        if (conv)
+            for (c = 0; c < 3; c++) {
+                gf_real gx = 0, gy = 0;
+                for (a = 0; a < 4; a++) {
+                    gx += dx[a] * d->snode_[4 * en[a] + c];
+                    gy += dy[a] * d->snode_[4 * en[a] + c];
+                }
+                cv[c] = vx * gx + vy * gy; /* v . grad sigma (5.2) */
+            }
+        for (c = 0; c < 3; c++) sn[c] = s0[c] + h * (inc[c] - sw[c] - cv[c]); /* (5.36) */
+        if (!p->elastic) {
+            pm = -GF_R(0.5) * (sn[0] + sn[1]);
+            f = gf_mc_yield(sn, p->phi);
+            /* plastic points stay on the cone; elastic ones are returned only if they leave it */
+            if (pm <= GF_R(0.0) ? (sn[0] != GF_R(0.0) || sn[1] != GF_R(0.0) || sn[2] != GF_R(0.0))
+                                : (d->plastic[gi] ? GF_FABS(f) > d->cfg.yield_tol * GF_R(2.0) * pm
+                                                  : f > d->cfg.yield_tol * GF_R(2.0) * pm)) {
+                if (gf_mc_return(sn, p->phi) != GF_OK)
+                    for (c = 0; c < 3; c++) sn[c] = GF_R(1e30); /* shows as a bad residual */
+                returns++;
+            }
+        }
+        /* total stress: + viscous Gv d, Gv = mu diag(2, 2, 1) (5.3) */
+        st[0] = sn[0] + GF_R(2.0) * mu * dd[0];
+        st[1] = sn[1] + GF_R(2.0) * mu * dd[1];
+        st[2] = sn[2] + mu * dd[2];
+        for (a = 0; a < 4; a++) { /* -B^T sigma (5.54) */
+            fe[2 * a] -= (dx[a] * st[0] + dy[a] * st[2]) * djw;
+            fe[2 * a + 1] -= (dy[a] * st[1] + dx[a] * st[2]) * djw;
+        }
+        if (moving) { /* -rho phi^T ((v - v^n)/dt + v.grad v) (5.25), (5.35) */
+            gf_real ix = ax / h, iy = ay / h;
+            if (conv) {
+                ix += vx * uxx + vy * uxy;
+                iy += vx * uyx + vy * uyy;
+            }
+            for (a = 0; a < 4; a++) {
+                fe[2 * a] -= rho * nn[a] * ix * djw;
+                fe[2 * a + 1] -= rho * nn[a] * iy * djw;
+            }
+        }
+    }
+    for (a = 0; a < 4; a++) {
+        d->force_[2 * en[a]] += fe[2 * a];
+        d->force_[2 * en[a] + 1] += fe[2 * a + 1];
+    }
+    return returns;
+}
+
+/* Residual (5.61) per equation in psi_ (rotated frames, friction rows), the nodal out-of-balance
+   force F = p - M dv/dt - Mc v - r in force_ and R = -F in reaction. Returns ||psi||_inf
+   (non-finite propagates). */
+GF__PRIVATE gf_real gf__fem_dis_residual(gf_fem_discharge *d, gf_real h, int open_now,
+                                         gf_real ramp, int moving, const gf_real dmat[9]) {
+    const gf_fem_mesh *m = d->mesh;
+    int n, e, k, nn = m->nnodes, smooth = d->cfg.friction == GF_FEM_FRICTION_SMOOTH;
+    gf_real nrm = GF_R(0.0), mu = d->par.mu_w, eps = d->cfg.smooth_v;
+    double t0 = gf__fem_dis_clock(d);
+    for (n = 0; n < 2 * nn; n++) d->force_[n] = d->fext_[n] + ramp * d->f_outlet[n];
+    d->returns = 0;
+    for (e = 0; e < m->nelems; e++) d->returns += gf__fem_dis_element(d, e, h, dmat, moving);
+    for (n = 0; n < nn; n++) {
+        gf_real fx = d->force_[2 * n], fy = d->force_[2 * n + 1];
+        int w = d->wall_of_node_[n];
+        d->reaction[2 * n] = -fx;
+        d->reaction[2 * n + 1] = -fy;
+        if (w >= 0) {
+            gf_real t[2], fn, ft, r, vt;
+            int q = d->eq_[2 * n + 1];
+            gf_fem_wall_tangent(d->nrm_ + 2 * n, t);
+            fn = d->nrm_[2 * n] * fx + d->nrm_[2 * n + 1] * fy; /* = -R_n: > 0 compression */
+            ft = t[0] * fx + t[1] * fy;
+            if ((!open_now && d->closed_dof_[2 * n + 1]))
+                r = GF_R(0.0);
+            else if (smooth) { /* regularised (5.6): R_t = sg(v_t) mu_w R_n, |R_n| = fn+ */
+                vt = t[0] * d->v[2 * n] + t[1] * d->v[2 * n + 1];
+                r = ft - vt / GF_SQRT(vt * vt + eps * eps) * mu * (fn > GF_R(0.0) ? fn : GF_R(0.0));
+            } else if (d->wall_state[w] == GF_FEM_WALL_STICK)
+                r = GF_R(0.0);
+            else if (d->wall_state[w] == GF_FEM_WALL_SLIP) /* R_t = s mu_w R_n (5.14) */
+                r = ft - (gf_real)d->slip_sign_[w] * mu * fn;
+            else
+                r = ft; /* open: no friction */
+            d->psi_[q] = r;
+            if (!(GF_FABS(r) <= nrm)) nrm = GF_ISFINITE(r) ? GF_FABS(r) : r;
+            continue;
+        }
+        for (k = 0; k < 2; k++) {
+            int q = d->eq_[2 * n + k];
+            gf_real r = k ? fy : fx;
+            if (q < 0) continue;
+            if (!open_now && d->closed_dof_[2 * n + k]) r = GF_R(0.0);
+            d->psi_[q] = r;
+            if (!(GF_FABS(r) <= nrm)) nrm = GF_ISFINITE(r) ? GF_FABS(r) : r;
+        }
+    }
+    d->time_residual += gf__fem_dis_clock(d) - t0;
+    return nrm;
+}
+
+/* Iteration matrix A = M/dt + Mc^n + C + dt K_D (5.37), (5.63) in the rotated frames, with the
+   slip rows row_t - s mu_w row_n, identity rows at stuck and closed DOFs; factored. */
+GF__PRIVATE gf_status gf__fem_dis_matrix(gf_fem_discharge *d, gf_real h, int open_now, int moving,
+                                         const gf_real dmat[9]) {
+    const gf_fem_mesh *m = d->mesh;
+    gf_real cm[9], mu = d->dpar.viscosity, rho = d->par.rho, eps = d->cfg.smooth_v;
+    int e, a, b, i, w, smooth = d->cfg.friction == GF_FEM_FRICTION_SMOOTH;
+    int mc = moving && d->cfg.convective >= 0 && d->cfg.mc_in_matrix >= 0;
+    double t0 = gf__fem_dis_clock(d), t1;
+    gf_status st;
+    for (i = 0; i < 9; i++) cm[i] = h * dmat[i]; /* dt K_D + C: B^T (dt D + Gv) B */
+    cm[0] += GF_R(2.0) * mu;
+    cm[4] += GF_R(2.0) * mu;
+    cm[8] += mu;
+    gf_fem_matrix_zero(&d->a_mat_);
+    for (e = 0; e < m->nelems; e++) {
+        gf_real xe[4], ye[4], ke[64];
+        const int *en = m->elem + 4 * e;
+        int eqs[8], gp;
+        gf__fem_elem_xy(m, e, xe, ye);
+        st = gf_fem_q4_stiffness(xe, ye, cm, ke);
+        if (st != GF_OK) {
+            gf__why(d->why, "element %d: det J <= 0", e);
+            return st;
+        }
+        for (gp = 0; gp < 9; gp++) { /* M/dt (5.51) and Mc^n (5.52) */
+            const gf_real *g = d->geo_ + 117 * e + 13 * gp;
+            gf_real vx = 0, vy = 0;
+            if (mc)
+                for (a = 0; a < 4; a++) {
+                    vx += g[a] * d->vtmp_[2 * en[a]];
+                    vy += g[a] * d->vtmp_[2 * en[a] + 1];
+                }
+            for (a = 0; a < 4; a++)
+                for (b = 0; b < 4; b++) {
+                    gf_real mab = rho * g[a] * (g[b] / h + vx * g[4 + b] + vy * g[8 + b]) * g[12];
+                    ke[(2 * a) * 8 + 2 * b] += mab;
+                    ke[(2 * a + 1) * 8 + 2 * b + 1] += mab;
+                }
+        }
+        gf_fem_q4_rotate(en, d->kind_, d->nrm_, ke, NULL);
+        for (a = 0; a < 4; a++) {
+            int n = en[a], r = 2 * a + 1, ident;
+            gf_real smu = GF_R(0.0);
+            w = d->wall_of_node_[n];
+            ident = !open_now && d->closed_dof_[2 * n + 1];
+            if (!ident && w >= 0 && !smooth) {
+                ident = d->wall_state[w] == GF_FEM_WALL_STICK;
+                if (d->wall_state[w] == GF_FEM_WALL_SLIP)
+                    smu = (gf_real)d->slip_sign_[w] * d->par.mu_w;
+            } else if (!ident && w >= 0 && smooth && d->wall_fn0_[w] > GF_R(0.0)) {
+                gf_real vt = d->wall_vt[w];
+                smu = vt / GF_SQRT(vt * vt + eps * eps) * d->par.mu_w;
+            }
+            if (ident) { /* identity row/column, the element diagonal kept (sums to > 0) */
+                gf_real dg = ke[r * 8 + r];
+                for (b = 0; b < 8; b++) ke[r * 8 + b] = ke[b * 8 + r] = GF_R(0.0);
+                ke[r * 8 + r] = dg;
+            } else if (smu != GF_R(0.0) && w >= 0) {
+                for (b = 0; b < 8; b++) ke[r * 8 + b] -= smu * ke[(2 * a) * 8 + b];
+            }
+        }
+        for (a = 0; a < 4; a++) {
+            eqs[2 * a] = d->eq_[2 * en[a]];
+            eqs[2 * a + 1] = d->eq_[2 * en[a] + 1];
+        }
+        st = gf_fem_matrix_add_element(&d->a_mat_, 8, eqs, ke);
+        if (st != GF_OK) {
+            gf__why(d->why, "assembly: %s", d->a_mat_.why);
+            return st;
+        }
+    }
+    if (smooth) /* d/dv_t of the regularised friction: mu_w fn eps^2 / (v_t^2 + eps^2)^(3/2) */
+        for (w = 0; w < d->nwall; w++) {
+            int n = d->wall_node[w];
+            gf_real vt = d->wall_vt[w], q = vt * vt + eps * eps;
+            if ((!open_now && d->closed_dof_[2 * n + 1]) || !(d->wall_fn0_[w] > GF_R(0.0))) continue;
+            gf_fem_matrix_add(&d->a_mat_, d->eq_[2 * n + 1], d->eq_[2 * n + 1],
+                              d->par.mu_w * d->wall_fn0_[w] * eps * eps / (q * GF_SQRT(q)));
+        }
+    t1 = gf__fem_dis_clock(d);
+    d->time_assembly += t1 - t0;
+    st = gf_fem_matrix_factor(&d->a_mat_, NULL);
+    d->time_factor += gf__fem_dis_clock(d) - t1;
+    d->factorizations++;
+    if (st != GF_OK) {
+        gf__why(d->why, "iteration matrix (dt %g): %s", (double)h, d->a_mat_.why);
+        d->matrix_ok_ = 0;
+        return st;
+    }
+    d->matrix_ok_ = 1;
+    d->h_matrix_ = h;
+    d->matrix_open_ = open_now;
+    return GF_OK;
+}
+
+/* a (equations) <-> nodal velocities v. */
+GF__PRIVATE void gf__fem_dis_gather(gf_fem_discharge *d, gf_real *a) {
+    int n;
+    for (n = 0; n < d->mesh->nnodes; n++) {
+        int qx = d->eq_[2 * n], qy = d->eq_[2 * n + 1];
+        if (d->kind_[n] == GF_FEM_NODE_WALL) {
+            gf_real t[2];
+            gf_fem_wall_tangent(d->nrm_ + 2 * n, t);
+            a[qy] = t[0] * d->v[2 * n] + t[1] * d->v[2 * n + 1];
+            continue;
+        }
+        if (qx >= 0) a[qx] = d->v[2 * n];
+        if (qy >= 0) a[qy] = d->v[2 * n + 1];
+    }
+}
+
+GF__PRIVATE void gf__fem_dis_scatter(gf_fem_discharge *d, const gf_real *a) {
+    int n;
+    for (n = 0; n < d->mesh->nnodes; n++) {
+        int qx = d->eq_[2 * n], qy = d->eq_[2 * n + 1];
+        if (d->kind_[n] == GF_FEM_NODE_WALL) {
+            gf_real t[2];
+            gf_fem_wall_tangent(d->nrm_ + 2 * n, t);
+            d->v[2 * n] = a[qy] * t[0];
+            d->v[2 * n + 1] = a[qy] * t[1];
+            continue;
+        }
+        d->v[2 * n] = qx >= 0 ? a[qx] : GF_R(0.0);
+        d->v[2 * n + 1] = qy >= 0 ? a[qy] : GF_R(0.0);
+    }
+}
+
+/* Anderson mixing (type II, Walker & Ni 2011) of the fixed-point map x -> x + A^-1 Psi(x):
+   x_new = x + f - (dX + dF) gamma, gamma = argmin ||f - dF gamma||_2 (normal equations with a
+   tiny ridge; a failed Cholesky drops the history). k = iterations so far in this pass. */
+GF__PRIVATE void gf__fem_dis_anderson(gf_fem_discharge *d, int k, gf_real *x, const gf_real *f) {
+    int n = d->ndof, depth = d->cfg.anderson, slots = depth + 1, mk, i, j, r;
+    gf_real *xs = d->hist_, *fs = d->hist_ + (size_t)slots * (size_t)(n + 1);
+    gf_real gm[20 * 20], rhs[20], gam[20], ridge = GF_R(0.0);
+    int cur = k % slots;
+    for (i = 0; i < n; i++) {
+        xs[(size_t)cur * (size_t)(n + 1) + (size_t)i] = x[i];
+        fs[(size_t)cur * (size_t)(n + 1) + (size_t)i] = f[i];
+    }
+    mk = k < depth ? k : depth;
+    if (mk > 0) {
+        /* column j (0..mk-1): slot s_j = k - mk + j + 1 minus slot k - mk + j */
+#define GF__DF(j_, i_)                                                                         \
+    (fs[(size_t)((k - mk + (j_) + 1) % slots) * (size_t)(n + 1) + (size_t)(i_)] -               \
+     fs[(size_t)((k - mk + (j_)) % slots) * (size_t)(n + 1) + (size_t)(i_)])
+#define GF__DX(j_, i_)                                                                         \
+    (xs[(size_t)((k - mk + (j_) + 1) % slots) * (size_t)(n + 1) + (size_t)(i_)] -               \
+     xs[(size_t)((k - mk + (j_)) % slots) * (size_t)(n + 1) + (size_t)(i_)])
+        for (i = 0; i < mk; i++) {
+            gf_real s = GF_R(0.0);
+            for (r = 0; r < n; r++) s += GF__DF(i, r) * f[r];
+            rhs[i] = s;
+            for (j = 0; j <= i; j++) {
+                gf_real t = GF_R(0.0);
+                for (r = 0; r < n; r++) t += GF__DF(i, r) * GF__DF(j, r);
+                gm[i * 20 + j] = gm[j * 20 + i] = t;
+            }
+            if (gm[i * 20 + i] > ridge) ridge = gm[i * 20 + i];
+        }
+        ridge *= GF_R(1e-10);
+        for (i = 0; i < mk; i++) gm[i * 20 + i] += ridge;
+        /* Cholesky in place (lower), then two triangular solves */
+        for (j = 0; j < mk; j++) {
+            gf_real s = gm[j * 20 + j];
+            for (r = 0; r < j; r++) s -= gm[j * 20 + r] * gm[j * 20 + r];
+            if (!(s > GF_R(0.0))) {
+                mk = 0;
+                break;
+            }
+            gm[j * 20 + j] = GF_SQRT(s);
+            for (i = j + 1; i < mk; i++) {
+                gf_real t = gm[i * 20 + j];
+                for (r = 0; r < j; r++) t -= gm[i * 20 + r] * gm[j * 20 + r];
+                gm[i * 20 + j] = t / gm[j * 20 + j];
+            }
+        }
+        for (i = 0; i < mk; i++) {
+            gf_real s = rhs[i];
+            for (r = 0; r < i; r++) s -= gm[i * 20 + r] * gam[r];
+            gam[i] = s / gm[i * 20 + i];
+        }
+        for (i = mk - 1; i >= 0; i--) {
+            gf_real s = gam[i];
+            for (r = i + 1; r < mk; r++) s -= gm[r * 20 + i] * gam[r];
+            gam[i] = s / gm[i * 20 + i];
+        }
+    }
+    for (r = 0; r < n; r++) {
+        gf_real xn = x[r] + f[r];
+        for (j = 0; j < mk; j++) xn -= gam[j] * (GF__DX(j, r) + GF__DF(j, r));
+        x[r] = xn;
+    }
+#undef GF__DF
+#undef GF__DX
+}
+
+/* Stick/slip/open update of the wall states from the converged pass (exact Coulomb); apply = 0
+   only counts. Returns the number of changes. */
+GF__PRIVATE int gf__fem_dis_contact(gf_fem_discharge *d, int open_now, int apply) {
+    int w, changes = 0;
+    gf_real ftol = GF_R(10.0) * d->cfg.rtol * d->fscale_, vtl = GF_R(1e3) * d->cfg.vabs;
+    for (w = 0; w < d->nwall; w++) {
+        int n = d->wall_node[w], s0 = d->wall_state[w], ns = s0, sg = d->slip_sign_[w];
+        gf_real t[2], rn, rt, vt;
+        if (!open_now && d->closed_dof_[2 * n + 1]) continue;
+        gf_fem_wall_tangent(d->nrm_ + 2 * n, t);
+        rn = d->nrm_[2 * n] * d->reaction[2 * n] + d->nrm_[2 * n + 1] * d->reaction[2 * n + 1];
+        rt = t[0] * d->reaction[2 * n] + t[1] * d->reaction[2 * n + 1];
+        vt = t[0] * d->v[2 * n] + t[1] * d->v[2 * n + 1];
+        if (s0 == GF_FEM_WALL_SLIP) {
+            if (rn > ftol)
+                ns = GF_FEM_WALL_TENSION; /* the wall would pull: open */
+            else if ((gf_real)sg * vt < -vtl)
+                ns = GF_FEM_WALL_STICK; /* moved against the friction direction: adhesion */
+        } else if (s0 == GF_FEM_WALL_STICK) {
+            if (rn > ftol)
+                ns = GF_FEM_WALL_TENSION;
+            else if (GF_FABS(rt) > d->par.mu_w * (-rn) + ftol) {
+                ns = GF_FEM_WALL_SLIP; /* friction exceeded: slips opposite to R_t */
+                sg = rt > GF_R(0.0) ? -1 : 1;
+            }
+        } else if (rn < -ftol) { /* open node pressed again */
+            if (GF_FABS(vt) > vtl) {
+                ns = GF_FEM_WALL_SLIP;
+                sg = vt > GF_R(0.0) ? 1 : -1;
+            } else
+                ns = GF_FEM_WALL_STICK;
+        }
+        if (ns != s0 || sg != d->slip_sign_[w]) {
+            changes++;
+            if (apply) {
+                d->wall_state[w] = ns;
+                d->slip_sign_[w] = sg;
+                if (ns == GF_FEM_WALL_STICK) d->v[2 * n] = d->v[2 * n + 1] = GF_R(0.0);
+            }
+        }
+    }
+    return changes;
+}
+
+/* Modified Newton-Raphson (5.63) with A kept, Anderson mixing, stick/slip passes. */
+GF__PRIVATE gf_status gf__fem_dis_newton(gf_fem_discharge *d, gf_real h, int open_now,
+                                         gf_real ramp, int moving, const gf_real dmat[9]) {
+    int pass, n = d->ndof, exact = d->cfg.friction == GF_FEM_FRICTION_EXACT;
+    int contact = exact && (d->par.mu_w > GF_R(0.0) || (d->cfg.noskip & GF_FEM_NOSKIP_FRICTION));
+    gf_real ftol = d->cfg.rtol * d->fscale_, res = GF_R(0.0), res0;
+    gf_status st;
+    for (pass = 1; pass <= d->cfg.max_passes; pass++) {
+        int it = 0, conv;
+        if (!d->matrix_ok_) {
+            st = gf__fem_dis_matrix(d, h, open_now, moving, dmat);
+            if (st != GF_OK) return st;
+        }
+        d->contact_passes++;
+        gf__fem_dis_gather(d, d->a_);
+        res = res0 = gf__fem_dis_residual(d, h, open_now, ramp, moving, dmat);
+        if (!GF_ISFINITE(res)) {
+            gf__why(d->why, "non-finite residual at t = %g (dt %g)", (double)(d->t + h), (double)h);
+            return GF_ENONFINITE;
+        }
+        conv = res <= ftol;
+        while (!conv) {
+            gf_real dn = GF_R(0.0), an = GF_R(0.0);
+            int i;
+            double t0;
+            if (it >= d->cfg.max_iter) {
+                gf__why(d->why, "no convergence at t = %g (dt %g): residual %g of the load after "
+                                "%d iterations",
+                        (double)(d->t + h), (double)h, (double)(res / d->fscale_), it);
+                return GF_ENOCONV;
+            }
+            t0 = gf__fem_dis_clock(d);
+            st = gf_fem_matrix_solve(&d->a_mat_, d->psi_, d->da_);
+            d->time_solve += gf__fem_dis_clock(d) - t0;
+            if (st != GF_OK) {
+                gf__why(d->why, "solve: %s", d->a_mat_.why);
+                return st;
+            }
+            for (i = 0; i < n; i++) d->psi_[i] = d->a_[i]; /* keep the old iterate */
+            if (d->cfg.anderson > 0)
+                gf__fem_dis_anderson(d, it, d->a_, d->da_);
+            else
+                for (i = 0; i < n; i++) d->a_[i] += d->da_[i];
+            for (i = 0; i < n; i++) {
+                gf_real c = d->a_[i] - d->psi_[i];
+                dn += c * c;
+                an += d->a_[i] * d->a_[i];
+            }
+            gf__fem_dis_scatter(d, d->a_);
+            it++;
+            d->iterations++;
+            res = gf__fem_dis_residual(d, h, open_now, ramp, moving, dmat);
+            if (!GF_ISFINITE(res) || res > GF_R(1e8) * (res0 > ftol ? res0 : ftol)) {
+                gf__why(d->why, "diverged at t = %g (dt %g) after %d iterations", (double)(d->t + h),
+                        (double)h, it);
+                return GF_ENOCONV;
+            }
+            conv = res <= ftol && GF_SQRT(dn) <= d->cfg.vtol * GF_SQRT(an) +
+                                                     d->cfg.vabs * GF_SQRT((gf_real)n);
+        }
+        d->residual = res / d->fscale_;
+        if (!contact) return GF_OK;
+        if (pass == d->cfg.max_passes) {
+            if (gf__fem_dis_contact(d, open_now, 0) > 0) d->unsettled_steps++;
+            return GF_OK;
+        }
+        if (gf__fem_dis_contact(d, open_now, 1) == 0) return GF_OK;
+        d->matrix_ok_ = 0; /* the friction rows changed */
+    }
+    return GF_OK;
+}
+
+/* Accept the converged step: iterates become the state, flags and tangents for the next step. */
+GF__PRIVATE void gf__fem_dis_accept(gf_fem_discharge *d, gf_real h, int open_now) {
+    const gf_fem_mesh *m = d->mesh;
+    int i, n2 = 2 * m->nnodes, ng = 27 * m->nelems, rest = 1;
+    gf_real num = GF_R(0.0), den = GF_R(0.0);
+    for (i = 0; i < ng; i++) {
+        d->sigma_s[i] = d->sig_s_it_[i];
+        d->strain_rate[i] = d->d_it_[i];
+        d->sigma[i] = d->sig_it_[i];
+    }
+    for (i = 0; i < n2; i++) {
+        gf_real c = d->v[i] - d->vtmp_[i];
+        num += c * c;
+        den += d->v[i] * d->v[i];
+        d->v_prev[i] = d->vtmp_[i];
+        if (d->v[i] != GF_R(0.0)) rest = 0;
+    }
+    d->step_change = den > GF_R(0.0) ? GF_SQRT(num / den) : GF_R(0.0);
+    d->at_rest_ = rest;
+    d->t += h;
+    d->steps++;
+    if (open_now) d->opened = 1;
+    gf__fem_dis_flags(d);
+    gf__fem_dis_outputs(d);
+    for (i = 0; i < d->nwall; i++) d->wall_fn0_[i] = d->wall_sigma_n[i] * d->len_[d->wall_node[i]];
+}
+
+/* Restore the step-start state after a failed attempt. */
+GF__PRIVATE void gf__fem_dis_restore(gf_fem_discharge *d) {
+    int i;
+    for (i = 0; i < 2 * d->mesh->nnodes; i++) d->v[i] = d->vtmp_[i];
+    for (i = 0; i < d->nwall; i++) {
+        d->wall_state[i] = d->state0_[i];
+        d->slip_sign_[i] = d->sign0_[i];
+    }
+    d->matrix_ok_ = 0;
+}
+
+/* One backward-Euler step of size h, no cut-back. */
+GF__PRIVATE gf_status gf__fem_dis_try(gf_fem_discharge *d, gf_real h, const gf_real dmat[9]) {
+    const gf_fem_mesh *m = d->mesh;
+    gf_real t1 = d->t + h, ramp = GF_R(0.0);
+    int open_now = !d->dpar.keep_closed && t1 > GF_R(1e-9) * h, i, moving;
+    int rest_skip = !(d->cfg.noskip & GF_FEM_NOSKIP_REST) && d->cfg.friction == GF_FEM_FRICTION_EXACT;
+    gf_status st;
+    if (open_now && !d->opened) { /* the floor reactions of the settled state become loads */
+        for (i = 0; i < m->nnodes; i++) {
+            gf_real rx = d->reaction[2 * i], ry = d->reaction[2 * i + 1];
+            d->f_outlet[2 * i] = d->f_outlet[2 * i + 1] = GF_R(0.0);
+            if (!d->closed_dof_[2 * i + 1]) continue;
+            if (d->kind_[i] == GF_FEM_NODE_WALL) { /* released: the tangential component */
+                gf_real t[2], rt;
+                gf_fem_wall_tangent(d->nrm_ + 2 * i, t);
+                rt = t[0] * rx + t[1] * ry;
+                d->f_outlet[2 * i] = rt * t[0];
+                d->f_outlet[2 * i + 1] = rt * t[1];
+            } else
+                d->f_outlet[2 * i + 1] = ry;
+        }
+    }
+    if (open_now)
+        ramp = d->dpar.ramp_time > GF_R(0.0) ? GF_R(1.0) - t1 / d->dpar.ramp_time : GF_R(0.0);
+    if (ramp < GF_R(0.0)) ramp = GF_R(0.0);
+    for (i = 0; i < 2 * m->nnodes; i++) d->vtmp_[i] = d->v[i];
+    for (i = 0; i < d->nwall; i++) {
+        d->state0_[i] = d->wall_state[i];
+        d->sign0_[i] = d->slip_sign_[i];
+    }
+    moving = !(d->at_rest_ && !open_now && rest_skip);
+    if (!moving) {
+        /* closed outlet at rest (the skip): v = 0 solves the step if the residual of the
+           unchanged state is within the tolerance; no matrix, no mass terms */
+        gf_real res = gf__fem_dis_residual(d, h, 0, GF_R(0.0), 0, dmat);
+        if (GF_ISFINITE(res) && res <= d->cfg.rtol * d->fscale_) {
+            d->residual = res / d->fscale_;
+            gf__fem_dis_accept(d, h, 0);
+            return GF_OK;
+        }
+        moving = 1;
+    }
+    if (d->cfg.convective >= 0) gf__fem_dis_project(d);
+    if (d->matrix_ok_ && (d->h_matrix_ != h || d->matrix_open_ != open_now ||
+                          (!d->at_rest_ && d->cfg.mc_in_matrix >= 0 && d->cfg.convective >= 0) ||
+                          d->cfg.friction == GF_FEM_FRICTION_SMOOTH ||
+                          (d->cfg.noskip & GF_FEM_NOSKIP_REST)))
+        d->matrix_ok_ = 0;
+    st = gf__fem_dis_newton(d, h, open_now, ramp, moving, dmat);
+    if (st != GF_OK) return st;
+    gf__fem_dis_accept(d, h, open_now);
+    return GF_OK;
+}
+
+GFDEF gf_status gf_fem_discharge_step(gf_fem_discharge *d, gf_real h) {
+    gf_real dmat[9], remaining, cur;
+    gf_status st;
+    if (!d || !d->mesh) return GF_EINVAL;
+    if (!GF_ISFINITE(h) || !(h > GF_R(0.0))) {
+        gf__why(d->why, "step h must be finite and > 0 (got %g)", (double)h);
+        return GF_EINVAL;
+    }
+    if (gf_elastic_matrix(d->par.E, d->par.poisson, dmat) != GF_OK) {
+        gf__why(d->why, "elastic matrix: bad E or poisson");
+        return GF_EINVAL;
+    }
+    /* never step across the opening t = 0 */
+    if (!d->opened && d->t < GF_R(0.0) && d->t + h > GF_R(0.0)) h = -d->t;
+    remaining = h;
+    cur = h;
+    while (remaining > GF_R(0.0)) {
+        gf_real hh = cur < remaining ? cur : remaining;
+        if (remaining - hh <= GF_R(1e-9) * h) hh = remaining;
+        st = gf__fem_dis_try(d, hh, dmat);
+        if (st == GF_OK) {
+            remaining -= hh;
+            continue;
+        }
+        gf__fem_dis_restore(d);
+        d->cutbacks++;
+        cur = GF_R(0.5) * hh;
+        if (cur < d->cfg.dt_min) {
+            char why[128];
+            memcpy(why, d->why, sizeof(why));
+            gf__why(d->why, "step failed down to dt_min %g: %s", (double)d->cfg.dt_min, why);
+            return st;
+        }
+    }
+    d->why[0] = '\0';
+    return GF_OK;
+}
+
+GFDEF gf_status gf_fem_discharge_run(gf_fem_discharge *d, gf_real t_end) {
+    gf_status st;
+    if (!d || !d->mesh) return GF_EINVAL;
+    if (!GF_ISFINITE(t_end)) {
+        gf__why(d->why, "t_end must be finite");
+        return GF_EINVAL;
+    }
+    while (d->t < t_end - GF_R(1e-9) * d->cfg.dt) {
+        gf_real h = t_end - d->t;
+        if (h > d->cfg.dt) h = d->cfg.dt;
+        st = gf_fem_discharge_step(d, h);
+        if (st != GF_OK) return st;
+    }
+    return GF_OK;
+}
+
 
 /* ===== END SECTION: DISCHARGE implementation ===== */
 
