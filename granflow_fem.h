@@ -484,7 +484,9 @@ GFDEF int gf_fem_stress_update(const gf_fem_static_params *par, const gf_real d[
      rtol         1e-10 (float 1e-5): converged when ||residual||_inf <= rtol * ||f_ext||_inf
      max_passes   20 stick/slip passes per load step
      substeps     8 sub-increments of the H integration in a plastic stress update
-     yield_tol    1e-9 (float 1e-4): f(sigma) <= yield_tol * p counts as inside the cone */
+     yield_tol    1e-9 (float 1e-4): f(sigma) <= yield_tol * p counts as inside the cone
+     anderson     5: Anderson acceleration depth of the modified NR iterations (the fixed point
+                  u -> u + A^-1 (f_ext - f_int(u))); negative = plain modified NR */
 typedef struct gf_fem_static_config {
     int storage;
     int rcm;
@@ -495,6 +497,7 @@ typedef struct gf_fem_static_config {
     int max_passes;
     int substeps;
     gf_real yield_tol;
+    int anderson;
 } gf_fem_static_config;
 
 /* Wall node contact states. */
@@ -531,6 +534,7 @@ typedef struct gf_fem_static {
     int *wall_of_node_;       /* nnodes: index into wall arrays or -1 */
     int *slip_sign_;          /* nwall: s = +-1 for SLIP nodes */
     gf_real *fext_, *fint_, *du_, *rhs_, *u0_, *sigma0_, *work_;
+    gf_real *ax_, *af_, *adx_, *adf_; /* Anderson: x, f, and anderson columns of dX, dF */
     unsigned char *plastic0_;
     gf_fem_pattern pattern_;
     gf_fem_matrix a_;
@@ -2904,6 +2908,12 @@ GF__PRIVATE gf_status gf__fem_static_config_resolve(const gf_fem_static_config *
     if (c.max_iter == 0) c.max_iter = 2000;
     if (c.max_passes == 0) c.max_passes = 20;
     if (c.substeps == 0) c.substeps = 8;
+    if (c.anderson == 0) c.anderson = 5;
+    if (c.anderson < 0) c.anderson = 0;
+    if (c.anderson > 10) {
+        gf__why(why, "config: anderson depth %d > 10", c.anderson);
+        return GF_EINVAL;
+    }
 #ifdef GRANFLOW_REAL_FLOAT
     if (c.rtol == GF_R(0.0)) c.rtol = GF_R(1e-5);
     if (c.yield_tol == GF_R(0.0)) c.yield_tol = GF_R(1e-4);
@@ -2992,6 +3002,10 @@ GF__PRIVATE gf_status gf__fem_static_layout(gf_fem_static *s, unsigned char *bas
     GF__FEM_CARVE(fint_, gf_real, 2 * nn);
     GF__FEM_CARVE(du_, gf_real, (size_t)nd + 1);
     GF__FEM_CARVE(rhs_, gf_real, (size_t)nd + 1);
+    GF__FEM_CARVE(ax_, gf_real, 2 * ((size_t)nd + 1));
+    GF__FEM_CARVE(af_, gf_real, 2 * ((size_t)nd + 1));
+    GF__FEM_CARVE(adx_, gf_real, (size_t)c->anderson * ((size_t)nd + 1));
+    GF__FEM_CARVE(adf_, gf_real, (size_t)c->anderson * ((size_t)nd + 1));
     GF__FEM_CARVE(work_, gf_real, 2 * nn);
     GF__FEM_CARVE(sigma, gf_real, 27 * ne);
     GF__FEM_CARVE(sigma0_, gf_real, 27 * ne);
@@ -3459,24 +3473,101 @@ GF__PRIVATE gf_real gf__fem_static_residual(gf_fem_static *s, gf_real lambda) {
     return nrm;
 }
 
-/* u += the solved correction mapped back from the rotated DOFs. */
-GF__PRIVATE void gf__fem_static_apply(gf_fem_static *s) {
-    const gf_fem_mesh *m = s->mesh;
-    int n;
-    for (n = 0; n < m->nnodes; n++) {
-        int qx = s->eq_[2 * n], qy = s->eq_[2 * n + 1];
+/* Equation-space unknowns x <-> nodal displacements u (wall nodes: x = ut, u = ut t, un = 0). */
+GF__PRIVATE void gf__fem_x_from_u(const gf_fem_static *s, gf_real *x) {
+    int n, k;
+    for (n = 0; n < s->mesh->nnodes; n++) {
         if (s->kind_[n] == GF_FEM_NODE_WALL) {
-            gf_real t[2], d = s->du_[qy];
-            int w = s->wall_of_node_[n];
-            if (s->wall_state[w] == GF_FEM_WALL_STICK) continue;
+            gf_real t[2];
             gf_fem_wall_tangent(s->nrm_ + 2 * n, t);
-            s->u[2 * n] += d * t[0];
-            s->u[2 * n + 1] += d * t[1];
+            x[s->eq_[2 * n + 1]] = t[0] * s->u[2 * n] + t[1] * s->u[2 * n + 1];
             continue;
         }
-        if (qx >= 0) s->u[2 * n] += s->du_[qx];
-        if (qy >= 0) s->u[2 * n + 1] += s->du_[qy];
+        for (k = 0; k < 2; k++)
+            if (s->eq_[2 * n + k] >= 0) x[s->eq_[2 * n + k]] = s->u[2 * n + k];
     }
+}
+
+GF__PRIVATE void gf__fem_u_from_x(gf_fem_static *s, const gf_real *x) {
+    int n, k;
+    for (n = 0; n < s->mesh->nnodes; n++) {
+        if (s->kind_[n] == GF_FEM_NODE_WALL) {
+            gf_real t[2], ut = x[s->eq_[2 * n + 1]];
+            gf_fem_wall_tangent(s->nrm_ + 2 * n, t);
+            s->u[2 * n] = ut * t[0];
+            s->u[2 * n + 1] = ut * t[1];
+            continue;
+        }
+        for (k = 0; k < 2; k++)
+            s->u[2 * n + k] = s->eq_[2 * n + k] >= 0 ? x[s->eq_[2 * n + k]] : GF_R(0.0);
+    }
+}
+
+/* Anderson mixing (type II) of the modified-NR fixed point x -> x + f(x), f = A^-1 (p - r):
+   x_new = x + f - sum_j gamma_j (dX_j + dF_j), gamma = argmin ||f - dF gamma|| by the
+   (regularised) normal equations of at most 10 columns. Returns 0 when the small system is
+   singular (the caller then takes the plain step and restarts the history). */
+GF__PRIVATE int gf__fem_anderson(gf_fem_static *s, int nh, int newest, gf_real *xnew) {
+    int nd = s->ndof, i, j, k, piv, cols[10];
+    gf_real mt[100], rhs[10], gam[10], dmax = GF_R(0.0);
+    const gf_real *f = s->du_, *x = s->ax_;
+    for (i = 0; i < nh; i++) /* the nh newest ring columns */
+        cols[i] = (newest - i + s->cfg.anderson) % s->cfg.anderson;
+    for (i = 0; i < nh; i++) {
+        const gf_real *fi = s->adf_ + (size_t)cols[i] * (size_t)(nd + 1);
+        gf_real b = GF_R(0.0);
+        for (k = 0; k < nd; k++) b += fi[k] * f[k];
+        rhs[i] = b;
+        for (j = 0; j <= i; j++) {
+            const gf_real *fj = s->adf_ + (size_t)cols[j] * (size_t)(nd + 1);
+            gf_real m = GF_R(0.0);
+            for (k = 0; k < nd; k++) m += fi[k] * fj[k];
+            mt[i * nh + j] = mt[j * nh + i] = m;
+        }
+        if (mt[i * nh + i] > dmax) dmax = mt[i * nh + i];
+    }
+    if (!(dmax > GF_R(0.0)) || !GF_ISFINITE(dmax)) return 0;
+    for (i = 0; i < nh; i++) mt[i * nh + i] += GF_R(1e-10) * dmax; /* Tikhonov */
+    for (i = 0; i < nh; i++) { /* Gaussian elimination, partial pivoting */
+        gf_real best = GF_FABS(mt[i * nh + i]);
+        piv = i;
+        for (j = i + 1; j < nh; j++)
+            if (GF_FABS(mt[j * nh + i]) > best) {
+                best = GF_FABS(mt[j * nh + i]);
+                piv = j;
+            }
+        if (!(best > GF_R(1e-14) * dmax)) return 0;
+        if (piv != i) {
+            gf_real tmp;
+            for (k = 0; k < nh; k++) {
+                tmp = mt[i * nh + k];
+                mt[i * nh + k] = mt[piv * nh + k];
+                mt[piv * nh + k] = tmp;
+            }
+            tmp = rhs[i];
+            rhs[i] = rhs[piv];
+            rhs[piv] = tmp;
+        }
+        for (j = i + 1; j < nh; j++) {
+            gf_real l = mt[j * nh + i] / mt[i * nh + i];
+            for (k = i; k < nh; k++) mt[j * nh + k] -= l * mt[i * nh + k];
+            rhs[j] -= l * rhs[i];
+        }
+    }
+    for (i = nh - 1; i >= 0; i--) {
+        gf_real sum = rhs[i];
+        for (k = i + 1; k < nh; k++) sum -= mt[i * nh + k] * gam[k];
+        gam[i] = sum / mt[i * nh + i];
+        if (!GF_ISFINITE(gam[i])) return 0;
+    }
+    for (k = 0; k < nd; k++) {
+        gf_real v = x[k] + f[k];
+        for (i = 0; i < nh; i++)
+            v -= gam[i] * (s->adx_[(size_t)cols[i] * (size_t)(nd + 1) + (size_t)k] +
+                           s->adf_[(size_t)cols[i] * (size_t)(nd + 1) + (size_t)k]);
+        xnew[k] = v;
+    }
+    return 1;
 }
 
 /* Stick/slip update from the converged pass (DESIGN sec. 6). Returns the number of changes. */
@@ -3516,11 +3607,13 @@ GF__PRIVATE int gf__fem_static_contact(gf_fem_static *s, gf_real ftol) {
 GFDEF gf_status gf_fem_static_solve(gf_fem_static *s) {
     const gf_fem_mesh *m;
     gf_real dmat[9], fnorm = GF_R(0.0), res = GF_R(0.0);
-    int nn2, i, step, need_factor = 1, friction;
+    int nn2, i, step, need_factor = 1, friction, nd, hist0;
+    gf_real prev_res;
     gf_status st;
     if (!s || !s->mesh) return GF_EINVAL;
     m = s->mesh;
     nn2 = 2 * m->nnodes;
+    nd = s->ndof;
     st = gf_elastic_matrix(s->par.E, s->par.poisson, dmat);
     if (st != GF_OK) {
         gf__why(s->why, "elastic matrix: bad E or poisson");
@@ -3553,7 +3646,12 @@ GFDEF gf_status gf_fem_static_solve(gf_fem_static *s) {
             }
             s->contact_passes++;
             for (i = 0; i < nn2; i++) s->u[i] = s->u0_[i];
+            gf__fem_x_from_u(s, s->ax_);
+            hist0 = 0;
+            prev_res = GF_R(-1.0);
             for (it = 0; it <= s->cfg.max_iter; it++) { /* modified NR (5.63), A fixed */
+                gf_real *x = s->ax_, *xprev = s->ax_ + nd + 1, *fprev = s->af_;
+                int nh, col = 0, k;
                 st = gf__fem_static_internal(s, dmat);
                 if (st != GF_OK) {
                     gf__why(s->why, "stress update: bad element");
@@ -3569,13 +3667,35 @@ GFDEF gf_status gf_fem_static_solve(gf_fem_static *s) {
                     break;
                 }
                 if (it == s->cfg.max_iter) break;
+                /* an accelerated step that made things much worse: restart the history */
+                if (prev_res > GF_R(0.0) && res > GF_R(10.0) * prev_res) hist0 = it;
+                prev_res = res;
                 st = gf_fem_matrix_solve(&s->a_, s->rhs_, s->du_);
                 if (st != GF_OK) {
                     gf__why(s->why, "solve: %s", s->a_.why);
                     return st;
                 }
                 s->iterations++;
-                gf__fem_static_apply(s);
+                nh = 0;
+                if (s->cfg.anderson > 0 && it > hist0) { /* newest differences into the ring */
+                    col = (it - 1) % s->cfg.anderson;
+                    for (k = 0; k < nd; k++) {
+                        s->adx_[(size_t)col * (size_t)(nd + 1) + (size_t)k] = x[k] - xprev[k];
+                        s->adf_[(size_t)col * (size_t)(nd + 1) + (size_t)k] = s->du_[k] - fprev[k];
+                    }
+                    nh = it - hist0 < s->cfg.anderson ? it - hist0 : s->cfg.anderson;
+                }
+                for (k = 0; k < nd; k++) {
+                    xprev[k] = x[k];
+                    fprev[k] = s->du_[k];
+                }
+                if (nh > 0 && gf__fem_anderson(s, nh, col, s->rhs_)) {
+                    for (k = 0; k < nd; k++) x[k] = s->rhs_[k];
+                } else {
+                    if (nh > 0) hist0 = it;
+                    for (k = 0; k < nd; k++) x[k] += s->du_[k];
+                }
+                gf__fem_u_from_x(s, x);
             }
             s->residual = res / (fnorm * lambda);
             if (!conv) {

@@ -276,6 +276,172 @@ GFDEF gf_status gf_moc_node_index(const gf_moc *moc, int region, int row, int no
 /* Cartesian velocity of a node from (v_alpha, v_beta), (3.18)/(3.19). */
 GFDEF void gf_moc_velocity_xy(const gf_moc *moc, const gf_moc_node *nd, gf_real *vx, gf_real *vy);
 
+/* BEGIN SECTION: DISCONTINUITIES declarations (issue 4; thesis sec. 4.8, 4.9.2-4.9.3)
+
+   STRESS DISCONTINUITIES (DESIGN sec. 5 "Discontinuities")
+   --------------------------------------------------------
+   QUICK EXAMPLE
+     gf_moc_disc_scene ds = gf_moc_disc_scene_defaults();  // case 1, psi_A = 5 deg
+     gf_moc_disc d;
+     if (gf_moc_disc_create(&ds, NULL, &d) == GF_OK)
+         for (i = 0; i < d.n_disc; i++) printf("%g %g %g\n", d.disc[i].x, d.disc[i].y, d.disc[i].p_minus);
+     gf_moc_disc_destroy(&d);
+
+   THE SCENE GF_MOC_DISC_SWITCH (the parameterised incompatible top curve). The top curve is the
+   beta-characteristic from the axis point A (x = r_top, y = 0) to the wall point B carrying
+       psi_bar(theta) = psi_bar_RSF(theta) + psi_A (1 - theta/theta_w),   psi = psi_bar + theta,
+   so psi(A) = psi_A and psi(B) = psi_w exactly. Along it r and p are INTEGRATED from the
+   characteristic relations, starting at r(A) = r_top, p(A) = p_RSF(A) = r_top rho g gamma(0)/sin phi:
+       d ln r / d theta = cot(psi_bar + eps)                                   (4.54)/(4.55)
+       cos phi dp/d theta = 2 p sin phi d psi/d theta + rho g sin(psi - eps) r / sin(psi_bar + eps)
+   ((4.12) with X = -rho g, Y = 0, ds = r d theta / sin(psi_bar + eps)); classical RK4 with 32
+   steps per node gap on the dense output of the radial field (d psi_bar_RSF/d theta from (4.51)).
+   psi_A = 0 reproduces the radial beta-line and p (the test checks 1e-10); psi_A > 0: an
+   alpha-type discontinuity leaves A; psi_A < 0: the characteristics diverge at A (a fan, not
+   a discontinuity): GF_EUNSUPPORTED, no field. A fan at a later reflection gives the same status.
+
+   THE SCENE GF_MOC_DISC_TRANSITION (bin-hopper switch, active above / passive below): NOT
+   IMPLEMENTED (GF_EUNSUPPORTED). Its definition: a horizontal transition plane x = x_t; above
+   it the active Janssen state; the jump conditions (4.75) across the plane turn that state into
+   passive Cauchy data below, from which the march would proceed as from a non-characteristic
+   initial line. That start needs a march from a non-characteristic line (both families cross
+   it), which the region march does not offer; it was not built in the time (issue 4 report).
+
+   WHAT IS COMPUTED (the strip construction). Marching down from the top curve:
+   S0 = region 0 (the wall region ABC) of the plain march (gf_moc with the top curve as caller
+   curve, mesh kept) is the "+" field above AD. Below AD the field is a STRIP between the
+   discontinuity and the axis: rows i = 0, 1, ... are beta-lines from the discontinuity node
+   (i, 0) to the axis node (i, m) with m + 1 = n + 1 nodes; node (i+1, c), 0 < c < m, is an
+   interior node from (i, c+1) along alpha and (i+1, c-1) along beta; (i+1, m) is an axis node
+   reached along beta; the discontinuity node (i+1, 0) is reached along alpha from the point
+   P_I of row i between (i, 0) and (i, 1) (quadratic interpolation in arc length through
+   (i, 0..2)) at the fraction `sigma` that keeps the step along the discontinuity near the
+   target (the top curve's mean chord times step_ratio): the mesh neither expands nor shrinks.
+   When the discontinuity reaches the wall, the node D is solved with sigma as third unknown
+   (R on the wall). At D a beta-type discontinuity DE starts (its "+" side is the strip S1,
+   its "-" side has psi = psi_w on the wall); the next strip S2 lies between DE and the wall
+   (rows: alpha-lines from the discontinuity to the wall, wall nodes reached along alpha,
+   discontinuity nodes along beta); at E on the axis an alpha-type one starts again, and so on
+   until a discontinuity meets a boundary at r < r_out (the domain: from the top curve down to
+   that last reflection). Each strip starts at its corner (A, D, E, ...) from a short row of
+   length corner_size * r_corner carrying the corner's "-" state (constant state: an O(corner_size)
+   error, below the O(h^2) of the march for the default 0.1/n^2). The first rows' steps grow
+   by ~(characteristic convergence angle)^-1 per n rows until they reach the target.
+   Discontinuity node (alpha type (4.78)-(4.88), beta type (4.89)-(4.93)): unknowns psi^-, eta;
+   the chord from the previous discontinuity node along the AVERAGED direction
+   zeta = (zeta_prev + zeta_R)/2, zeta = eta + pi/2 (direction vectors: regular where it passes
+   the horizontal, so the (4.101)-(4.104) switch at psi^- + eps -> pi/2 is not needed: the
+   beta-chord is (cos b, sin b) whatever tan b is), the arc-averaged characteristic chord from
+   P_I ((4.80)/(4.90) are first order; the arc average of DESIGN sec. 5 is used), "+" state at R
+   interpolated in the "+" field (bilinear isoparametric in quadrilaterals, linear in boundary
+   triangles, sec. 4.8.1.1-2, the cell found by a local then global search), and
+       F1 = cos(psi^+ + psi^- - 2 eta) - sin phi cos(psi^+ - psi^-)   ((4.88) / (2 sin(psi^+ - psi^-)):
+            the trivial root psi^- = psi^+ is divided out)
+       p^- = p^+ sin(2psi^+ - 2eta) / sin(2psi^- - 2eta)                  (4.83)
+       F2 = the averaged (4.80) or (4.90) residual / p_P.
+   Newton with a finite-difference Jacobian of the FULL residual (the printed (4.95)-(4.100)
+   hold psi^+, p^+ fixed although the interpolated "+" state moves with R). The starting slope
+   at a corner: (4.94) in closed form eta = (psi^+ + psi^-)/2 +- acos(sin phi cos(psi^+ - psi^-))/2
+   (+ alpha type, - beta type).
+
+   LIMITS: stress only (velocity across the discontinuity, sec. 4.8.2, is not computed: the
+   fields carry v = 0); passive state; top start only; the memory is O(strips rows n).
+
+   OUTPUTS: disc[0..n_disc-1] every discontinuity node in march order (corners included: A, D, E,
+   ... are the first node of each discontinuity and the last of the previous one), with both
+   states; corner[0..n_corners-1] the corners (A first); wall/axis profiles in order of
+   decreasing height, each corner twice (its "+" then its "-" state); mesh (GF_MOC_DISC_OUT_MESH):
+   S0 as the plain march numbers region 0 (gf_moc_node_index rules, region 0); strip_nodes: every
+   strip row by row (strips[] says where; always kept, each strip is the next one's "+" field).
+
+   THE SCENE STRUCT: `base` is a gf_moc_scene (physics and its numerics; base.n, base.r_top,
+   base.r_out, base.tol, base.max_iter, base.rsf, base.panels are used; base.outputs, start,
+   richardson, init_*, regions are ignored); then
+     field        meaning                                                   default (zero)
+     psi_a        psi at A (rad), |psi_a| < pi/4                            defaults(): 5 deg
+     scene        GF_MOC_DISC_SWITCH / GF_MOC_DISC_TRANSITION (unsupported)  SWITCH
+     outputs      GF_MOC_DISC_OUT_MESH                                      0 (profiles only)
+     max_rows     rows per strip before GF_ENOCONV ("stalled")              8 n + 64
+     max_strips   strips before GF_ENOCONV                                   64
+     step_ratio   target step along a discontinuity / mean top chord        1
+     corner_size  corner start row length / r_corner                        0.1 / n^2
+     disc_tol     Newton tolerance of discontinuity nodes (|d psi|, rad)    1e-13 (float 1e-5)
+   EQUATION INDEX rows: see the main index (4.73)-(4.106).                                */
+
+#define GF_MOC_DISC_SWITCH 0
+#define GF_MOC_DISC_TRANSITION 1
+#define GF_MOC_DISC_OUT_MESH 1
+#define GF_MOC_DISC_ALPHA 1 /* type of a discontinuity: alpha (reached along alpha from "-") */
+#define GF_MOC_DISC_BETA 2
+
+typedef struct gf_moc_disc_scene {
+    gf_moc_scene base;
+    gf_real psi_a;
+    int scene, outputs, max_rows, max_strips;
+    gf_real step_ratio, corner_size, disc_tol;
+} gf_moc_disc_scene;
+
+/* thesis case 1 (gf_moc_scene_defaults) with psi_A = 5 deg, n = 40 */
+GFDEF gf_moc_disc_scene gf_moc_disc_scene_defaults(void);
+
+typedef struct gf_moc_disc_node {
+    gf_real x, y, eta;          /* position (m), normal angle of the discontinuity (rad) */
+    gf_real p_plus, psi_plus;   /* "+" side (upstream, interpolated) */
+    gf_real p_minus, psi_minus; /* "-" side */
+    int type, strip, iterations;
+} gf_moc_disc_node;
+
+typedef struct gf_moc_disc_strip {
+    int type;        /* GF_MOC_DISC_ALPHA (boundary: axis) or GF_MOC_DISC_BETA (wall) */
+    int rows, cols;  /* rows of cols nodes */
+    size_t first;    /* index of its node (0, 0) in strip_nodes (row-major, cols per row) */
+    int disc0, ndisc;/* its discontinuity nodes in disc[] */
+} gf_moc_disc_strip;
+
+typedef struct gf_moc_disc {
+    gf_moc_disc_scene scene;  /* with defaults applied */
+    int n;
+    gf_real psi_w;
+    gf_moc_disc_node *disc;
+    int n_disc;
+    gf_moc_disc_node *corner; /* A, D, E, ... */
+    int n_corners;
+    gf_moc_node *wall, *axis, *mesh;
+    int n_wall, n_axis;
+    size_t n_mesh;
+    gf_moc_disc_strip *strips;
+    int n_strips;
+    gf_moc_node *strip_nodes; /* every strip's nodes (always kept: each is the next one's "+" field) */
+    size_t n_strip_nodes;
+    gf_real *top_x, *top_y, *top_p, *top_psi; /* the top curve, n+1 points, axis first */
+    /* statistics */
+    size_t plain_nodes;     /* interior and boundary nodes of the plain solvers (S0 included) */
+    long disc_iterations;   /* Newton iterations over all discontinuity nodes */
+    long disc_evals;        /* residual evaluations (each one a point location) */
+    gf_real max_rel_traction; /* max over nodes of the traction mismatch (4.75), relative */
+    gf_real max_yield;        /* max |f|/p of both sides (yield (2.7)) */
+    int fail_strip, fail_row;
+    char why[128];
+    void *mem_;
+    gf_allocator alloc_;
+} gf_moc_disc;
+
+GFDEF gf_status gf_moc_disc_workspace_size(const gf_moc_disc_scene *scene, size_t *bytes);
+GFDEF gf_status gf_moc_disc_init(const gf_moc_disc_scene *scene, void *buf, size_t bytes, gf_moc_disc *d);
+GFDEF gf_status gf_moc_disc_create(const gf_moc_disc_scene *scene, const gf_allocator *alloc, gf_moc_disc *d);
+GFDEF void gf_moc_disc_destroy(gf_moc_disc *d);
+
+/* The top curve alone (n+1 points, axis first): x, y, p, psi (caller arrays). */
+GFDEF gf_status gf_moc_disc_top_curve(const gf_moc_disc_scene *scene, gf_real *x, gf_real *y,
+                                      gf_real *p, gf_real *psi, char *why);
+
+/* Normal stress on a plane whose normal makes angle eta with +x, (4.73) from (p, psi) on the
+   yield surface: sigma_nn = -p + p sin phi cos(2 (psi - eta)) (tension positive); and (4.74). */
+GFDEF void gf_moc_disc_tractions(gf_real p, gf_real psi, gf_real phi, gf_real eta,
+                                 gf_real *s_nn, gf_real *s_nt);
+
+/* END SECTION: DISCONTINUITIES declarations */
+
 #ifdef __cplusplus
 }
 #endif
@@ -1668,6 +1834,989 @@ GFDEF void gf_moc_velocity_xy(const gf_moc *moc, const gf_moc_node *nd, gf_real 
     gf__moc_setk(&k, &moc->scene, moc->psi_w);
     gf__moc_vxy(&k, nd->psi, nd->v_alpha, nd->v_beta, vx, vy);
 }
+
+/* BEGIN SECTION: DISCONTINUITIES implementation (issue 4; manual in the declarations section) */
+
+#ifdef GRANFLOW_REAL_FLOAT
+#define GF__DISC_TOL GF_R(1e-5)
+#else
+#define GF__DISC_TOL GF_R(1e-13)
+#endif
+#define GF__DISC_TOP_SUB 32 /* RK4 steps per node gap of the top curve */
+
+GFDEF gf_moc_disc_scene gf_moc_disc_scene_defaults(void) {
+    gf_moc_disc_scene s;
+    memset(&s, 0, sizeof s);
+    s.base = gf_moc_scene_defaults();
+    s.base.n = 40;
+    s.psi_a = gf_rad(GF_R(5.0));
+    return s;
+}
+
+GFDEF void gf_moc_disc_tractions(gf_real p, gf_real psi, gf_real phi, gf_real eta,
+                                 gf_real *s_nn, gf_real *s_nt) {
+    gf_real q = p * GF_SIN(phi), c = GF_COS(GF_R(2.0) * (psi - eta)), s = GF_SIN(GF_R(2.0) * (psi - eta));
+    /* (4.73), (4.74) with sxx = -p + q cos 2psi, syy = -p - q cos 2psi, sxy = q sin 2psi */
+    if (s_nn) *s_nn = -p + q * c;
+    if (s_nt) *s_nt = -q * s;
+}
+
+/* ---------------------------------------------------------------------------------------------
+   A field for point location: rows of nodes; kind 0 = region grid (rows n+1, n, ..., 1 nodes,
+   the plain march's numbering), kind 1 = strip (rows of n+1 nodes). Cells of band i (rows i and
+   i+1): the triangle (i,0),(i,1),(i+1,0); the characteristic quadrilaterals (i,c),(i,c+1),
+   (i+1,c),(i+1,c-1); in a strip the triangle (i,L-1),(i+1,L-2),(i+1,L-1) at the boundary.
+   ------------------------------------------------------------------------------------------ */
+typedef struct gf__disc_field {
+    const gf_moc_node *nd;
+    int kind, n, rows;
+    int hb, hc; /* hint: band and cell of the last hit */
+} gf__disc_field;
+
+GF__PRIVATE int gf__disc_len(const gf__disc_field *f, int i) { return f->kind ? f->n + 1 : f->n + 1 - i; }
+GF__PRIVATE const gf_moc_node *gf__disc_at(const gf__disc_field *f, int i, int c) {
+    size_t o = f->kind ? (size_t)i * (size_t)(f->n + 1) : gf__moc_off(f->n, i);
+    return &f->nd[o + (size_t)c];
+}
+GF__PRIVATE int gf__disc_ncell(const gf__disc_field *f, int i) {
+    int L0 = gf__disc_len(f, i), L1 = gf__disc_len(f, i + 1), nq = L0 - 2 < L1 - 1 ? L0 - 2 : L1 - 1;
+    if (L0 < 2 || L1 < 1) return 0;
+    if (nq < 0) nq = 0;
+    return 1 + nq + (L1 == L0 ? 1 : 0);
+}
+/* the corners of cell c of band i (4, or 3 with v[3] = NULL) */
+GF__PRIVATE void gf__disc_cell(const gf__disc_field *f, int i, int c, const gf_moc_node *v[4]) {
+    int L0 = gf__disc_len(f, i), L1 = gf__disc_len(f, i + 1), nq = L0 - 2 < L1 - 1 ? L0 - 2 : L1 - 1;
+    if (nq < 0) nq = 0;
+    if (c == 0) {
+        v[0] = gf__disc_at(f, i, 0); v[1] = gf__disc_at(f, i, 1); v[2] = gf__disc_at(f, i + 1, 0); v[3] = NULL;
+    } else if (c <= nq) {
+        v[0] = gf__disc_at(f, i, c); v[1] = gf__disc_at(f, i, c + 1);
+        v[2] = gf__disc_at(f, i + 1, c); v[3] = gf__disc_at(f, i + 1, c - 1);
+    } else {
+        v[0] = gf__disc_at(f, i, L0 - 1); v[1] = gf__disc_at(f, i + 1, L1 - 2); v[2] = gf__disc_at(f, i + 1, L1 - 1);
+        v[3] = NULL;
+    }
+}
+
+/* Local coordinates of (x, y) in a cell and how far outside it lies (0 inside); weights w[4]. */
+GF__PRIVATE gf_real gf__disc_local(const gf_moc_node *const v[4], gf_real x, gf_real y, gf_real w[4]) {
+    gf_real o = GF_R(0.0);
+    if (!v[3]) { /* linear in the triangle (sec. 4.8.1.2, boundary cells) */
+        gf_real ax = v[1]->x - v[0]->x, ay = v[1]->y - v[0]->y, bx = v[2]->x - v[0]->x, by = v[2]->y - v[0]->y;
+        gf_real det = ax * by - ay * bx, px = x - v[0]->x, py = y - v[0]->y, l1, l2;
+        if (!(GF_FABS(det) > GF_R(0.0))) return GF_R(1e30);
+        l1 = (px * by - py * bx) / det;
+        l2 = (ax * py - ay * px) / det;
+        w[0] = GF_R(1.0) - l1 - l2; w[1] = l1; w[2] = l2; w[3] = GF_R(0.0);
+    } else { /* bilinear isoparametric (4.106) in the quadrilateral v0 v1 v2 v3 (cyclic) */
+        gf_real u = GF_R(0.5), t = GF_R(0.5);
+        int it;
+        for (it = 0; it < 20; it++) {
+            gf_real n0 = (GF_R(1.0) - u) * (GF_R(1.0) - t), n1 = u * (GF_R(1.0) - t), n2 = u * t, n3 = (GF_R(1.0) - u) * t;
+            gf_real fx = n0 * v[0]->x + n1 * v[1]->x + n2 * v[2]->x + n3 * v[3]->x - x;
+            gf_real fy = n0 * v[0]->y + n1 * v[1]->y + n2 * v[2]->y + n3 * v[3]->y - y;
+            gf_real xu = (GF_R(1.0) - t) * (v[1]->x - v[0]->x) + t * (v[2]->x - v[3]->x);
+            gf_real yu = (GF_R(1.0) - t) * (v[1]->y - v[0]->y) + t * (v[2]->y - v[3]->y);
+            gf_real xt = (GF_R(1.0) - u) * (v[3]->x - v[0]->x) + u * (v[2]->x - v[1]->x);
+            gf_real yt = (GF_R(1.0) - u) * (v[3]->y - v[0]->y) + u * (v[2]->y - v[1]->y);
+            gf_real det = xu * yt - xt * yu, du, dt;
+            if (!(GF_FABS(det) > GF_R(0.0))) return GF_R(1e30);
+            du = (fx * yt - fy * xt) / det;
+            dt = (xu * fy - yu * fx) / det;
+            u -= du;
+            t -= dt;
+            if (!GF_ISFINITE(u) || !GF_ISFINITE(t) || GF_FABS(u) > GF_R(10.0) || GF_FABS(t) > GF_R(10.0)) return GF_R(1e30);
+            if (GF_FABS(du) + GF_FABS(dt) < GF_R(1e-15)) break;
+        }
+        w[0] = (GF_R(1.0) - u) * (GF_R(1.0) - t); w[1] = u * (GF_R(1.0) - t); w[2] = u * t; w[3] = (GF_R(1.0) - u) * t;
+    }
+    {
+        int q;
+        for (q = 0; q < (v[3] ? 4 : 3); q++) {
+            gf_real e = v[3] ? (w[q] < GF_R(0.0) ? -w[q] : GF_R(0.0)) : -w[q];
+            if (e > o) o = e;
+        }
+        if (v[3]) { /* bilinear weights are products: use the parameters' excess */
+            gf_real u = w[1] + w[2], t = w[2] + w[3];
+            o = gf__moc_max(gf__moc_max(-u, u - GF_R(1.0)), gf__moc_max(-t, t - GF_R(1.0)));
+            if (o < GF_R(0.0)) o = GF_R(0.0);
+        }
+    }
+    return o;
+}
+
+/* p, psi at (x, y): the hint cell's neighbourhood first, then every cell whose box (grown by a
+   quarter of its size) holds the point; the least-outside cell wins (extrapolation up to 1/4 cell,
+   for Newton iterates at the boundary). GF_EDOMAIN when none. */
+GF__PRIVATE gf_status gf__disc_locate(gf__disc_field *f, gf_real x, gf_real y, gf_real *p, gf_real *psi) {
+    const gf_moc_node *v[4], *bv[4] = {NULL, NULL, NULL, NULL};
+    gf_real w[4], bw[4] = {0, 0, 0, 0}, best = GF_R(1e30);
+    int pass, i, c, bi = -1, bc = -1;
+    for (pass = 0; pass < 2 && best > GF_R(0.0); pass++) {
+        int i0 = pass ? 0 : f->hb - 2, i1 = pass ? f->rows - 2 : f->hb + 2;
+        if (i0 < 0) i0 = 0;
+        if (i1 > f->rows - 2) i1 = f->rows - 2;
+        for (i = i0; i <= i1; i++) {
+            int nc = gf__disc_ncell(f, i), c0 = pass ? 0 : f->hc - 3, c1 = pass ? nc - 1 : f->hc + 3;
+            if (c0 < 0) c0 = 0;
+            if (c1 > nc - 1) c1 = nc - 1;
+            for (c = c0; c <= c1; c++) {
+                gf_real xl, xh, yl, yh, g, o;
+                int q, m;
+                gf__disc_cell(f, i, c, v);
+                m = v[3] ? 4 : 3;
+                xl = xh = v[0]->x;
+                yl = yh = v[0]->y;
+                for (q = 1; q < m; q++) {
+                    if (v[q]->x < xl) xl = v[q]->x;
+                    if (v[q]->x > xh) xh = v[q]->x;
+                    if (v[q]->y < yl) yl = v[q]->y;
+                    if (v[q]->y > yh) yh = v[q]->y;
+                }
+                g = GF_R(0.25) * gf__moc_max(xh - xl, yh - yl);
+                if (x < xl - g || x > xh + g || y < yl - g || y > yh + g) continue;
+                o = gf__disc_local(v, x, y, w);
+                if (o < best) {
+                    best = o;
+                    bi = i;
+                    bc = c;
+                    for (q = 0; q < 4; q++) { bv[q] = v[q]; bw[q] = w[q]; }
+                    if (o <= GF_R(0.0)) break;
+                }
+            }
+            if (best <= GF_R(0.0)) break;
+        }
+    }
+    if (bi < 0 || !(best < GF_R(0.25))) return GF_EDOMAIN;
+    f->hb = bi;
+    f->hc = bc;
+    *p = bw[0] * bv[0]->p + bw[1] * bv[1]->p + bw[2] * bv[2]->p;
+    *psi = bw[0] * bv[0]->psi + bw[1] * bv[1]->psi + bw[2] * bv[2]->psi;
+    if (bv[3]) {
+        *p += bw[3] * bv[3]->p;
+        *psi += bw[3] * bv[3]->psi;
+    }
+    return GF_OK;
+}
+
+/* ---------------------------------------------------------------------------------------------
+   The top curve (manual: scene SWITCH)
+   ------------------------------------------------------------------------------------------ */
+GF__PRIVATE gf_status gf__disc_top_rhs(const gf_rsf *rsf, const gf__moc_k *k, gf_real psi_a, gf_real rho_g,
+                                       gf_real th, gf_real lnr, gf_real p, gf_real *dlnr, gf_real *dp) {
+    gf_real pb = GF_R(0.0), ga = GF_R(0.0), dpb = GF_R(0.0), dga = GF_R(0.0), psib, psi, r;
+    gf_status st = gf_rsf_eval(rsf, th, &pb, &ga);
+    if (st != GF_OK) return st;
+    st = gf_rsf_rhs(&rsf->par, th, pb, ga, &dpb, &dga); /* (4.51) */
+    if (st != GF_OK) return st;
+    psib = pb + psi_a * (GF_R(1.0) - th / k->theta_w);
+    psi = psib + th;
+    r = GF_EXP(lnr);
+    *dlnr = GF_COS(psib + k->eps) / GF_SIN(psib + k->eps); /* (4.54) */
+    *dp = (GF_R(2.0) * p * k->sphi * (dpb - psi_a / k->theta_w + GF_R(1.0)) +
+           rho_g * GF_SIN(psi - k->eps) * r / GF_SIN(psib + k->eps)) / k->cphi; /* (4.12) */
+    return GF_OK;
+}
+
+GF__PRIVATE gf_status gf__disc_top(const gf_rsf *rsf, const gf__moc_k *k, const gf_moc_disc_scene *s,
+                                   gf_real *x, gf_real *y, gf_real *p, gf_real *psi) {
+    int n = s->base.n, i, j;
+    gf_real rho_g = s->base.rho * s->base.g, lnr = GF_LOG(s->base.r_top), pp, ga = GF_R(0.0), pb = GF_R(0.0);
+    gf_real h = k->theta_w / (gf_real)(n * GF__DISC_TOP_SUB);
+    gf_status st = gf_rsf_eval(rsf, GF_R(0.0), &pb, &ga);
+    if (st != GF_OK) return st;
+    pp = s->base.r_top * rho_g * ga / k->sphi; /* p(A) = p_RSF(A), (4.56) */
+    for (i = 0; i <= n; i++) {
+        gf_real th = k->theta_w * (gf_real)i / (gf_real)n, r = GF_EXP(lnr);
+        if (i == n) th = k->theta_w;
+        st = gf_rsf_eval(rsf, th, &pb, NULL);
+        if (st != GF_OK) return st;
+        x[i] = r * GF_COS(th);
+        y[i] = i == 0 ? GF_R(0.0) : r * GF_SIN(th);
+        p[i] = pp;
+        psi[i] = i == 0 ? s->psi_a : (i == n ? k->psi_w : pb + s->psi_a * (GF_R(1.0) - th / k->theta_w) + th);
+        if (!GF_ISFINITE(x[i]) || !GF_ISFINITE(y[i]) || !GF_ISFINITE(p[i]) || !(p[i] > GF_R(0.0))) return GF_ENONFINITE;
+        if (i == n) break;
+        for (j = 0; j < GF__DISC_TOP_SUB; j++) { /* classical RK4 in theta */
+            gf_real t0 = th + h * (gf_real)j, a1, b1, a2, b2, a3, b3, a4, b4;
+            if ((st = gf__disc_top_rhs(rsf, k, s->psi_a, rho_g, t0, lnr, pp, &a1, &b1)) != GF_OK) return st;
+            if ((st = gf__disc_top_rhs(rsf, k, s->psi_a, rho_g, t0 + GF_R(0.5) * h, lnr + GF_R(0.5) * h * a1, pp + GF_R(0.5) * h * b1, &a2, &b2)) != GF_OK) return st;
+            if ((st = gf__disc_top_rhs(rsf, k, s->psi_a, rho_g, t0 + GF_R(0.5) * h, lnr + GF_R(0.5) * h * a2, pp + GF_R(0.5) * h * b2, &a3, &b3)) != GF_OK) return st;
+            if ((st = gf__disc_top_rhs(rsf, k, s->psi_a, rho_g, gf__moc_max(GF_R(0.0), t0 + h) > k->theta_w ? k->theta_w : t0 + h, lnr + h * a3, pp + h * b3, &a4, &b4)) != GF_OK) return st;
+            lnr += h / GF_R(6.0) * (a1 + GF_R(2.0) * (a2 + a3) + a4);
+            pp += h / GF_R(6.0) * (b1 + GF_R(2.0) * (b2 + b3) + b4);
+        }
+    }
+    return GF_OK;
+}
+
+/* ---------------------------------------------------------------------------------------------
+   Discontinuity node (4.78)-(4.93), Newton with a finite-difference Jacobian
+   ------------------------------------------------------------------------------------------ */
+typedef struct gf__disc_ctx {
+    const gf__moc_k *k;
+    gf__disc_field *plus;
+    int type;                         /* GF_MOC_DISC_ALPHA / _BETA */
+    gf_real xd, yd, zd, zoff;         /* previous node, its direction zeta, zeta - eta */
+    const gf_moc_node *r0, *r1, *r2;  /* row i: nodes 0..2 (P_I between 0 and 1) */
+    gf_real s1, s2;                   /* arc from r0 to r1, r2 */
+    int hit;                          /* 1: R on the boundary (theta_b), sigma unknown */
+    gf_real thb, lscale;
+    long evals;
+} gf__disc_ctx;
+
+typedef struct gf__disc_state {
+    gf_real psim, eta, sigma;          /* unknowns */
+    gf_real x, y, pp, psip, pm;        /* R, "+" state, p^- */
+    gf_real xP, yP, pP, psiP;          /* P_I */
+} gf__disc_state;
+
+/* P_I at arc fraction sigma between r0 and r1: quadratic Lagrange in arc length through r0..r2 */
+GF__PRIVATE void gf__disc_pi(const gf__disc_ctx *c, gf_real sigma, gf_real *x, gf_real *y, gf_real *p, gf_real *psi) {
+    gf_real t = sigma * c->s1, s1 = c->s1, s2 = c->s2;
+    gf_real w0 = (t - s1) * (t - s2) / (s1 * s2), w1 = t * (t - s2) / (s1 * (s1 - s2)), w2 = t * (t - s1) / (s2 * (s2 - s1));
+    *x = w0 * c->r0->x + w1 * c->r1->x + w2 * c->r2->x;
+    *y = w0 * c->r0->y + w1 * c->r1->y + w2 * c->r2->y;
+    *p = w0 * c->r0->p + w1 * c->r1->p + w2 * c->r2->p;
+    *psi = w0 * c->r0->psi + w1 * c->r1->psi + w2 * c->r2->psi;
+}
+
+GF__PRIVATE gf_status gf__disc_residual(gf__disc_ctx *c, gf__disc_state *s, gf_real F[3]) {
+    const gf__moc_k *k = c->k;
+    gf_real z, dzx, dzy, ch, ex, ey, det, dx, dy, t, sl, G, d2m;
+    gf_status st;
+    c->evals++;
+    gf__disc_pi(c, s->sigma, &s->xP, &s->yP, &s->pP, &s->psiP);
+    z = GF_R(0.5) * (c->zd + s->eta + c->zoff); /* averaged direction of the discontinuity chord */
+    dzx = GF_COS(z);
+    dzy = GF_SIN(z);
+    ch = GF_R(0.5) * (s->psiP + s->psim) + (c->type == GF_MOC_DISC_ALPHA ? -k->eps : k->eps);
+    ex = GF_COS(ch);
+    ey = GF_SIN(ch);
+    /* D + t dz = P + sl e */
+    det = -dzx * ey + dzy * ex;
+    if (!(GF_FABS(det) > GF_R(1e-12))) return GF_ESINGULAR;
+    dx = s->xP - c->xd;
+    dy = s->yP - c->yd;
+    t = (-dx * ey + dy * ex) / det;
+    sl = (dzx * dy - dzy * dx) / det;
+    s->x = c->xd + t * dzx;
+    s->y = c->yd + t * dzy;
+    /* below the axis: the mirror image (p even, psi odd in y), a smooth extension for the
+       finite differences and Newton iterates of a node that ends on the axis */
+    st = gf__disc_locate(c->plus, s->x, GF_FABS(s->y), &s->pp, &s->psip);
+    if (st != GF_OK) return st;
+    if (s->y < GF_R(0.0)) s->psip = -s->psip;
+    /* (4.88) divided by 2 sin(psi+ - psi-): no trivial root */
+    F[0] = GF_COS(s->psip + s->psim - GF_R(2.0) * s->eta) - k->sphi * GF_COS(s->psip - s->psim);
+    d2m = GF_SIN(GF_R(2.0) * (s->psim - s->eta));
+    if (!(GF_FABS(d2m) > GF_R(1e-9))) return GF_ESINGULAR;
+    s->pm = s->pp * GF_SIN(GF_R(2.0) * (s->psip - s->eta)) / d2m; /* (4.83) */
+    if (c->type == GF_MOC_DISC_ALPHA) { /* averaged (4.80) */
+        G = k->X * GF_SIN(ch + GF_R(2.0) * k->eps) - k->Y * GF_COS(ch + GF_R(2.0) * k->eps);
+        F[1] = (k->cphi * (s->pm - s->pP) + k->sphi * (s->pP + s->pm) * (s->psim - s->psiP) - G * sl) / s->pP;
+    } else { /* averaged (4.90) */
+        G = k->Y * GF_COS(ch - GF_R(2.0) * k->eps) - k->X * GF_SIN(ch - GF_R(2.0) * k->eps);
+        F[1] = (k->cphi * (s->pm - s->pP) - k->sphi * (s->pP + s->pm) * (s->psim - s->psiP) - G * sl) / s->pP;
+    }
+    F[2] = c->hit ? (s->y * GF_COS(c->thb) - s->x * GF_SIN(c->thb)) / c->lscale : GF_R(0.0);
+    if (!GF_ISFINITE(F[0]) || !GF_ISFINITE(F[1]) || !GF_ISFINITE(F[2]) || !GF_ISFINITE(s->pm)) return GF_ENONFINITE;
+    return GF_OK;
+}
+
+/* 3x3 (or 2x2) solve by Gaussian elimination with partial pivoting */
+GF__PRIVATE gf_status gf__disc_solve(int m, gf_real A[9], gf_real b[3]) {
+    int i, j, q;
+    for (i = 0; i < m; i++) {
+        int pv = i;
+        for (j = i + 1; j < m; j++)
+            if (GF_FABS(A[j * 3 + i]) > GF_FABS(A[pv * 3 + i])) pv = j;
+        if (!(GF_FABS(A[pv * 3 + i]) > GF_R(0.0))) return GF_ESINGULAR;
+        if (pv != i) {
+            for (q = 0; q < m; q++) { gf_real t = A[i * 3 + q]; A[i * 3 + q] = A[pv * 3 + q]; A[pv * 3 + q] = t; }
+            { gf_real t = b[i]; b[i] = b[pv]; b[pv] = t; }
+        }
+        for (j = i + 1; j < m; j++) {
+            gf_real f = A[j * 3 + i] / A[i * 3 + i];
+            for (q = i; q < m; q++) A[j * 3 + q] -= f * A[i * 3 + q];
+            b[j] -= f * b[i];
+        }
+    }
+    for (i = m - 1; i >= 0; i--) {
+        gf_real v = b[i];
+        for (q = i + 1; q < m; q++) v -= A[i * 3 + q] * b[q];
+        b[i] = v / A[i * 3 + i];
+    }
+    return GF_OK;
+}
+
+GF__PRIVATE gf_status gf__disc_node(gf__disc_ctx *c, gf__disc_state *s, gf_real tol, int max_iter, int *iters) {
+    int it, m = c->hit ? 3 : 2, q;
+    gf_real F[3], Fq[3], A[9], b[3], hs[3];
+    gf_status st;
+    hs[0] = hs[1] = GF_R(1e-7);
+    hs[2] = GF_R(1e-7);
+#ifdef GRANFLOW_REAL_FLOAT
+    hs[0] = hs[1] = hs[2] = GF_R(3e-3);
+#endif
+    *iters = 0;
+    for (it = 1; it <= max_iter; it++) {
+        gf_real e = GF_R(0.0);
+        if ((st = gf__disc_residual(c, s, F)) != GF_OK) return st;
+        for (q = 0; q < m; q++) { /* finite-difference Jacobian of the full residual */
+            gf__disc_state t = *s;
+            int r;
+            if (q == 0) t.psim += hs[0];
+            else if (q == 1) t.eta += hs[1];
+            else t.sigma += hs[2];
+            if ((st = gf__disc_residual(c, &t, Fq)) != GF_OK) return st;
+            for (r = 0; r < m; r++) A[r * 3 + q] = (Fq[r] - F[r]) / hs[q];
+        }
+        for (q = 0; q < m; q++) b[q] = -F[q];
+        if ((st = gf__disc_solve(m, A, b)) != GF_OK) return st;
+        for (q = 0; q < 2; q++) {
+            if (b[q] > GF_R(0.1)) b[q] = GF_R(0.1);
+            if (b[q] < GF_R(-0.1)) b[q] = GF_R(-0.1);
+        }
+        s->psim += b[0];
+        s->eta += b[1];
+        e = gf__moc_max(GF_FABS(b[0]), GF_FABS(b[1]));
+        if (m == 3) {
+            s->sigma += b[2];
+            if (s->sigma < GF_R(1e-9)) s->sigma = GF_R(1e-9);
+            e = gf__moc_max(e, GF_FABS(b[2]));
+        }
+        *iters = it;
+        if (e <= tol) {
+            st = gf__disc_residual(c, s, F); /* the stored state is the one of the last residual */
+            if (st != GF_OK) return st;
+            return GF_OK;
+        }
+    }
+    return GF_ENOCONV;
+}
+
+/* ---------------------------------------------------------------------------------------------
+   The tracker
+   ------------------------------------------------------------------------------------------ */
+typedef struct gf__disc_run {
+    gf_moc_disc *d;
+    const gf__moc_k *k;
+    int n, max_rows, max_strips;
+    gf_moc_node *pool;     /* strip nodes */
+    size_t pool_cap, pool_used;
+    int cap_disc, cap_prof;
+    gf_real target, ctol;
+    int max_iter;
+} gf__disc_run;
+
+GF__PRIVATE gf_moc_node gf__disc_mk(gf_real x, gf_real y, gf_real p, gf_real psi) {
+    gf_moc_node o;
+    o.x = x; o.y = y; o.p = p; o.psi = psi; o.v_alpha = o.v_beta = GF_R(0.0);
+    return o;
+}
+
+GF__PRIVATE void gf__disc_wn(const gf_moc_node *a, gf__moc_wn *w) {
+    memset(w, 0, sizeof *w);
+    w->x = a->x; w->y = a->y; w->p = a->p; w->psi = a->psi;
+}
+
+GF__PRIVATE gf_status gf__disc_fail(gf__disc_run *run, gf_status st, int strip, int row, const char *what) {
+    run->d->fail_strip = strip;
+    run->d->fail_row = row;
+    gf__why(run->d->why, "%s at strip %d, row %d: %s", what, strip, row, gf_status_string(st));
+    return st;
+}
+
+/* append a profile entry (wall or axis); truncate entries below x_cut first (x_cut < 0: none) */
+GF__PRIVATE gf_status gf__disc_prof(gf__disc_run *run, int wall, gf_real x_cut, const gf_moc_node *nd) {
+    gf_moc_node *a = wall ? run->d->wall : run->d->axis;
+    int *cnt = wall ? &run->d->n_wall : &run->d->n_axis;
+    if (x_cut >= GF_R(0.0))
+        while (*cnt > 0 && a[*cnt - 1].x < x_cut) (*cnt)--;
+    if (!nd) return GF_OK;
+    if (*cnt >= run->cap_prof) return GF_ETOOSMALL;
+    a[(*cnt)++] = *nd;
+    return GF_OK;
+}
+
+GF__PRIVATE gf_status gf__disc_add(gf__disc_run *run, const gf__disc_state *s, int type, int strip, int iters) {
+    gf_moc_disc *d = run->d;
+    gf_moc_disc_node *o;
+    gf_real a1, b1, a2, b2, sc;
+    if (d->n_disc >= run->cap_disc) return GF_ETOOSMALL;
+    o = &d->disc[d->n_disc++];
+    o->x = s->x; o->y = s->y; o->eta = s->eta;
+    o->p_plus = s->pp; o->psi_plus = s->psip; o->p_minus = s->pm; o->psi_minus = s->psim;
+    o->type = type; o->strip = strip; o->iterations = iters;
+    gf_moc_disc_tractions(s->pp, s->psip, d->scene.base.phi, s->eta, &a1, &b1);
+    gf_moc_disc_tractions(s->pm, s->psim, d->scene.base.phi, s->eta, &a2, &b2);
+    sc = gf__moc_max(GF_FABS(a1), GF_FABS(a2));
+    sc = gf__moc_max(GF_FABS(a1 - a2), GF_FABS(b1 - b2)) / sc;
+    if (sc > d->max_rel_traction) d->max_rel_traction = sc;
+    return GF_OK;
+}
+
+/* The corner state: "-" side of a discontinuity of `type` leaving a boundary point with "+"
+   state (pp, psip); boundary psi_b. Closed-form (4.94) and (4.83); the forward direction zeta
+   (into the hopper) is returned with zoff = zeta - eta. GF_EUNSUPPORTED for a fan. */
+GF__PRIVATE gf_status gf__disc_corner(const gf__moc_k *k, int type, gf_real x, gf_real y, gf_real pp,
+                                      gf_real psip, gf_real psib, gf__disc_state *s, gf_real *zeta,
+                                      gf_real *zoff, char *why) {
+    gf_real d = psip - psib, ac = GF_ACOS(k->sphi * GF_COS(d)), z, dzx, dzy;
+    /* alpha type from the axis: a discontinuity iff psi+ > psi- (the "-" alpha-lines catch it up);
+       beta type from the wall: iff psi+ < psi- (mirror image); otherwise a fan */
+    if ((type == GF_MOC_DISC_ALPHA && !(d > GF_R(0.0))) || (type == GF_MOC_DISC_BETA && !(d < GF_R(0.0)))) {
+        gf__why(why, "psi+ - psi_b = %g rad at the %s point (%g, %g): a fan, not a discontinuity",
+                (double)d, type == GF_MOC_DISC_ALPHA ? "axis" : "wall", (double)x, (double)y);
+        return GF_EUNSUPPORTED;
+    }
+    s->eta = GF_R(0.5) * (psip + psib) + (type == GF_MOC_DISC_ALPHA ? GF_R(0.5) : GF_R(-0.5)) * ac; /* (4.94) */
+    s->psim = psib;
+    s->psip = psip;
+    s->pp = pp;
+    s->x = x;
+    s->y = y;
+    s->pm = pp * GF_SIN(GF_R(2.0) * (psip - s->eta)) / GF_SIN(GF_R(2.0) * (psib - s->eta)); /* (4.83) */
+    s->sigma = GF_R(1.0);
+    z = s->eta + GF_PI / GF_R(2.0);
+    dzx = GF_COS(z);
+    dzy = GF_SIN(z);
+    /* into the hopper: from the axis y grows; from the wall towards the axis */
+    if ((type == GF_MOC_DISC_ALPHA && dzy < GF_R(0.0)) ||
+        (type == GF_MOC_DISC_BETA && dzy * k->ctw - dzx * k->stw > GF_R(0.0)))
+        z += GF_PI;
+    *zeta = z;
+    *zoff = z - s->eta;
+    if (!GF_ISFINITE(s->pm) || !(s->pm > GF_R(0.0))) {
+        gf__why(why, "corner (%g, %g): p- = %g", (double)x, (double)y, (double)s->pm);
+        return GF_EDOMAIN;
+    }
+    return GF_OK;
+}
+
+/* One strip: type ALPHA (discontinuity reached along alpha, boundary = axis along beta) or BETA
+   (reached along beta, boundary = wall along alpha), from the corner state cs. Ends when the
+   discontinuity meets the other boundary: the hit node in *hit. */
+GF__PRIVATE gf_status gf__disc_strip(gf__disc_run *run, int si, int type, const gf__disc_state *cs,
+                                     gf_real zeta0, gf_real zoff, gf_real r_corner, gf__disc_field *plus,
+                                     gf_moc_node *nodes, gf__disc_state *hit, int *rows_out) {
+    const gf__moc_k *k = run->k;
+    gf_moc_disc *d = run->d;
+    int m = run->n, i, c, it;
+    gf__moc_region rg;
+    gf__disc_ctx cx;
+    gf_real delta = d->scene.corner_size * r_corner, sigma = GF_R(1.0), zprev = zeta0;
+    gf_real step_prev = GF_R(0.0), sigma_prev = GF_R(1.0);
+    gf_real xd = cs->x, yd = cs->y, etaprev = cs->eta, psimprev = cs->psim;
+    gf_status st;
+    memset(&rg, 0, sizeof rg);
+    rg.index = si;
+    rg.wall = (type == GF_MOC_DISC_BETA);
+    rg.f_alpha = rg.wall;
+    rg.theta_b = rg.wall ? k->theta_w : GF_R(0.0);
+    rg.psi_b = rg.wall ? k->psi_w : GF_R(0.0);
+    /* row 0: a short row from the corner carrying the corner's "-" state */
+    {
+        gf_real x0 = cs->x + delta * GF_COS(zeta0), y0 = cs->y + delta * GF_SIN(zeta0), cc, sc, L;
+        gf_real ch = cs->psim + (type == GF_MOC_DISC_ALPHA ? k->eps : -k->eps); /* row family */
+        gf_real ctb = rg.wall ? k->ctw : GF_R(1.0), stb = rg.wall ? k->stw : GF_R(0.0);
+        cc = GF_COS(ch);
+        sc = GF_SIN(ch);
+        L = (x0 * stb - y0 * ctb) / (sc * ctb - cc * stb); /* chord to the boundary */
+        for (c = 0; c <= m; c++) {
+            gf_real f = (gf_real)c / (gf_real)m;
+            nodes[c] = gf__disc_mk(x0 + f * L * cc, y0 + f * L * sc, cs->pm, cs->psim);
+        }
+        if (!rg.wall) nodes[m].y = GF_R(0.0);
+        nodes[m].psi = rg.psi_b;
+        xd = x0;
+        yd = y0;
+    }
+    gf__disc_prof(run, rg.wall, -GF_R(1.0), &nodes[m]);
+    memset(&cx, 0, sizeof cx);
+    cx.k = k;
+    cx.plus = plus;
+    cx.type = type;
+    cx.zoff = zoff;
+    cx.thb = rg.wall ? GF_R(0.0) : k->theta_w; /* the discontinuity ends on the OTHER boundary */
+    cx.lscale = r_corner;
+    for (i = 0; i + 1 < run->max_rows; i++) {
+        gf_moc_node *row = nodes + (size_t)i * (size_t)(m + 1), *nx = row + (m + 1);
+        gf__disc_state s;
+        int hitting = 0;
+        if (run->pool_used + (size_t)(i + 2) * (size_t)(m + 1) > run->pool_cap)
+            return gf__disc_fail(run, GF_ETOOSMALL, si, i + 1, "node pool full");
+        cx.xd = xd;
+        cx.yd = yd;
+        cx.zd = zprev;
+        cx.r0 = row;
+        cx.r1 = row + 1;
+        cx.r2 = row + (m >= 2 ? 2 : 1);
+        cx.s1 = GF_SQRT((row[1].x - row[0].x) * (row[1].x - row[0].x) + (row[1].y - row[0].y) * (row[1].y - row[0].y));
+        cx.s2 = cx.s1 + GF_SQRT((cx.r2->x - row[1].x) * (cx.r2->x - row[1].x) + (cx.r2->y - row[1].y) * (cx.r2->y - row[1].y));
+        if (m < 2) cx.s2 = GF_R(2.0) * cx.s1; /* linear */
+        memset(&s, 0, sizeof s);
+        s.psim = psimprev;
+        s.eta = etaprev;
+        s.sigma = sigma;
+        cx.hit = 0;
+        st = gf__disc_node(&cx, &s, run->ctol, run->max_iter, &it);
+        /* past the other boundary: solve the corner with sigma as the third unknown */
+        if (st == GF_OK || st == GF_EDOMAIN) {
+            gf_real out = rg.wall ? -s.y : (s.y * k->ctw - s.x * k->stw);
+            if (st == GF_EDOMAIN || out > GF_R(0.0)) {
+                gf__disc_state h = s;
+                int it2 = 0;
+                /* start from the sigma that puts R on the boundary along the previous direction,
+                   the step being about proportional to sigma */
+                gf_real ctb = rg.wall ? GF_R(1.0) : k->ctw, stb = rg.wall ? GF_R(0.0) : k->stw;
+                gf_real den = GF_SIN(zprev) * ctb - GF_COS(zprev) * stb;
+                gf_real tw = GF_FABS(den) > GF_R(1e-12) ? (xd * stb - yd * ctb) / den : GF_R(0.0);
+                if (st == GF_EDOMAIN) { h.psim = psimprev; h.eta = etaprev; }
+                h.sigma = sigma;
+                if (tw > GF_R(0.0) && step_prev > GF_R(0.0)) h.sigma = sigma_prev * tw / step_prev;
+                if (h.sigma > sigma) h.sigma = sigma;
+                { /* back off while the start lies outside the "+" field */
+                    gf_real Ft[3];
+                    int tries;
+                    for (tries = 0; tries < 40; tries++) {
+                        gf__disc_state t = h;
+                        cx.hit = 1;
+                        if (gf__disc_residual(&cx, &t, Ft) == GF_OK) break;
+                        h.sigma *= GF_R(0.7);
+                    }
+                }
+                cx.hit = 1;
+                st = gf__disc_node(&cx, &h, run->ctol, run->max_iter, &it2);
+                it += it2;
+                if (st == GF_OK && !(h.sigma > GF_R(0.0) && h.sigma <= GF_R(1.5))) st = GF_EDOMAIN;
+                s = h;
+                hitting = 1;
+            }
+        }
+        d->disc_iterations += it;
+        if (st != GF_OK) return gf__disc_fail(run, st, si, i + 1, "discontinuity node");
+        if (hitting) { /* exactly on the boundary */
+            if (rg.wall) s.y = GF_R(0.0);
+        }
+        st = gf__disc_add(run, &s, type, si, it);
+        if (st != GF_OK) return gf__disc_fail(run, st, si, i + 1, "discontinuity output full");
+        nx[0] = gf__disc_mk(s.x, s.y, s.pm, s.psim);
+        /* the step control of P_I: aim at the target step along the discontinuity */
+        {
+            gf_real step = GF_SQRT((s.x - xd) * (s.x - xd) + (s.y - yd) * (s.y - yd));
+            step_prev = step;
+            sigma_prev = s.sigma;
+            if (!hitting && step > GF_R(0.0)) {
+                sigma = s.sigma * run->target / step;
+                if (sigma > GF_R(1.0)) sigma = GF_R(1.0);
+                if (sigma < GF_R(1e-6)) sigma = GF_R(1e-6);
+            }
+        }
+        zprev = s.eta + zoff;
+        xd = s.x;
+        yd = s.y;
+        etaprev = s.eta;
+        psimprev = s.psim;
+        /* interior nodes: (i+1, c) from (i, c+1) along the cross family and (i+1, c-1) along the row */
+        for (c = 1; c < m; c++) {
+            gf__moc_wn F, O, S, R;
+            gf__disc_wn(&row[c + 1], &F);
+            gf__disc_wn(&nx[c - 1], &O);
+            gf__disc_wn(&row[c], &S);
+            memset(&R, 0, sizeof R);
+            if (type == GF_MOC_DISC_ALPHA) st = gf__moc_interior_node(k, &F, &O, &S, &R, &it);
+            else st = gf__moc_interior_node(k, &O, &F, &S, &R, &it);
+            if (st == GF_OK && !gf__moc_inside(k, &R)) st = GF_EDOMAIN;
+            if (st != GF_OK) return gf__disc_fail(run, st, si, i + 1, "interior node");
+            nx[c] = gf__disc_mk(R.x, R.y, R.p, R.psi);
+            d->plain_nodes++;
+        }
+        {
+            gf__moc_wn A, R;
+            gf__disc_wn(&nx[m - 1], &A);
+            memset(&R, 0, sizeof R);
+            st = gf__moc_boundary_node(k, &rg, &A, &R);
+            if (st == GF_OK && !(R.p > GF_R(0.0))) st = GF_EDOMAIN;
+            if (st != GF_OK) return gf__disc_fail(run, st, si, i + 1, "boundary node");
+            nx[m] = gf__disc_mk(R.x, R.y, R.p, R.psi);
+            d->plain_nodes++;
+            gf__disc_prof(run, rg.wall, -GF_R(1.0), &nx[m]);
+        }
+        if (hitting) {
+            *hit = s;
+            *rows_out = i + 2;
+            return GF_OK;
+        }
+    }
+    return gf__disc_fail(run, GF_ENOCONV, si, run->max_rows, "the discontinuity does not reach the boundary (stalled)");
+}
+
+GF__PRIVATE void gf__disc_defaults(gf_moc_disc_scene *s) {
+    gf__moc_apply_defaults(&s->base);
+    if (s->max_rows == 0) s->max_rows = 8 * s->base.n + 64;
+    if (s->max_strips == 0) s->max_strips = 64;
+    if (s->step_ratio == GF_R(0.0)) s->step_ratio = GF_R(1.0);
+    if (s->corner_size == GF_R(0.0)) s->corner_size = GF_R(0.1) / ((gf_real)s->base.n * (gf_real)s->base.n);
+    if (s->disc_tol == GF_R(0.0)) s->disc_tol = GF__DISC_TOL;
+}
+
+typedef struct gf__disc_layout {
+    size_t top, curve, rsf, pool, disc, corner, wall, axis, strips, total;
+    size_t top_bytes, rsf_bytes, pool_nodes;
+    int cap_disc, cap_prof;
+} gf__disc_layout;
+
+/* the plain-march scene of region 0 on the top curve */
+GF__PRIVATE gf_moc_scene gf__disc_top_scene(const gf_moc_disc_scene *s, const gf_real *x, const gf_real *y,
+                                            const gf_real *p, const gf_real *psi) {
+    gf_moc_scene t = s->base;
+    t.outputs = GF_MOC_OUT_MESH | GF_MOC_OUT_WALL;
+    t.start = GF_MOC_START_TOP;
+    t.richardson = 0;
+    t.regions = 1;
+    t.init_x = x; t.init_y = y; t.init_p = p; t.init_psi = psi;
+    t.init_va = t.init_vb = NULL;
+    return t;
+}
+
+GF__PRIVATE gf_status gf__disc_plan(const gf_moc_disc_scene *s, gf__disc_layout *L, char *why) {
+    size_t at = 0, n1 = (size_t)s->base.n + 1, rows;
+    gf_real dummy[1];
+    gf_moc_scene t;
+    gf_rsf_params par = gf__moc_rsf_params(&s->base);
+    gf_status st;
+    memset(L, 0, sizeof *L);
+    dummy[0] = GF_R(0.0);
+    t = gf__disc_top_scene(s, dummy, dummy, dummy, dummy); /* only the presence is read */
+    st = gf_moc_workspace_size(&t, &L->top_bytes);
+    if (st != GF_OK) {
+        gf__why(why, "the region-0 march: %s", gf_status_string(st));
+        return st;
+    }
+    st = gf_rsf_workspace_size(&par, &s->base.rsf, &L->rsf_bytes);
+    if (st != GF_OK) {
+        gf__why(why, "radial stress field workspace: %s", gf_status_string(st));
+        return st;
+    }
+    /* strip nodes: every strip is kept; 3 n + 64 rows per strip on average are reserved for
+       ceil(max_strips / 4) + 8 strips, and at least two full strips (max_rows each) */
+    rows = (size_t)((s->max_strips + 3) / 4 + 8) * (3 * (size_t)s->base.n + 64);
+    if (rows < 2 * (size_t)s->max_rows) rows = 2 * (size_t)s->max_rows;
+    if (!gf_size_mul(rows, n1, &L->pool_nodes)) goto overflow;
+    if (rows > 2000000000u) goto overflow;
+    L->cap_disc = (int)rows + 2 * s->max_strips + 4;
+    L->cap_prof = (int)rows + (int)n1 + 4 * s->max_strips + 8;
+    if (!gf__moc_add(&at, L->top_bytes, 1, &L->top)) goto overflow;
+    if (!gf__moc_add(&at, 4 * n1, sizeof(gf_real), &L->curve)) goto overflow;
+    if (!gf__moc_add(&at, L->rsf_bytes, 1, &L->rsf)) goto overflow;
+    if (!gf__moc_add(&at, L->pool_nodes, sizeof(gf_moc_node), &L->pool)) goto overflow;
+    if (!gf__moc_add(&at, (size_t)L->cap_disc, sizeof(gf_moc_disc_node), &L->disc)) goto overflow;
+    if (!gf__moc_add(&at, (size_t)s->max_strips + 2, sizeof(gf_moc_disc_node), &L->corner)) goto overflow;
+    if (!gf__moc_add(&at, (size_t)L->cap_prof, sizeof(gf_moc_node), &L->wall)) goto overflow;
+    if (!gf__moc_add(&at, (size_t)L->cap_prof, sizeof(gf_moc_node), &L->axis)) goto overflow;
+    if (!gf__moc_add(&at, (size_t)s->max_strips + 1, sizeof(gf_moc_disc_strip), &L->strips)) goto overflow;
+    if (!gf_size_add(at, 32, &at)) goto overflow;
+    L->total = at;
+    return GF_OK;
+overflow:
+    gf__why(why, "workspace size overflows (n = %d)", s->base.n);
+    return GF_EINVAL;
+}
+
+GF__PRIVATE gf_status gf__disc_validate(const gf_moc_disc_scene *s, char *why) {
+    gf_moc_scene b = s->base;
+    gf_status st;
+    b.init_x = b.init_y = b.init_p = b.init_psi = b.init_va = b.init_vb = NULL;
+    b.outputs = GF_MOC_OUT_WALL;
+    b.richardson = 0;
+    b.start = GF_MOC_START_TOP;
+    st = gf__moc_validate(&b, why);
+    if (st != GF_OK) return st;
+    if (s->scene == GF_MOC_DISC_TRANSITION) {
+        gf__why(why, "scene transition (bin-hopper switch) is not implemented: see the manual");
+        return GF_EUNSUPPORTED;
+    }
+    if (s->scene != GF_MOC_DISC_SWITCH) {
+        gf__why(why, "scene = %d is not a GF_MOC_DISC_* scene", s->scene);
+        return GF_EINVAL;
+    }
+    if (!GF_ISFINITE(s->psi_a) || !(GF_FABS(s->psi_a) < GF_PI / GF_R(4.0))) {
+        gf__why(why, "psi_a = %g rad must be in (-pi/4, pi/4)", (double)s->psi_a);
+        return GF_EINVAL;
+    }
+    if (s->psi_a < GF_R(0.0)) {
+        gf__why(why, "psi_a = %g rad < 0: the characteristics diverge at A (a fan, no discontinuity)", (double)s->psi_a);
+        return GF_EUNSUPPORTED;
+    }
+    if (s->base.n < 2 || s->base.n > 20000) {
+        gf__why(why, "n = %d must be in [2, 20000] for the tracker", s->base.n);
+        return GF_EINVAL;
+    }
+    if (s->outputs < 0 || s->outputs > 1 || s->max_rows < 4 || s->max_rows > 10000000 || s->max_strips < 1 ||
+        s->max_strips > 10000) {
+        gf__why(why, "outputs %d, max_rows %d or max_strips %d out of range", s->outputs, s->max_rows, s->max_strips);
+        return GF_EINVAL;
+    }
+    if (!GF_ISFINITE(s->step_ratio) || !(s->step_ratio > GF_R(0.0)) || s->step_ratio > GF_R(100.0) ||
+        !GF_ISFINITE(s->corner_size) || !(s->corner_size > GF_R(0.0)) || s->corner_size > GF_R(1e-2) ||
+        !GF_ISFINITE(s->disc_tol) || !(s->disc_tol > GF_R(0.0)) || s->disc_tol > GF_R(1e-3)) {
+        gf__why(why, "step_ratio, corner_size or disc_tol out of range");
+        return GF_EINVAL;
+    }
+    return GF_OK;
+}
+
+GFDEF gf_status gf_moc_disc_workspace_size(const gf_moc_disc_scene *scene, size_t *bytes) {
+    gf_moc_disc_scene s;
+    gf__disc_layout L;
+    char why[128];
+    gf_status st;
+    if (!scene || !bytes) return GF_EINVAL;
+    s = *scene;
+    gf__disc_defaults(&s);
+    st = gf__disc_validate(&s, why);
+    if (st == GF_OK) st = gf__disc_plan(&s, &L, why);
+    if (st == GF_OK) *bytes = L.total;
+    return st;
+}
+
+GFDEF gf_status gf_moc_disc_top_curve(const gf_moc_disc_scene *scene, gf_real *x, gf_real *y,
+                                      gf_real *p, gf_real *psi, char *why) {
+    gf_moc_disc_scene s;
+    gf_rsf rsf;
+    gf__moc_k k;
+    gf_real psi_w = GF_R(0.0);
+    gf_rsf_params par;
+    gf_status st;
+    char w2[128];
+    if (!why) why = w2;
+    why[0] = '\0';
+    if (!scene || !x || !y || !p || !psi) {
+        gf__why(why, "NULL argument");
+        return GF_EINVAL;
+    }
+    s = *scene;
+    gf__disc_defaults(&s);
+    st = gf__disc_validate(&s, why);
+    if (st != GF_OK) return st;
+    par = gf__moc_rsf_params(&s.base);
+    st = gf_wall_psi(s.base.theta_w, s.base.phi, s.base.phi_w, 1, &psi_w);
+    if (st == GF_OK) st = gf_rsf_create(&par, &s.base.rsf, NULL, &rsf);
+    if (st != GF_OK) {
+        gf__why(why, "radial stress field: %s", gf_status_string(st));
+        return st == GF_EDOMAIN ? GF_ENOSOLUTION : st;
+    }
+    gf__moc_setk(&k, &s.base, psi_w);
+    st = gf__disc_top(&rsf, &k, &s, x, y, p, psi);
+    gf_rsf_destroy(&rsf);
+    if (st != GF_OK) gf__why(why, "top curve: %s", gf_status_string(st));
+    return st;
+}
+
+GFDEF gf_status gf_moc_disc_init(const gf_moc_disc_scene *scene, void *buf, size_t bytes, gf_moc_disc *d) {
+    gf_moc_disc_scene s;
+    gf__disc_layout L;
+    gf__disc_run run;
+    gf__moc_k k;
+    gf_rsf rsf;
+    gf_rsf_params par;
+    gf_moc_scene ts;
+    unsigned char *base;
+    gf_real psi_w = GF_R(0.0), chord = GF_R(0.0);
+    gf__disc_field plus;
+    gf__disc_state cs, hit;
+    int si, i, type;
+    gf_status st;
+    if (!d) return GF_EINVAL;
+    memset(d, 0, sizeof *d);
+    memset(&cs, 0, sizeof cs);
+    memset(&hit, 0, sizeof hit);
+    d->fail_strip = d->fail_row = -1;
+    if (!scene) {
+        gf__why(d->why, "scene is NULL");
+        return GF_EINVAL;
+    }
+    s = *scene;
+    gf__disc_defaults(&s);
+    d->scene = s;
+    d->n = s.base.n;
+    st = gf__disc_validate(&s, d->why);
+    if (st == GF_OK) st = gf__disc_plan(&s, &L, d->why);
+    if (st != GF_OK) return st;
+    if (!buf || bytes < L.total) {
+        gf__why(d->why, "workspace of %lu bytes, %lu needed", (unsigned long)bytes, (unsigned long)L.total);
+        return GF_ETOOSMALL;
+    }
+    base = (unsigned char *)buf;
+    base += (16 - ((size_t)base & 15)) & 15;
+    st = gf_wall_psi(s.base.theta_w, s.base.phi, s.base.phi_w, 1, &psi_w);
+    if (st != GF_OK) {
+        gf__why(d->why, "wall condition (4.36): %s", gf_status_string(st));
+        return st;
+    }
+    d->psi_w = psi_w;
+    gf__moc_setk(&k, &s.base, psi_w);
+    par = gf__moc_rsf_params(&s.base);
+    st = gf_rsf_init(&par, &s.base.rsf, base + L.rsf, L.rsf_bytes, &rsf);
+    if (st != GF_OK) {
+        gf__why(d->why, "radial stress field: %s (%s)", gf_status_string(st), rsf.why);
+        return st == GF_EDOMAIN ? GF_ENOSOLUTION : st;
+    }
+    d->top_x = (gf_real *)(base + L.curve);
+    d->top_y = d->top_x + (s.base.n + 1);
+    d->top_p = d->top_y + (s.base.n + 1);
+    d->top_psi = d->top_p + (s.base.n + 1);
+    st = gf__disc_top(&rsf, &k, &s, d->top_x, d->top_y, d->top_p, d->top_psi);
+    if (st != GF_OK) {
+        gf__why(d->why, "top curve: %s", gf_status_string(st));
+        return st;
+    }
+    for (i = 1; i <= s.base.n; i++)
+        chord += GF_SQRT((d->top_x[i] - d->top_x[i - 1]) * (d->top_x[i] - d->top_x[i - 1]) +
+                         (d->top_y[i] - d->top_y[i - 1]) * (d->top_y[i] - d->top_y[i - 1]));
+    /* S0: region 0 of the plain march on the top curve (the "+" field above AD) */
+    {
+        gf_moc top;
+        ts = gf__disc_top_scene(&s, d->top_x, d->top_y, d->top_p, d->top_psi);
+        st = gf_moc_init(&ts, base + L.top, L.top_bytes, &top);
+        if (st != GF_OK) {
+            gf__why(d->why, "region ABC: %s", top.why);
+            return st;
+        }
+        memset(&plus, 0, sizeof plus);
+        plus.nd = top.mesh;
+        plus.kind = 0;
+        plus.n = s.base.n;
+        plus.rows = s.base.n + 1;
+        d->plain_nodes = top.nodes;
+        memset(&run, 0, sizeof run);
+        run.d = d;
+        run.k = &k;
+        run.n = s.base.n;
+        run.max_rows = s.max_rows;
+        run.max_strips = s.max_strips;
+        run.pool = (gf_moc_node *)(base + L.pool);
+        run.pool_cap = L.pool_nodes;
+        run.cap_disc = L.cap_disc;
+        run.cap_prof = L.cap_prof;
+        run.target = s.step_ratio * chord / (gf_real)s.base.n;
+        run.ctol = s.disc_tol;
+        run.max_iter = s.base.max_iter;
+        d->disc = (gf_moc_disc_node *)(base + L.disc);
+        d->corner = (gf_moc_disc_node *)(base + L.corner);
+        d->wall = (gf_moc_node *)(base + L.wall);
+        d->axis = (gf_moc_node *)(base + L.axis);
+        d->strips = (gf_moc_disc_strip *)(base + L.strips);
+        d->mesh = top.mesh;
+        d->n_mesh = top.n_mesh;
+        for (i = 0; i < top.n_wall; i++) gf__disc_prof(&run, 1, -GF_R(1.0), &top.wall[i]);
+    }
+    /* corner A */
+    type = GF_MOC_DISC_ALPHA;
+    {
+        gf_real zeta, zoff, rc = s.base.r_top;
+        gf_moc_node a;
+        st = gf__disc_corner(&k, type, d->top_x[0], GF_R(0.0), d->top_p[0], d->top_psi[0], GF_R(0.0), &cs, &zeta, &zoff, d->why);
+        if (st != GF_OK) return st;
+        a = gf__disc_mk(cs.x, cs.y, cs.pp, cs.psip);
+        gf__disc_prof(&run, 0, -GF_R(1.0), &a);
+        for (si = 0; si < s.max_strips; si++) {
+            gf_moc_disc_strip *sp = &d->strips[si];
+            gf_moc_node *nodes = run.pool + run.pool_used, cm;
+            gf_moc_disc_node *co = &d->corner[d->n_corners++];
+            int rows = 0, wall_next;
+            gf_real x_cut;
+            co->x = cs.x; co->y = cs.y; co->eta = cs.eta; co->p_plus = cs.pp; co->psi_plus = cs.psip;
+            co->p_minus = cs.pm; co->psi_minus = cs.psim; co->type = type; co->strip = si; co->iterations = 0;
+            st = gf__disc_add(&run, &cs, type, si, 0);
+            if (st != GF_OK) return gf__disc_fail(&run, st, si, 0, "discontinuity output full");
+            cm = gf__disc_mk(cs.x, cs.y, cs.pm, cs.psim);
+            gf__disc_prof(&run, type == GF_MOC_DISC_BETA, -GF_R(1.0), &cm);
+            sp->type = type;
+            sp->cols = s.base.n + 1;
+            sp->first = run.pool_used;
+            sp->disc0 = d->n_disc - 1;
+            st = gf__disc_strip(&run, si, type, &cs, zeta, zoff, rc, &plus, nodes, &hit, &rows);
+            if (st != GF_OK) return st;
+            sp->rows = rows;
+            sp->ndisc = d->n_disc - sp->disc0;
+            d->n_strips = si + 1;
+            run.pool_used += (size_t)rows * (size_t)(s.base.n + 1);
+            d->strip_nodes = run.pool;
+            d->n_strip_nodes = run.pool_used;
+            /* the new corner on the other boundary */
+            wall_next = (type == GF_MOC_DISC_ALPHA);
+            x_cut = hit.x;
+            {
+                gf_moc_node hp = gf__disc_mk(hit.x, hit.y, hit.pp, wall_next ? psi_w : GF_R(0.0));
+                hp.psi = hit.psip;
+                gf__disc_prof(&run, wall_next, x_cut, &hp);
+            }
+            rc = GF_SQRT(hit.x * hit.x + hit.y * hit.y);
+            /* next strip: the "+" field is this strip; the corner's "+" state its "-" state */
+            plus.nd = nodes;
+            plus.kind = 1;
+            plus.n = s.base.n;
+            plus.rows = rows;
+            plus.hb = rows - 2;
+            plus.hc = 0;
+            type = wall_next ? GF_MOC_DISC_BETA : GF_MOC_DISC_ALPHA;
+            st = gf__disc_corner(&k, type, hit.x, hit.y, hit.pm, hit.psim, wall_next ? psi_w : GF_R(0.0), &cs, &zeta, &zoff, d->why);
+            if (st != GF_OK) return st;
+            if (rc < s.base.r_out || si + 1 == s.max_strips) { /* the last reflection: record and stop */
+                gf_moc_node m2 = gf__disc_mk(cs.x, cs.y, cs.pm, cs.psim);
+                gf_moc_disc_node *c2 = &d->corner[d->n_corners++];
+                c2->x = cs.x; c2->y = cs.y; c2->eta = cs.eta; c2->p_plus = cs.pp; c2->psi_plus = cs.psip;
+                c2->p_minus = cs.pm; c2->psi_minus = cs.psim; c2->type = type; c2->strip = si + 1; c2->iterations = 0;
+                gf__disc_prof(&run, wall_next, -GF_R(1.0), &m2);
+                if (rc >= s.base.r_out) {
+                    gf__why(d->why, "max_strips = %d reached above r_out", s.max_strips);
+                    return gf__disc_fail(&run, GF_ENOCONV, si, rows, "max_strips reached");
+                }
+                break;
+            }
+        }
+    }
+    if (!(s.outputs & GF_MOC_DISC_OUT_MESH)) {
+        d->mesh = NULL;
+        d->n_mesh = 0;
+    }
+    d->why[0] = '\0';
+    return GF_OK;
+}
+
+GFDEF gf_status gf_moc_disc_create(const gf_moc_disc_scene *scene, const gf_allocator *alloc, gf_moc_disc *d) {
+    size_t bytes = 0;
+    void *mem;
+    gf_status st;
+    if (!d) return GF_EINVAL;
+    memset(d, 0, sizeof *d);
+    st = gf_moc_disc_workspace_size(scene, &bytes);
+    if (st != GF_OK) return gf_moc_disc_init(scene, NULL, 0, d);
+    mem = gf_alloc(alloc, bytes);
+    if (!mem) {
+        gf__why(d->why, "allocation of %lu bytes failed", (unsigned long)bytes);
+        return GF_ENOMEM;
+    }
+    st = gf_moc_disc_init(scene, mem, bytes, d);
+    d->mem_ = mem;
+    if (alloc) d->alloc_ = *alloc;
+    return st;
+}
+
+GFDEF void gf_moc_disc_destroy(gf_moc_disc *d) {
+    if (!d || !d->mem_) return;
+    gf_free(d->alloc_.alloc_fn || d->alloc_.free_fn ? &d->alloc_ : NULL, d->mem_);
+    d->mem_ = NULL;
+    d->disc = d->corner = NULL;
+    d->wall = d->axis = d->mesh = NULL;
+    d->strips = NULL;
+}
+
+/* END SECTION: DISCONTINUITIES implementation */
 
 #ifdef __cplusplus
 }
