@@ -51,6 +51,8 @@ static void usage(FILE *f) {
             "  --load-steps N         load steps (default 1 elastic, 10 elastic-plastic)\n"
             "  --storage S            dense | banded | skyline (default banded)\n"
             "  --rcm                  reverse Cuthill-McKee node order\n"
+            "  --anderson N           Anderson acceleration depth of the modified Newton-\n"
+            "                         Raphson iterations, 1..10; -1 = off (default 5)\n"
             "output:\n"
             "  --out DIR              write DIR/wall.csv (y_m, sigma_n_Pa, sigma_t_Pa, state),\n"
             "                         DIR/fields.vtk (mesh, centroid stresses, displacement),\n"
@@ -140,6 +142,14 @@ static int parse(int argc, char **argv, opts *o) {
         if ((r = gfio_arg_int(argc, argv, &i, "--load-steps", 1, 100000, &o->cfg.load_steps)) !=
             0) {
             if (r < 0) return -1;
+            continue;
+        }
+        if ((r = gfio_arg_int(argc, argv, &i, "--anderson", -1, 10, &o->cfg.anderson)) != 0) {
+            if (r < 0) return -1;
+            if (o->cfg.anderson == 0) {
+                fprintf(stderr, "error: --anderson must be 1..10 or -1 (off), got 0\n");
+                return -1;
+            }
             continue;
         }
         if ((r = gfio_arg_choice(argc, argv, &i, "--storage", storages, &k)) != 0) {

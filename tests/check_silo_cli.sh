@@ -55,14 +55,14 @@ $EXE --help > $B/help.out 2>&1 || nok "--help exits non-zero"
 miss=""
 for f in --static --discharge --half-width --bin-height --hopper-angle --outlet-half-width --nx --ny \
          --nh --grade-x --rho --g --E --poisson --phi --dilatancy --mu-w --top-pressure --elastic \
-         --load-steps --storage --rcm --out --help; do
+         --load-steps --storage --rcm --anderson --out --help; do
   grep -q -- "$f" $B/help.out || miss="$miss $f"
 done
 [ -z "$miss" ] && ok "--help documents every flag" || nok "--help misses:$miss"
 
 # bad input: non-zero exit, message on stderr, nothing on stdout
 for args in "--mu-w -0.1" "--E 0" "--poisson 0.5" "--outlet-half-width 3" "--nx 0" "--rho nan" \
-            "--hopper-angle 95" "--discharge" "--bogus" "--nx" "--storage lu" "--phi 30 --dilatancy 40"; do
+            "--hopper-angle 95" "--discharge" "--bogus" "--nx" "--storage lu" "--phi 30 --dilatancy 40" "--anderson 0"; do
   # shellcheck disable=SC2086
   $EXE $args > $B/bad.out 2> $B/bad.err; rc=$?
   if [ $rc -ne 0 ] && [ ! -s $B/bad.out ] && [ -s $B/bad.err ]; then ok "rejects '$args'"

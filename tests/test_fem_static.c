@@ -262,6 +262,30 @@ static void test_plastic_filling(void) {
     printf("# plastic filling (6x20+hopper): %d plastic points of %d, %d iterations, %d passes\n",
            s.plastic_points, 9 * m.nelems, s.iterations, s.contact_passes);
     check_sections(&s, "plastic silo mu_w 0.25");
+    { /* plain modified NR (no Anderson) reaches the same state: the acceleration changes the
+         path, not the fixed point (bound: the residual tolerance 1e-10 times the condition of
+         the elastic K, ~1e4 here -> 1e-6 of the largest wall pressure) */
+        gf_fem_static_config c;
+        gf_fem_static q;
+        double pmax = 0, dmax = 0;
+        int w;
+        memset(&c, 0, sizeof(c));
+        c.anderson = -1;
+        GFT_CHECK(gf_fem_static_create(&m, &p, &c, NULL, &q) == GF_OK, "create plain");
+        GFT_CHECK(gf_fem_static_solve(&q) == GF_OK, "solve plain: %s", q.why);
+        for (w = 0; w < s.nwall; w++) {
+            if (fabs((double)s.wall_sigma_n[w]) > pmax) pmax = fabs((double)s.wall_sigma_n[w]);
+            if (fabs((double)(s.wall_sigma_n[w] - q.wall_sigma_n[w])) > dmax)
+                dmax = fabs((double)(s.wall_sigma_n[w] - q.wall_sigma_n[w]));
+        }
+        GFT_CHECK(dmax <= 1e-6 * pmax, "Anderson vs plain: %g of %g", dmax, pmax);
+        GFT_CHECK(q.plastic_points == s.plastic_points, "plastic points %d vs %d",
+                  q.plastic_points, s.plastic_points);
+        printf("# plain modified NR: %d iterations; Anderson(5): %d; max wall pressure "
+               "difference %.2e of %.4g Pa\n",
+               q.iterations, s.iterations, dmax / pmax, pmax);
+        gf_fem_static_destroy(&q);
+    }
     gf_fem_static_destroy(&s);
     gf_fem_mesh_destroy(&m);
 }
