@@ -481,7 +481,8 @@ GFDEF int gf_fem_stress_update(const gf_fem_static_params *par, const gf_real d[
                   itself is computed by gf_fem_static_create when rcm != 0
      load_steps   1 for elastic, 10 elastic-plastic (gravity and surcharge ramped linearly)
      max_iter     2000 modified Newton-Raphson iterations per load step and contact pass
-     rtol         1e-10 (float 1e-5): converged when ||residual||_inf <= rtol * ||f_ext||_inf
+     rtol         1e-10 (float 1e-3, the rounding floor of the nodal force sums): converged
+                  when ||residual||_inf <= rtol * ||f_ext||_inf
      max_passes   20 stick/slip passes per load step
      substeps     8 sub-increments of the H integration in a plastic stress update
      yield_tol    1e-9 (float 1e-4): f(sigma) <= yield_tol * p counts as inside the cone
@@ -2915,7 +2916,7 @@ GF__PRIVATE gf_status gf__fem_static_config_resolve(const gf_fem_static_config *
         return GF_EINVAL;
     }
 #ifdef GRANFLOW_REAL_FLOAT
-    if (c.rtol == GF_R(0.0)) c.rtol = GF_R(1e-5);
+    if (c.rtol == GF_R(0.0)) c.rtol = GF_R(1e-3); /* float: rounding of f_int sums */
     if (c.yield_tol == GF_R(0.0)) c.yield_tol = GF_R(1e-4);
 #else
     if (c.rtol == GF_R(0.0)) c.rtol = GF_R(1e-10);
