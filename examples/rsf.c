@@ -108,15 +108,28 @@ static int write_table(const options *o, const gf_rsf *rsf, const gf_real *th, c
     return gfio_close(f);
 }
 
-/* DIR/rsf.svg: psi_bar and gamma against theta; the beta-line in the hopper. */
-static int write_plot(const options *o, const gf_rsf *rsf, const gf_real *th, const gf_real *r) {
+/* One panel of a quantity against theta (degrees). */
+static void plot_vs_theta(gfio_svg *s, double left, double top, int m, const double *td,
+                          const double *v, double theta_w_deg, const char *title,
+                          const char *ylabel, const char *color) {
+    double lo, hi;
+    gfio_range(m, v, 0.05, &lo, &hi);
+    gfio_svg_axes(s, left, top, 550.0, 360.0, 0.0, theta_w_deg, lo, hi, 0, title,
+                  "theta (deg, from the axis)", ylabel);
+    gfio_svg_polyline(s, m, td, v, color, 2.0, 0);
+}
+
+/* DIR/rsf.svg: psi_bar, gamma and h against theta; the beta-line in the hopper. */
+static int write_plot(const options *o, const gf_rsf *rsf, const gf_real *th, const gf_real *r,
+                      const gf_real *h) {
+    const double deg = 180.0 / 3.14159265358979323846;
     FILE *f = gfio_open(o->out, "rsf.svg");
     gfio_svg s;
     int i, m = o->n + 1;
-    double *td, *pd, *gd, *xd, *yd, lo, hi, lo2, hi2, wall_x[2], wall_y[2], rmax = 0.0;
+    double *td, *pd, *gd, *hd, *xd, *yd, wall_x[2], wall_y[2], rmax = 0.0;
     char title[160];
     if (!f) return -1;
-    td = (double *)malloc(5 * (size_t)m * sizeof(double));
+    td = (double *)malloc(6 * (size_t)m * sizeof(double));
     if (!td) {
         fclose(f);
         fprintf(stderr, "error: out of memory\n");
@@ -124,36 +137,33 @@ static int write_plot(const options *o, const gf_rsf *rsf, const gf_real *th, co
     }
     pd = td + m;
     gd = pd + m;
-    xd = gd + m;
+    hd = gd + m;
+    xd = hd + m;
     yd = xd + m;
     for (i = 0; i < m; i++) {
         gf_real pb = 0, g = 0;
         gf_rsf_eval(rsf, th[i], &pb, &g);
-        td[i] = (double)th[i] * 180.0 / 3.14159265358979323846;
-        pd[i] = (double)pb * 180.0 / 3.14159265358979323846;
+        td[i] = (double)th[i] * deg;
+        pd[i] = (double)pb * deg;
         gd[i] = (double)g;
+        hd[i] = (double)h[i];
         xd[i] = (double)r[i] * cos((double)th[i]);
         yd[i] = (double)r[i] * sin((double)th[i]);
         if ((double)r[i] > rmax) rmax = (double)r[i];
     }
-    gfio_svg_open(&s, f, 1100.0, 460.0);
-    snprintf(title, sizeof title, "radial stress field: theta_w %g, phi_w %g, phi %g deg",
-             o->theta_w, o->phi_w, o->phi);
-    gfio_range(m, pd, 0.05, &lo, &hi);
-    gfio_range(m, gd, 0.05, &lo2, &hi2);
-    if (lo2 < lo) lo = lo2;
-    if (hi2 > hi) hi = hi2;
-    gfio_svg_axes(&s, 0.0, 0.0, 560.0, 460.0, 0.0, o->theta_w, lo, hi, 0, title,
-                  "theta (deg)", "psi_bar (deg), gamma");
-    gfio_svg_polyline(&s, m, td, pd, gfio_color(0), 2.0, 0);
-    gfio_svg_polyline(&s, m, td, gd, gfio_color(1), 2.0, 1);
-    gfio_svg_legend(&s, "psi_bar (deg)", gfio_color(0), 0);
-    gfio_svg_legend(&s, "gamma = q/(rho g r)", gfio_color(1), 1);
+    gfio_svg_open(&s, f, 1100.0, 720.0);
+    snprintf(title, sizeof title, "psi_bar (theta_w %g, phi_w %g, phi %g deg)", o->theta_w,
+             o->phi_w, o->phi);
+    plot_vs_theta(&s, 0.0, 0.0, m, td, pd, o->theta_w, title, "psi_bar (deg)", gfio_color(0));
+    plot_vs_theta(&s, 550.0, 0.0, m, td, gd, o->theta_w, "gamma = q / (rho g r)", "gamma",
+                  gfio_color(1));
+    plot_vs_theta(&s, 0.0, 360.0, m, td, hd, o->theta_w, "radial velocity (4.72), h(0) = -1",
+                  "h = r v_r", gfio_color(3));
     wall_x[0] = 0.0;
     wall_y[0] = 0.0;
-    wall_x[1] = 1.05 * rmax * cos(o->theta_w * 3.14159265358979323846 / 180.0);
-    wall_y[1] = 1.05 * rmax * sin(o->theta_w * 3.14159265358979323846 / 180.0);
-    gfio_svg_axes(&s, 560.0, 0.0, 540.0, 460.0, 0.0, 1.05 * rmax, 0.0,
+    wall_x[1] = 1.05 * rmax * cos(o->theta_w / deg);
+    wall_y[1] = 1.05 * rmax * sin(o->theta_w / deg);
+    gfio_svg_axes(&s, 550.0, 360.0, 550.0, 360.0, 0.0, 1.05 * rmax, 0.0,
                   wall_y[1] > 0.0 ? 1.05 * wall_y[1] : 1.0, 1, "top beta-characteristic (4.55)",
                   "x (m, up the axis)", "y (m)");
     gfio_svg_polyline(&s, 2, wall_x, wall_y, "black", 2.0, 0);
@@ -223,7 +233,7 @@ int main(int argc, char **argv) {
             gf_rsf_velocity_h(&rsf, o.n + 1, th, 0, h) != GF_OK) {
             fprintf(stderr, "error: beta line or velocity failed\n");
             rc = 1;
-        } else if (write_table(&o, &rsf, th, r, h) != 0 || write_plot(&o, &rsf, th, r) != 0) {
+        } else if (write_table(&o, &rsf, th, r, h) != 0 || write_plot(&o, &rsf, th, r, h) != 0) {
             rc = 1;
         }
     }
