@@ -517,6 +517,112 @@ static void test_bad_input(void) {
     GFT_CHECK(gf_ds_tangent(NULL, GF_R(1e6), GF_R(0.3), GF_R(0.5), 0, H) == GF_EINVAL, "NULL");
 }
 
+
+/* The thesis's own route (3.33)-(3.61) at nu = 0, with the corrections of DESIGN sec. 4: d^p =
+   alpha s - beta s_ring (3.33) with beta = sin(phi)/(2q) (3.49), alpha from consistency (3.56),
+   lambda = a^T D s; sigma_ring = D^lambda d + beta D^lambda s_ring (3.57), D^lambda = D (I - s a^T D
+   / lambda); s_ring = P sigma_ring with P the deviator map; (3.59)'s matrix is D^ = I - beta D^lambda
+   P and (3.61) H = (D^)^-1 D^lambda. Strain-like vectors carry engineering shear, so s and s_ring
+   enter as (s_xx, s_yy, 2 s_xy) and P = [1/2 -1/2 0; -1/2 1/2 0; 0 0 shear]: shear = 2 is the
+   consistent choice; shear = 1 (the printed third column, mixing conventions) is returned for the
+   comparison below. */
+static void thesis_route_nu0(const state *st, double shear, double Hout[9]) {
+    /* in long double throughout: the route forms D^lambda by cancellation and inverts D^, whose
+       condition grows like G/|Gs|; the comparison must measure the library, not this helper */
+    typedef long double ld;
+    ld K = (ld)st->K, G = (ld)st->G, q = (ld)st->q, C = (ld)st->C, S = (ld)st->S, sp = (ld)st->sp;
+    ld D[9], a[3], sv[3], Da[3], Ds[3], lam = 0, Dl[9], P[9], beta = sp / (2 * q), A[9], b[3];
+    int i, j, k;
+    for (i = 0; i < 9; ++i) D[i] = P[i] = 0;
+    P[0] = P[4] = 0.5L; P[1] = P[3] = -0.5L; P[8] = (ld)shear;
+    D[0] = D[4] = K + G; D[1] = D[3] = K - G; D[8] = G;
+    a[0] = C + sp; a[1] = -C + sp; a[2] = 2 * S;
+    sv[0] = q * C; sv[1] = -q * C; sv[2] = 2 * q * S; /* engineering */
+    for (i = 0; i < 3; ++i) {
+        Da[i] = D[3 * i] * a[0] + D[3 * i + 1] * a[1] + D[3 * i + 2] * a[2]; /* a^T D = (D a)^T */
+        Ds[i] = D[3 * i] * sv[0] + D[3 * i + 1] * sv[1] + D[3 * i + 2] * sv[2];
+    }
+    for (i = 0; i < 3; ++i) lam += Da[i] * sv[i];
+    for (i = 0; i < 3; ++i) /* D^lambda = D - (D s)(a^T D)/lambda */
+        for (j = 0; j < 3; ++j) Dl[3 * i + j] = D[3 * i + j] - Ds[i] * Da[j] / lam;
+    for (j = 0; j < 3; ++j) { /* H = (D^)^-1 D^lambda, column by column; D^ = I - beta D^lambda P */
+        for (i = 0; i < 3; ++i)
+            for (k = 0; k < 3; ++k) {
+                ld t = Dl[3 * i] * P[k] + Dl[3 * i + 1] * P[3 + k] + Dl[3 * i + 2] * P[6 + k];
+                A[3 * i + k] = (i == k ? 1.0L : 0.0L) - beta * t;
+            }
+        for (i = 0; i < 3; ++i) b[i] = Dl[3 * i + j];
+        solve_n(3, A, b);
+        for (i = 0; i < 3; ++i) Hout[3 * i + j] = (double)b[i];
+    }
+}
+
+static void test_thesis_route_sec33(void) {
+    /* The mended (3.61) equals gf_ds_tangent at nu = 0 (16 eps of the entry scale, as for the
+       first-principles comparison). With the printed third column (tensor shear in P) the
+       consistency a^T H = 0 still holds but the rotation stiffness b-mode is wrong: that is the
+       "~50%" of DESIGN sec. 4, reported here as the relative error of Gn (it depends on
+       G sin phi / q: ~0 for q >> G sin phi, a factor ~2 for realistic states). */
+    int k;
+    double worst_mixed = 0, best_mixed = 1e300;
+    worst = 0;
+    for (k = 0; k < NRAND; ++k) {
+        state st;
+        gf_real H[9];
+        double Hd[9], Ht[9], Hm[9], sc = 0, a[3], e[3], he[3], Gn, cons = 0, rel;
+        int i, j;
+        random_state(&st, 0);
+        gf_ds_tangent(st.s, st.E, st.poisson, st.phi, st.nu, H);
+        to_double9(H, Hd);
+        thesis_route_nu0(&st, 2.0, Ht);
+        for (i = 0; i < 9; ++i) sc = fmax(sc, fabs(Hd[i]) + st.K + st.G);
+        for (i = 0; i < 9; ++i) {
+            GFT_NEAR(Hd[i], Ht[i], 16 * EPS * sc, "(3.61) mended = closed form");
+            worst = fmax(worst, fabs(Hd[i] - Ht[i]) / (EPS * sc));
+        }
+        thesis_route_nu0(&st, 1.0, Hm);
+        a[0] = st.C + st.sp; a[1] = -st.C + st.sp; a[2] = 2 * st.S;
+        for (j = 0; j < 3; ++j) {
+            double t = 0;
+            for (i = 0; i < 3; ++i) t += a[i] * Hm[3 * i + j];
+            cons = fmax(cons, fabs(t) / sc);
+        }
+        GFT_NEAR(cons, 0.0, 64 * 2.2e-16, "mixed conventions: still consistent");
+        e[0] = -st.S / 2; e[1] = st.S / 2; e[2] = st.C;
+        matvec(Hm, e, he);
+        Gn = st.G / (1 - st.G * st.sp / st.q);
+        /* H e = Gn_mixed b: project on b, |b|^2 = 2 S^2 + C^2 */
+        rel = fabs((he[0] * -st.S + he[1] * st.S + he[2] * st.C) / (2 * st.S * st.S + st.C * st.C) - Gn) /
+              fabs(Gn);
+        worst_mixed = fmax(worst_mixed, rel);
+        best_mixed = fmin(best_mixed, rel);
+    }
+    printf("# max |H - (3.61) mended| = %.3g eps; printed (3.59) third column (tensor shear): "
+           "rotation stiffness off by %.2g%% to %.3g%%\n", worst, 100 * best_mixed, 100 * worst_mixed);
+    GFT_CHECK(worst_mixed > 0.5, "mixing conventions changes the rotation stiffness");
+    { /* the realistic state of Table 5.2 at psi = 0, pi/8, pi/4: the mixed form is not even
+         objective (its error depends on psi) */
+        state st;
+        double Hm[9], e[3], he[3], Gn, psi;
+        int j;
+        random_state(&st, 0);
+        st.G = 50e6 / 2.6; st.K = st.G / (1 - 0.6); st.sp = 0.5; st.q = 1e4 * st.sp;
+        Gn = st.G / (1 - st.G * st.sp / st.q);
+        printf("# Table 5.2 state (E 50 MPa, poisson 0.3, p 10 kPa, phi 30 deg): Gn = %.6g Pa; "
+               "mixed conventions give", Gn);
+        for (j = 0; j < 3; ++j) {
+            psi = j * PI / 8;
+            st.C = cos(2 * psi); st.S = sin(2 * psi);
+            thesis_route_nu0(&st, 1.0, Hm);
+            e[0] = -st.S / 2; e[1] = st.S / 2; e[2] = st.C;
+            matvec(Hm, e, he);
+            printf(" %.6g (psi = %d pi/8)", (he[0] * -st.S + he[1] * st.S + he[2] * st.C) /
+                                               (2 * st.S * st.S + st.C * st.C), j);
+        }
+        printf("\n");
+    }
+}
+
 /* ---- the printed sec. 3.4 h_ij: a clearly marked test-only helper, NOT library code ----
    (3.63) d = alpha s - beta s_dot with (3.66), (3.67) and the printed entries of H^-1. */
 static void printed_h_inverse(double phi, double nu, double p, double psi, double h[9]) {
@@ -583,6 +689,7 @@ int main(void) {
     GFT_RUN(test_singular_and_indefinite);
     GFT_RUN(test_loading_criterion);
     GFT_RUN(test_bad_input);
+    GFT_RUN(test_thesis_route_sec33);
     GFT_RUN(test_printed_h_is_singular);
     return gft_summary("test_tangent");
 }
