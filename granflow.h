@@ -96,6 +96,7 @@
      (3.28)-(3.31) gf_ds_char_residuals, gf_ds_char_coefficients (right as printed, incl. the
                                               dphi/ds terms: r28 = -(r12+r13)/2, r29 = -(r12-r13)/2)
      (3.42)        gf_stress_spin            (yy entry is s_yy_dot + 2 s_xy w_xy: sign)
+     (3.38)        (derivation only) omega_xy is w_xy
      (3.43)-(3.46) gf_ds_flow_residuals      ((3.43)_2 and (3.44) are one relation,
                                               sr_xx - sr_yy = s_xx_dot - s_yy_dot - 4 s_xy w)
      (3.52),(5.46) gf_elastic_matrix         (plane strain, engineering shear, D33 = G)
@@ -393,8 +394,10 @@ GFDEF int gf_ds_loading(const gf_real s[3], const gf_real d[3], gf_real E, gf_re
                         gf_real phi, gf_real nu, gf_real yield_tol);
 
 /* Convenience: the Jaumann stress rate for the strain rate e: H e where gf_ds_loading says 1,
-   D e otherwise; *plastic (NULL allowed) = 1 or 0. GF_EINVAL for bad input, GF_ESINGULAR
-   when H is singular at a loading state (sigma_ring then = D e). */
+   D e otherwise; *plastic (NULL allowed) = 1 when H was used, else 0. GF_EINVAL for bad input
+   (nothing written); GF_ESINGULAR when H is singular at a loading state (sigma_ring = D e and
+   *plastic = 0 are then written). The material rate is sigma_dot = sigma_ring - sw
+   (gf_stress_spin). */
 GFDEF gf_status gf_ds_stress_rate(const gf_real s[3], const gf_real e[3], gf_real E,
                                   gf_real poisson, gf_real phi, gf_real nu, gf_real yield_tol,
                                   gf_real sigma_ring[3], int *plastic);
