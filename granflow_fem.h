@@ -571,9 +571,14 @@ GFDEF gf_status gf_fem_static_solve(gf_fem_static *s);
    mesh. */
 GFDEF gf_status gf_fem_static_section(const gf_fem_static *s, int j, gf_real *section,
                                       gf_real *wall_above, gf_real *load_above);
-/* sigma_yy integrated across the node line j from the centroid stresses of the element rows
-   below and above (their mean; one row at j = 0 or j = nrows), compression positive (N/m). */
-GFDEF gf_status gf_fem_static_section_centroids(const gf_fem_static *s, int j, gf_real *force);
+/* The same balance from element stresses (an approximation, not an identity): force = -sigma_yy
+   integrated across the node line j with the centroid stresses of the element rows below and
+   above (their mean; one row at j = 0 or j = nrows), compression positive (N/m); wall_cut = the
+   upward wall force above the cut through the line: the nodes strictly above plus half the
+   reaction of the wall node on the line (its tributary length straddles the cut). Compare
+   force + wall_cut with load_above of gf_fem_static_section. wall_cut may be NULL. */
+GFDEF gf_status gf_fem_static_section_centroids(const gf_fem_static *s, int j, gf_real *force,
+                                                gf_real *wall_cut);
 
 /* ===== END SECTION: ELEMENTS AND STATIC SILO declarations ===== */
 
@@ -3423,12 +3428,12 @@ GF__PRIVATE gf_status gf__fem_static_internal(gf_fem_static *s, const gf_real dm
             int g = 9 * e + gp;
             int pl = gf_fem_stress_update(&s->par, dmat, s->cfg.substeps, s->cfg.yield_tol,
                                           s->sigma0_ + 3 * g, eps + 3 * gp, s->sigma + 3 * g);
-            s->plastic[g] = (unsigned char)(pl || (s->plastic0_[g] &&
-                                                   !(gf_mc_yield(s->sigma + 3 * g, s->par.phi) <
-                                                     -s->cfg.yield_tol *
-                                                         (GF_FABS(s->sigma[3 * g]) +
-                                                          GF_FABS(s->sigma[3 * g + 1])))));
-            if (s->par.elastic) s->plastic[g] = 0;
+            { /* "plastic" = on the cone: just returned to it, or was on it and still is */
+                const gf_real *sg = s->sigma + 3 * g;
+                gf_real tol = s->cfg.yield_tol * (GF_FABS(sg[0]) + GF_FABS(sg[1]));
+                int on_cone = s->plastic0_[g] && !(gf_mc_yield(sg, s->par.phi) < -tol);
+                s->plastic[g] = (unsigned char)(!s->par.elastic && (pl || on_cone));
+            }
         }
         st = gf_fem_q4_internal_force(xe, ye, s->sigma + 27 * e, re);
         if (st != GF_OK) return st;
@@ -3784,10 +3789,11 @@ GFDEF gf_status gf_fem_static_section(const gf_fem_static *s, int j, gf_real *se
     return GF_OK;
 }
 
-GFDEF gf_status gf_fem_static_section_centroids(const gf_fem_static *s, int j, gf_real *force) {
+GFDEF gf_status gf_fem_static_section_centroids(const gf_fem_static *s, int j, gf_real *force,
+                                                gf_real *wall_cut) {
     const gf_fem_mesh *m;
-    int i, r, nx, rows = 0;
-    gf_real sum = GF_R(0.0);
+    int i, r, nx, rows = 0, jj;
+    gf_real sum = GF_R(0.0), wall = GF_R(0.0);
     if (!s || !s->mesh || !force) return GF_EINVAL;
     m = s->mesh;
     nx = m->nx;
@@ -3802,6 +3808,12 @@ GFDEF gf_status gf_fem_static_section_centroids(const gf_fem_static *s, int j, g
         }
     }
     *force = sum / (gf_real)rows;
+    for (jj = j; jj <= m->nrows; jj++) {
+        int n = jj * (nx + 1) + nx;
+        if (s->kind_[n] == GF_FEM_NODE_WALL)
+            wall += (jj == j ? GF_R(0.5) : GF_R(1.0)) * s->reaction[2 * n + 1];
+    }
+    if (wall_cut) *wall_cut = wall;
     return GF_OK;
 }
 

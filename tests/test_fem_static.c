@@ -53,6 +53,11 @@ static void test_gravity_column(void) {
     }
     for (n = 0; n < m.nnodes; n++) ry += (double)s.reaction[2 * n + 1];
     GFT_REL(ry, rg * 1.0 * H, 1e-10, "vertical reaction = weight");
+    for (n = 1; n < m.nrows; n++) { /* mean of the centroid rows = exact for linear sigma_yy */
+        gf_real f;
+        GFT_CHECK(gf_fem_static_section_centroids(&s, n, &f, NULL) == GF_OK, "centroid section");
+        GFT_REL(f, rg * 1.0 * (H - (double)m.y[n * (m.nx + 1)]), 1e-10, "centroid section force");
+    }
     GFT_REL(s.weight, rg * 1.0 * H, 1e-12, "weight");
     printf("# gravity column: max rel error of centroid sigma_yy %.2e\n", maxrel);
     gf_fem_static_destroy(&s);
@@ -63,7 +68,7 @@ static void test_gravity_column(void) {
    force + wall force above = load above (an identity of the discrete equilibrium up to the
    solver residual: 1e-8 relative is the issue's bound). Elastic and elastic-plastic, with a
    hopper and with a surcharge. */
-static void check_sections(gf_fem_static *s, const char *what) {
+static double check_sections(gf_fem_static *s, const char *what) {
     int j;
     double worst = 0;
     for (j = 0; j < s->mesh->nrows; j++) {
@@ -73,7 +78,20 @@ static void check_sections(gf_fem_static *s, const char *what) {
         if (fabs((double)(sec + wall - load)) / (double)load > worst)
             worst = fabs((double)(sec + wall - load)) / (double)load;
     }
-    printf("# %s: worst section imbalance %.2e of the load above\n", what, worst);
+    { /* for information: the centroid-row estimate is an approximation, not an identity */
+        double cw = 0;
+        for (j = 1; j < s->mesh->nrows; j++) {
+            gf_real sec, wall, load, fc, wc;
+            gf_fem_static_section(s, j, &sec, &wall, &load);
+            gf_fem_static_section_centroids(s, j, &fc, &wc);
+            if (fabs((double)(fc + wc - load)) / (double)load > cw)
+                cw = fabs((double)(fc + wc - load)) / (double)load;
+        }
+        printf("# %s: worst section imbalance %.2e (consistent nodal forces), %.2e (mean of the "
+               "centroid rows)\n",
+               what, worst, cw);
+        return cw;
+    }
 }
 
 static void test_section_balance(void) {
@@ -320,7 +338,9 @@ static void test_adhesion_states(void) {
     GFT_CHECK(s.contact_passes <= 6, "contact passes %d", s.contact_passes);
     printf("# mu_w = 2 flat bin: %d adhesion, %d slip nodes, %d contact passes\n", nstick, nslip,
            s.contact_passes);
-    check_sections(&s, "rough bin mu_w 2");
+    /* on rectangular element rows the mean of the centroid rows on both sides is an identity
+       too (DESIGN sec. 6); on the trapezoids of a hopper it is not (~2% there) */
+    GFT_CHECK(check_sections(&s, "rough bin mu_w 2") <= 1e-8, "centroid-row balance");
     gf_fem_static_destroy(&s);
     gf_fem_mesh_destroy(&m);
 }
