@@ -39,19 +39,36 @@ fi
 if [ $LONG = 1 ]; then per=${FUZZ_SECONDS:-600}
 else per=$(( ${GF_FUZZ_BUDGET:-48} / (2 * count) )); [ $per -lt 2 ] && per=2; fi
 
+# Build every harness x real type first, two at a time (the compiles of the instrumented headers
+# dominate the short run); a binary newer than its sources with the same command is reused.
+# The short run builds at -O0 (4x faster to compile); --long at -O1 -g.
+OPT="-O0"; [ $LONG = 1 ] && OPT="-O1 -g"
+build_one() { # src real exe
+  rflag=""; [ $2 = float ] && rflag="-DGRANFLOW_REAL_FLOAT"
+  if [ $have_fuzzer = 1 ]; then cmd="clang $STRICT $OPT $SAN -fsanitize=fuzzer $rflag -I. -Itests/fuzz $1 -o $3 -lm"
+  elif [ $have_san = 1 ]; then cmd="${CC:-cc} $STRICT $OPT $SAN -DGFF_STANDALONE $rflag -I. -Itests/fuzz $1 -o $3 -lm"
+  else cmd="${CC:-cc} $STRICT $OPT -DGFF_STANDALONE $rflag -I. -Itests/fuzz $1 -o $3 -lm"; fi
+  if [ -x $3 ] && [ -f $3.cmd ] && [ "$(cat $3.cmd)" = "$cmd" ] &&
+     [ -z "$(find $1 tests/fuzz/gf_fuzz.h granflow*.h -newer $3 2>/dev/null)" ]; then return 0; fi
+  rm -f $3 $3.cmd
+  if $cmd > $3.build 2>&1; then echo "$cmd" > $3.cmd; else rm -f $3; fi
+}
+jobs=0
+for src in $harnesses; do
+  name=$(basename "$src" .c | sed 's/^fuzz_//')
+  for real in double float; do
+    build_one $src $real $B/fuzz_$name.$real &
+    jobs=$((jobs+1))
+    if [ $jobs -ge 2 ]; then wait; jobs=0; fi
+  done
+done
+wait
+
 for src in $harnesses; do
   name=$(basename "$src" .c | sed 's/^fuzz_//')
   for real in double float; do
     exe=$B/fuzz_$name.$real
-    rflag=""; [ $real = float ] && rflag="-DGRANFLOW_REAL_FLOAT"
-    if [ $have_fuzzer = 1 ]; then
-      cmd="clang $STRICT -g -O1 $SAN -fsanitize=fuzzer $rflag -I. -Itests/fuzz $src -o $exe -lm"
-    elif [ $have_san = 1 ]; then
-      cmd="${CC:-cc} $STRICT -g -O1 $SAN -DGFF_STANDALONE $rflag -I. -Itests/fuzz $src -o $exe -lm"
-    else
-      cmd="${CC:-cc} $STRICT -g -O1 -DGFF_STANDALONE $rflag -I. -Itests/fuzz $src -o $exe -lm"
-    fi
-    if ! $cmd > $exe.build 2>&1; then
+    if [ ! -x $exe ]; then
       head -30 $exe.build; echo "not ok - fuzz $name ($real): harness does not compile"; continue
     fi
     # 1. replay the saved regression inputs (each must pass the oracle within 5 s)

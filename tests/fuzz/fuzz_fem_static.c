@@ -1,0 +1,166 @@
+/* libFuzzer harness: the elements and the static silo of granflow_fem.h: Q4 element routines on
+   random (often degenerate or inverted) corner coordinates; the half-silo generator on a decoded
+   geometry; the mesh made degenerate on purpose (a node moved anywhere, NaN included); the static
+   filling solver on decoded parameters and options (every storage, RCM, load steps, iteration
+   limits), then the section checks. Sizes capped so one input runs well under 5 s (nx <= 4,
+   ny <= 6, nh <= 3, max_iter <= 300, load_steps <= 4, max_passes <= 6). Oracle: gf_fuzz.h;
+   after GF_OK or GF_ENOCONV ("the fields hold the last iterate") every field is finite. */
+#define GRANFLOW_IMPLEMENTATION
+#include "granflow_fem.h"
+#include "gf_fuzz.h"
+
+static int cap(gff_in *in, int lo, int hi) {
+    int v = gff_int(in, lo, hi);
+    return v > hi ? hi : v;
+}
+
+static void fuzz_q4(gff_in *in) {
+    gf_real xe[4], ye[4], j[4], det = GFF_SENTINEL, dx[4], dy[4], c[9], ke[64], sg[27], re[8];
+    gf_real fe[8], area = GFF_SENTINEL, ue[8], eps[27], f4[4], out4[4];
+    gf_status st;
+    int k;
+    for (k = 0; k < 4; k++) {
+        static const double cx[4] = {0, 1, 1, 0}, cy[4] = {0, 0, 1, 1};
+        xe[k] = (gf_real)cx[k] + gff_real(in, -1, 1);
+        ye[k] = (gf_real)cy[k] + gff_real(in, -1, 1);
+    }
+    gff_fill(j, 4);
+    gff_fill(dx, 4);
+    gff_fill(dy, 4);
+    st = gf_fem_q4_jacobian(xe, ye, gff_real(in, -1, 1), gff_real(in, -1, 1), j, &det, dx, dy);
+    gff_status(st, "gf_fem_q4_jacobian");
+    if (st == GF_OK) { gff_finite(j, 4, "J"); gff_finite(&det, 1, "det J"); gff_finite(dx, 4, "dN/dx"); gff_finite(dy, 4, "dN/dy"); }
+    for (k = 0; k < 9; k++) c[k] = gff_real(in, -1e8, 1e8);
+    gff_fill(ke, 64);
+    st = gf_fem_q4_stiffness(xe, ye, c, ke);
+    gff_status(st, "gf_fem_q4_stiffness");
+    if (st == GF_OK) gff_finite(ke, 64, "ke"); else gff_untouched_or_finite(ke, 64, "ke");
+    for (k = 0; k < 27; k++) sg[k] = gff_real(in, -1e6, 1e6);
+    gff_fill(re, 8);
+    st = gf_fem_q4_internal_force(xe, ye, sg, re);
+    gff_status(st, "gf_fem_q4_internal_force");
+    if (st == GF_OK) gff_finite(re, 8, "re"); else gff_untouched_or_finite(re, 8, "re");
+    gff_fill(fe, 8);
+    st = gf_fem_q4_body_force(xe, ye, gff_real(in, -1e5, 1e5), gff_real(in, -1e5, 1e5), fe, &area);
+    gff_status(st, "gf_fem_q4_body_force");
+    if (st == GF_OK) { gff_finite(fe, 8, "fe"); gff_finite(&area, 1, "area"); }
+    for (k = 0; k < 8; k++) ue[k] = gff_real(in, -1, 1);
+    gff_fill(eps, 27);
+    st = gf_fem_q4_strains(xe, ye, ue, eps);
+    gff_status(st, "gf_fem_q4_strains");
+    if (st == GF_OK) gff_finite(eps, 27, "eps"); else gff_untouched_or_finite(eps, 27, "eps");
+    for (k = 0; k < 4; k++) f4[k] = gff_real(in, -1e5, 1e5);
+    gf_fem_edge_load(xe[0], ye[0], xe[1], ye[1], f4, out4); /* void: only sanitizers watch */
+}
+
+static void check_static(const gf_fem_static *s, const gf_fem_mesh *m) {
+    gff_finite(s->u, 2 * (size_t)m->nnodes, "static.u");
+    gff_finite(s->sigma, 27 * (size_t)m->nelems, "static.sigma");
+    gff_finite(s->reaction, 2 * (size_t)m->nnodes, "static.reaction");
+    gff_finite(s->wall_sigma_n, (size_t)s->nwall, "static.wall_sigma_n");
+    gff_finite(s->wall_sigma_t, (size_t)s->nwall, "static.wall_sigma_t");
+    gff_finite(&s->residual, 1, "static.residual");
+    gff_finite(&s->weight, 1, "static.weight");
+}
+
+static void fuzz_silo(gff_in *in) {
+    gf_fem_silo_geometry g = gf_fem_silo_geometry_defaults();
+    gf_fem_static_params par = gf_fem_static_params_defaults();
+    gf_fem_static_config cfg;
+    gf_fem_mesh mesh;
+    gf_fem_static s;
+    gf_status st;
+    unsigned sel = gff_u8(in);
+    memset(&cfg, 0, sizeof cfg);
+    g.nx = cap(in, 0, 4);
+    g.ny = cap(in, 0, 6);
+    g.nh = cap(in, 0, 3);
+    if (sel & 1u) {
+        g.half_width = gff_real(in, 0, 5);
+        g.bin_height = gff_real(in, 0, 50);
+        g.hopper_angle = gff_real(in, 0, 1.6);
+        g.outlet_half_width = gff_real(in, 0, 2);
+        g.grade_x = gff_real(in, 0, 3);
+    }
+    if (sel & 2u) {
+        par.rho = gff_real(in, 0, 5000);
+        par.g = gff_real(in, 0, 20);
+        par.E = gff_real(in, 0, 1e9);
+        par.poisson = gff_real(in, 0, 0.5);
+        par.phi = gff_real(in, 0, 1.6);
+        par.dilatancy = gff_real(in, 0, 1.6);
+        par.mu_w = gff_real(in, 0, 1.5);
+        par.top_pressure = gff_real(in, 0, 1e5);
+    }
+    par.elastic = (int)(gff_u8(in) & 1u);
+    if (sel & 4u) {
+        cfg.storage = cap(in, 0, 3);
+        cfg.rcm = (int)(gff_u8(in) & 1u);
+        cfg.load_steps = cap(in, 0, 4);
+        cfg.max_iter = cap(in, 0, 300);
+        cfg.rtol = gff_real(in, 0, 1e-3);
+        cfg.max_passes = cap(in, 0, 6);
+        cfg.substeps = cap(in, 0, 8);
+        cfg.yield_tol = gff_real(in, 0, 1e-3);
+    } else {
+        cfg.max_iter = 300; /* the default 2000 x 10 load steps x 20 passes can exceed 5 s */
+        cfg.max_passes = 6;
+    }
+    GFF_T("silo nx %d ny %d nh %d b %a H %a ang %a out %a grade %a | rho %a g %a E %a nuP %a phi %a dil %a mu %a top %a el %d | st %d rcm %d ls %d it %d rtol %a pas %d sub %d ytol %a\n",
+          g.nx, g.ny, g.nh, (double)g.half_width, (double)g.bin_height, (double)g.hopper_angle,
+          (double)g.outlet_half_width, (double)g.grade_x, (double)par.rho, (double)par.g,
+          (double)par.E, (double)par.poisson, (double)par.phi, (double)par.dilatancy,
+          (double)par.mu_w, (double)par.top_pressure, par.elastic, cfg.storage, cfg.rcm,
+          cfg.load_steps, cfg.max_iter, (double)cfg.rtol, cfg.max_passes, cfg.substeps,
+          (double)cfg.yield_tol);
+    st = gf_fem_mesh_silo_create(&g, NULL, &mesh);
+    gff_status(st, "gf_fem_mesh_silo_create");
+    gff_why(mesh.why, "gf_fem_mesh_silo_create");
+    if (st != GF_OK) { gf_fem_mesh_destroy(&mesh); return; }
+    gff_finite(mesh.x, (size_t)mesh.nnodes, "mesh.x");
+    gff_finite(mesh.y, (size_t)mesh.nnodes, "mesh.y");
+    if (gff_u8(in) % 4 == 0 && mesh.nnodes > 0) { /* spoil the mesh: move one node anywhere */
+        int k = gff_int_in(in, 0, mesh.nnodes - 1);
+        mesh.x[k] = gff_real(in, -3, 3);
+        mesh.y[k] = gff_real(in, -3, 60);
+        GFF_T("moved node %d to %a %a\n", k, (double)mesh.x[k], (double)mesh.y[k]);
+    }
+    {
+        char why[128];
+        gff_status(gf_fem_mesh_check(&mesh, why), "gf_fem_mesh_check");
+        gff_why(why, "gf_fem_mesh_check");
+    }
+    st = gf_fem_static_create(&mesh, &par, &cfg, NULL, &s);
+    gff_status(st, "gf_fem_static_create");
+    gff_why(s.why, "gf_fem_static_create");
+    if (st == GF_OK) {
+        st = gf_fem_static_solve(&s);
+        gff_status(st, "gf_fem_static_solve");
+        gff_why(s.why, "gf_fem_static_solve");
+        GFF_T("solve %s: %s\n", gf_status_name(st), s.why);
+        if (st == GF_OK || st == GF_ENOCONV) check_static(&s, &mesh);
+        if (st == GF_OK) {
+            gf_real o[3];
+            int j = gff_int(in, 0, mesh.nrows);
+            gff_fill(o, 3);
+            st = gf_fem_static_section(&s, j, &o[0], &o[1], &o[2]);
+            gff_status(st, "gf_fem_static_section");
+            if (st == GF_OK) gff_finite(o, 3, "gf_fem_static_section");
+            gff_fill(o, 3);
+            st = gf_fem_static_section_centroids(&s, j, &o[0]);
+            gff_status(st, "gf_fem_static_section_centroids");
+            if (st == GF_OK) gff_finite(o, 1, "gf_fem_static_section_centroids");
+        }
+    }
+    gf_fem_static_destroy(&s);
+    gf_fem_static_destroy(&s);
+    gf_fem_mesh_destroy(&mesh);
+    gf_fem_mesh_destroy(&mesh);
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
+    gff_in in = gff_begin(data, size);
+    if (gff_u8(&in) % 3 == 0) fuzz_q4(&in);
+    else fuzz_silo(&in);
+    return 0;
+}
