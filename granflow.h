@@ -455,7 +455,10 @@ typedef enum gf_rsf_method {
    DOPRI5 also limits its steps so that the cubic Hermite dense output meets rtol/atol (its
    missing quartic term, Hairer's continuous extension, is estimated at mid-step); RK4 dense
    output is 4th order in steps like the solution itself. Negative values, NaN/Inf, an unknown
-   method, scan_points = 1 or scan_gamma_min >= scan_gamma_max: GF_EINVAL. */
+   method, scan_points = 1 or scan_gamma_min >= scan_gamma_max: GF_EINVAL.
+   A root is accepted when |psi_bar(theta_w) - psi_bar_w| <= shoot_tol, or, once the bracket has
+   shrunk to rounding, when it is <= max(100 shoot_tol, 1000 eps) (F is steep where the root sits
+   at the edge of the admissible set, e.g. phi_w near phi); otherwise GF_ENOCONV. */
 typedef struct gf_rsf_config {
     int method;          /* gf_rsf_method */
     int steps;           /* RK4: number of steps; DOPRI5: max accepted steps */
@@ -1509,11 +1512,55 @@ GF__PRIVATE int gf__rsf_scan(const gf__rsf_phys *c, const gf__rsf_num *nm, gf_rs
     return 0;
 }
 
+/* Fallback when the scan finds no sign change: a root may hide between a scan point without a
+   value and its admissible neighbour (e.g. phi_w near phi, where psi_bar_w is near the singular
+   pi/4 + phi/2 and F rises steeply from the edge of the admissible set). Walk the scan points
+   upward again and bisect each such edge for an admissible gamma(0) whose residual has the sign
+   opposite to the admissible neighbour's. Returns 1 with a bracket, else 0. */
+GF__PRIVATE int gf__rsf_scan_edges(const gf__rsf_phys *c, const gf__rsf_num *nm, gf_rsf *rsf,
+                                   gf_real *ga, gf_real *fa, gf_real *gb, gf_real *fb) {
+    gf_real ratio = GF_LOG(nm->scan_gamma_max / nm->scan_gamma_min);
+    gf_real gp = GF_R(0.0), fp = GF_R(0.0);
+    int k, prev_ok = -1; /* -1: no previous point, 0: previous without value, 1: with value */
+    for (k = 0; k < nm->scan_points; ++k) {
+        gf_real g = nm->scan_gamma_min *
+                    GF_EXP(ratio * (gf_real)k / (gf_real)(nm->scan_points - 1));
+        gf_real F = GF_R(0.0);
+        int ok = gf__rsf_residual(c, nm, g, &rsf->integrations, &F) == GF_OK;
+        if (prev_ok >= 0 && ok != prev_ok) {
+            /* an edge: bad end `lo` (no value), good end `hi` with residual fh */
+            gf_real lo = ok ? gp : g, hi = ok ? g : gp, fh = ok ? F : fp;
+            int it;
+            for (it = 0; it < 60; ++it) {
+                gf_real mid = GF_R(0.5) * (lo + hi), fm = GF_R(0.0);
+                if (!(GF_FABS(hi - lo) > GF_R(4.0) * GF_REAL_EPSILON * GF_FABS(hi))) break;
+                if (gf__rsf_residual(c, nm, mid, &rsf->integrations, &fm) != GF_OK) {
+                    lo = mid;
+                } else if ((fm > GF_R(0.0)) != (fh > GF_R(0.0))) {
+                    *ga = mid;
+                    *fa = fm;
+                    *gb = hi;
+                    *fb = fh;
+                    return 1;
+                } else {
+                    hi = mid;
+                    fh = fm;
+                }
+            }
+        }
+        gp = g;
+        fp = F;
+        prev_ok = ok;
+    }
+    return 0;
+}
+
 /* Shooting on gamma(0): the scan above, then Brent's zeroin (inverse quadratic / secant steps
    kept inside the bracket, bisection fallback). The scan first runs with a coarse RK4 (32
    steps, cheap: most scan integrations end in the inadmissible set, where an adaptive method
    crawls); its bracket is accepted only if the chosen integrator confirms the sign change at
-   both ends, otherwise the scan is repeated with the chosen integrator. */
+   both ends, otherwise the scan is repeated with the chosen integrator, and if that finds none,
+   the edges of the admissible set between scan points are searched (gf__rsf_scan_edges). */
 GF__PRIVATE gf_status gf__rsf_shoot(const gf__rsf_phys *c, const gf__rsf_num *nm, gf_rsf *rsf,
                                     gf_real *root, gf_real *slope) {
     gf_real ga = GF_R(0.0), fa = GF_R(0.0), gb = GF_R(0.0), fb = GF_R(0.0), gc, fc, d, e;
@@ -1530,6 +1577,7 @@ GF__PRIVATE gf_status gf__rsf_shoot(const gf__rsf_phys *c, const gf__rsf_num *nm
         }
     }
     if (!found) found = gf__rsf_scan(c, nm, rsf, &ga, &fa, &gb, &fb, &step_limited);
+    if (!found && !step_limited) found = gf__rsf_scan_edges(c, nm, rsf, &ga, &fa, &gb, &fb);
     if (!found && step_limited) {
         gf__why(rsf->why,
                 "no bracket; %d scan integrations hit cfg.steps = %d accepted steps (raise "

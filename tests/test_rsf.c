@@ -209,6 +209,42 @@ static void test_no_spurious_root(void) {
     GFT_CHECK(checked >= 12, "only %d of 24 random cases solved", checked);
 }
 
+/* phi_w near phi: psi_bar_w is near the singular value pi/4 + phi/2 and the root sits right at
+   the edge of the admissible set (the neighbouring scan point has no value, the next admissible
+   one already the wrong sign); the edge search must find it, and it must be a real root. */
+static void test_root_at_the_edge_of_the_admissible_set(void) {
+    const double cases[3][3] = {{23, 29.99, 30}, {60, 44, 45}, {85, 30, 60}};
+    int k;
+    for (k = 0; k < 3; k++) {
+        gf_rsf_params p = case_params(cases[k][0], cases[k][1], cases[k][2]);
+        gf_rsf_config c = cfg_zero();
+        gf_rsf r;
+        gf_real t = 0, sn = 0;
+        int i, bad = 0;
+        if (!solve(&p, &c, &r)) continue;
+        /* F is steep at the edge: the residual is limited by the resolution of gamma(0); the
+           library accepts such a root up to max(100 shoot_tol, 1000 eps) (gf_rsf_config) */
+        GFT_NEAR(r.residual, 0.0, tol(1e-12, 1000), "residual at the edge");
+        gf_rsf_wall_ratios(&r, &t, &sn);
+        GFT_NEAR(t, tan((double)p.phi_w), tol(1e-12, 1000), "wall ratio at the edge");
+        for (i = 0; i <= 1000; i++) {
+            gf_real th = p.theta_w * (gf_real)i / GF_R(1000.0), pb = 0, g = 0;
+            gf_rsf_eval(&r, th, &pb, &g);
+            if (!(GF_SIN(p.phi) + GF_COS(2 * pb) > 0) || !(g > 0)) bad++;
+        }
+        GFT_CHECK(bad == 0, "case %d: %d inadmissible points", k, bad);
+        if (ref_solve(&p, (double)r.gamma0, REF_N, ref_buf)) {
+            /* near the singular wall the reference is less accurate; an O(1) miss would be a
+               spurious root */
+            GFT_NEAR((double)ref_buf[4 * REF_N], r.psi_bar_w, tol(1e-8, 1e4),
+                     "reference from gamma(0) lands on psi_bar_w");
+        } else {
+            GFT_CHECK(0, "case %d: the reference left the admissible set", k);
+        }
+        gf_rsf_destroy(&r);
+    }
+}
+
 /* Dense output against the long-double reference on its grid (16384 steps: RK4 error ~1e-17). */
 static void test_dense_output_accuracy(void) {
     const double cases[2][3] = {{23, 11.5, 30}, {57, 14.5, 30}};
@@ -645,6 +681,7 @@ int main(void) {
     GFT_RUN(test_wall_ratio_is_tan_phi_w);
     GFT_RUN(test_case2_solves);
     GFT_RUN(test_no_spurious_root);
+    GFT_RUN(test_root_at_the_edge_of_the_admissible_set);
     GFT_RUN(test_dense_output_accuracy);
     GFT_RUN(test_integrators_agree_and_rk4_order);
     GFT_RUN(test_beta_line);
