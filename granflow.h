@@ -527,7 +527,8 @@ GFDEF gf_status gf_rsf_beta_line(const gf_rsf *rsf, gf_real r0, int n, int panel
 /* Radial velocity (4.72), v_r = h(theta)/r, v_theta = 0, normalised so that h(0) = -1 (C = -1),
    at the m given angles (any order, each in [0, theta_w]): [0, theta] is split at the
    dense-output knots and each piece integrated by composite Simpson with `panels` (even; 0 = 8)
-   panels (the Hermite cubic is smooth on each piece). Cost O(m * knots * panels). Exact for
+   panels (the Hermite cubic is smooth on each piece). Cost O((knots + m) panels) for ascending
+   angles, up to O(m knots panels) otherwise; the result does not depend on the order. Exact for
    dilatancy nu = 0 only. GF_EINVAL for odd/negative panels, m < 0. */
 GFDEF gf_status gf_rsf_velocity_h(const gf_rsf *rsf, int m, const gf_real *theta, int panels,
                                   gf_real *h);
@@ -1992,20 +1993,29 @@ GF__PRIVATE gf_real gf__rsf_h_simpson(const gf_rsf *rsf, int k, gf_real a, gf_re
 
 GFDEF gf_status gf_rsf_velocity_h(const gf_rsf *rsf, int m, const gf_real *theta, int panels,
                                   gf_real *h) {
-    int j, k;
+    gf_real cum = GF_R(0.0); /* integral over [0, theta[kc]] */
+    int j, k, kc = 0;
     if (!rsf || rsf->nknots < 2 || m < 0 || (m > 0 && (!theta || !h)) || panels < 0 ||
         panels % 2 != 0)
         return GF_EINVAL;
     if (panels == 0) panels = 8;
     for (j = 0; j < m; ++j) {
-        gf_real t = theta[j], integral = GF_R(0.0);
+        gf_real t = theta[j], integral;
         int kt;
         if (!gf__rsf_in_range(rsf, &t)) return GF_EDOMAIN;
         kt = gf__rsf_interval(rsf, t);
-        /* [0, t] split at the dense-output knots: the integrand is smooth on each piece */
-        for (k = 0; k < kt; ++k)
-            integral += gf__rsf_h_simpson(rsf, k, rsf->theta[k], rsf->theta[k + 1], panels);
-        integral += gf__rsf_h_simpson(rsf, kt, rsf->theta[kt], t, panels);
+        /* [0, t] split at the dense-output knots: the integrand is smooth on each piece. The
+           sum over whole knot intervals is carried over from the previous angle when it is not
+           smaller (ascending input costs O(knots + m)); the same additions in the same order
+           either way, so h does not depend on the order of the angles. */
+        if (kt < kc) {
+            kc = 0;
+            cum = GF_R(0.0);
+        }
+        for (k = kc; k < kt; ++k)
+            cum += gf__rsf_h_simpson(rsf, k, rsf->theta[k], rsf->theta[k + 1], panels);
+        kc = kt;
+        integral = cum + gf__rsf_h_simpson(rsf, kt, rsf->theta[kt], t, panels);
         h[j] = -GF_EXP(integral); /* (4.72) with C = -1 */
         if (!GF_ISFINITE(h[j])) return GF_ENONFINITE;
     }

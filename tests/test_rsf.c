@@ -423,6 +423,18 @@ static void test_velocity_h(void) {
             if (e > emax) emax = e;
             GFT_CHECK(h[i] < 0, "h < 0 (flow toward the apex)");
         }
+        {
+            /* the same h whatever the order of the angles (ascending input reuses the sums) */
+            gf_real ta[9], ha[9], h1 = 0;
+            int same = 1;
+            for (i = 0; i < 9; i++) ta[i] = th[8 - i];
+            gf_rsf_velocity_h(&r, 9, ta, 0, ha);
+            for (i = 0; i < 9; i++) {
+                gf_rsf_velocity_h(&r, 1, &th[i], 0, &h1);
+                same = same && ha[8 - i] == h[i] && h1 == h[i];
+            }
+            GFT_CHECK(same, "h independent of the order of the angles");
+        }
         /* Simpson on the knot intervals: error far below the dense output's (~1e-13) */
         printf("# case %d h: max error %.3g\n", k + 1, emax);
         GFT_CHECK(emax <= tol(1e-12, 64), "case %d: h vs reference %.3g", k + 1, emax);
