@@ -26,9 +26,10 @@
          st = gf_moc_create(&sc, NULL, &moc);
          if (st != GF_OK) { fprintf(stderr, "%s: %s\n", gf_status_string(st), moc.why); return 1; }
          for (i = 0; i < moc.n_wall; i++)
-             printf("%g %g %g\n", moc.wall[i].x, moc.wall[i].y, moc.wall[i].p);
-         printf("max rel error in p: %.3g over %lu nodes\n", moc.max_rel_err_p,
-                (unsigned long)moc.nodes);
+             printf("%g %g %g\n", (double)moc.wall[i].x, (double)moc.wall[i].y,
+                    (double)moc.wall[i].p);
+         printf("max rel error in p: %.3g over %lu nodes\n", (double)moc.max_rel_err_p,
+                (unsigned long)moc.nodes);                 // 1.97e-05 over 26001 nodes
          gf_moc_destroy(&moc);
          return 0;
      }
@@ -64,6 +65,38 @@
    of 2N are the same point in the limit (the Richardson option uses this), as are wall/axis
    profile entries i and 2i.
 
+   NODE SOLVERS. Interior node R from P (alpha-parent) and Q (beta-parent): the chords carry
+   the arc-averaged directions a = (psi_P+psi_R)/2 - eps, b = (psi_Q+psi_R)/2 + eps and signed
+   arc lengths s_a, s_b (R = P + s_a e(a) = Q + s_b e(b)); the positions are eliminated, leaving
+   two equations in (p_R, psi_R) - the averaged (4.23)/(4.24) per unit arc length - solved by
+   Newton with the analytic 2x2 Jacobian (default) or the thesis fixed point. Both start from the
+   parallelogram rule p, psi = P + Q - S (S the opposite corner of the characteristic
+   quadrilateral; second-order accurate, so Newton needs 2 iterations per node) and fall back to
+   the midpoint (4.42) if that fails; both stop when the error estimated from the last two
+   updates is below tol, so they give the same field (to ~1e-13 over the thesis meshes). Sines
+   and cosines are computed once per node; the updates turn them by small-angle series. Wall and
+   axis nodes are closed forms (psi known, the chord direction known, p_R from a linear
+   equation). Measured (bench/moc_bench, this kit's reference machine class): ~960 callgrind
+   instructions per node, stress only, libm included; 7-9 million nodes per second.
+
+   VELOCITY (sec. 4.7). Velocity does not feed back into the stress, so each region's stress is
+   marched first, then its velocity, row by row. GF_MOC_VEL_SECOND integrates (3.31) along PR
+   and (3.30) along QR by the trapezoidal rule; the own-family psi term is the chord difference,
+   the cross derivatives of psi come from 3-point formulas in signed arc length at both chord
+   ends - along rows (the initial curve's family) over the whole row, along the other family
+   over rows >= 1 only: never across a region's initial curve, where the discrete stress jumps
+   by O(h^2) (DESIGN sec. 5). Wall and axis nodes: the one characteristic equation that reaches
+   them plus zero normal velocity (4.58); their missing cross derivative from psi = const along
+   the boundary, d psi/ds_beta = rho d psi/ds_alpha, rho = -sin(psi_b+eps-theta_b) /
+   sin(theta_b-psi_b+eps); two-point lines use the quadratic through the boundary node's slope.
+   GF_MOC_VEL_THESIS is (4.59)-(4.65) with the same boundary closure: first order. Cost: about
+   +270 instructions per node and one region's grid in memory.
+
+   MEMORY (bytes are from gf_moc_workspace_size; all of it is the caller's or the allocator's):
+   the radial field's knots, the working nodes - N+1 (front) or (N+1)(N+2)/2 (grid, with MESH or
+   VELOCITY) of ~100 bytes -, the profiles 2 (1 + N ceil(regions/2)) gf_moc_node, the mesh
+   (N+1) + regions N(N+1)/2 gf_moc_node with MESH, and with Richardson the 2N profiles.
+
    COMPILE-TIME OPTIONS: those of granflow.h (GRANFLOW_REAL_FLOAT and GRANFLOW_STATIC in every
    TU; libm and allocator overrides where the implementation is).
 
@@ -85,7 +118,7 @@
      outputs          OR of GF_MOC_OUT_* flags                                 WALL | AXIS
      regions          number of regions (> 0 overrides the domain rule)       from r_out
      max_iter         node-solver iteration limit                              50
-     tol              node-solver tolerance: estimated remaining error in      1e-15 (float 2e-6)
+     tol              node-solver tolerance: estimated remaining error in      1e-15 (float 2.5e-7)
                       |dp|/p and |dpsi| (rad)
      richardson       != 0: also run 2N, extrapolate wall/axis profiles        0
      panels           Simpson panels per node gap for (4.55), (4.72)           8
@@ -141,6 +174,11 @@
    LIMITS: passive state, cohesionless material, constant phi; the velocity initial curve of the
    radial field needs nu = 0; second-order velocity needs N >= 4 (smaller N use first-order
    stencils at the region corners); the fixed-point solver is the thesis's, kept for comparison.
+   The outlet start is inherently ill-conditioned (its error grows exponentially with the march,
+   thesis sec. 4.9.1). Coarse meshes with many thin regions (theta_w <= 10 deg, N <= 5) can put a
+   node outside the hopper: GF_EDOMAIN names it. Float build: p keeps second order down to
+   ~1e-5, the velocity error meets a rounding floor of ~2e-4 near N = 40.
+   gf_moc_create/gf_moc_init overwrite *moc: destroy a previous result first.
 
    REVISION HISTORY
      0.1.0  first release.
@@ -162,7 +200,9 @@
      (4.34),(4.35) gf__moc_boundary_node     axis node along beta, closed form
      (4.36)-(4.39) gf__moc_boundary_node     wall node along alpha, closed form ((4.39):
                                              denominator cos phi c_alpha1)
-     (4.40)-(4.44) gf__moc_interior_node     initial guess (4.42); positions are eliminated
+     (4.40)-(4.44) gf__moc_interior_node     initial guess: parallelogram rule, (4.42) as the
+                                             fallback; positions are eliminated, so (4.40),
+                                             (4.41), (4.43), (4.44) are not needed
      (4.54),(4.55) gf__moc_pair_ratio        region-pair scale lambda; initial curve via
                                              gf_rsf_beta_line
      (4.56)        gf__moc_initial_curve     via gf_rsf_point
@@ -1953,12 +1993,22 @@ GF__PRIVATE gf_status gf__disc_locate(gf__disc_field *f, gf_real x, gf_real y, g
     const gf_moc_node *v[4], *bv[4] = {NULL, NULL, NULL, NULL};
     gf_real w[4], bw[4] = {0, 0, 0, 0}, best = GF_R(1e30);
     int pass, i, c, bi = -1, bc = -1;
-    for (pass = 0; pass < 2 && best > GF_R(0.0); pass++) {
-        int i0 = pass ? 0 : f->hb - 2, i1 = pass ? f->rows - 2 : f->hb + 2;
+    if (f->hb >= 0 && f->hb <= f->rows - 2 && f->hc >= 0 && f->hc < gf__disc_ncell(f, f->hb)) {
+        gf__disc_cell(f, f->hb, f->hc, v); /* the last cell first: Newton and FD steps stay in it */
+        if (gf__disc_local(v, x, y, w) <= GF_R(0.0)) {
+            bi = f->hb;
+            bc = f->hc;
+            best = GF_R(0.0);
+            for (c = 0; c < 4; c++) { bv[c] = v[c]; bw[c] = w[c]; }
+        }
+    }
+    for (pass = 0; pass < 3 && best > GF_R(0.0); pass++) { /* windows of 5 x 7, 21 x 41 cells, all */
+        int wb = pass == 0 ? 2 : 10, wc = pass == 0 ? 3 : 20;
+        int i0 = pass == 2 ? 0 : f->hb - wb, i1 = pass == 2 ? f->rows - 2 : f->hb + wb;
         if (i0 < 0) i0 = 0;
         if (i1 > f->rows - 2) i1 = f->rows - 2;
         for (i = i0; i <= i1; i++) {
-            int nc = gf__disc_ncell(f, i), c0 = pass ? 0 : f->hc - 3, c1 = pass ? nc - 1 : f->hc + 3;
+            int nc = gf__disc_ncell(f, i), c0 = pass == 2 ? 0 : f->hc - wc, c1 = pass == 2 ? nc - 1 : f->hc + wc;
             if (c0 < 0) c0 = 0;
             if (c1 > nc - 1) c1 = nc - 1;
             for (c = c0; c <= c1; c++) {
@@ -2179,6 +2229,21 @@ GF__PRIVATE gf_status gf__disc_node(gf__disc_ctx *c, gf__disc_state *s, gf_real 
             if (b[q] > GF_R(0.1)) b[q] = GF_R(0.1);
             if (b[q] < GF_R(-0.1)) b[q] = GF_R(-0.1);
         }
+        { /* backtracking: the chords meet at a small angle, so a full step can carry R out of
+             the "+" field; halve it until the residual can be evaluated */
+            int bt;
+            for (bt = 0; bt < 30; bt++) {
+                gf__disc_state t = *s;
+                t.psim += b[0];
+                t.eta += b[1];
+                if (m == 3) {
+                    t.sigma += b[2];
+                    if (t.sigma < GF_R(1e-9)) t.sigma = GF_R(1e-9);
+                }
+                if (gf__disc_residual(c, &t, Fq) == GF_OK) break;
+                for (q = 0; q < m; q++) b[q] *= GF_R(0.5);
+            }
+        }
         s->psim += b[0];
         s->eta += b[1];
         e = gf__moc_max(GF_FABS(b[0]), GF_FABS(b[1]));
@@ -2208,6 +2273,7 @@ typedef struct gf__disc_run {
     size_t pool_cap, pool_used;
     int cap_disc, cap_prof;
     gf_real target, ctol;
+    gf_real *arc;          /* n+1 reals: arc lengths of a row */
     int max_iter;
 } gf__disc_run;
 
@@ -2296,6 +2362,33 @@ GF__PRIVATE gf_status gf__disc_corner(const gf__moc_k *k, int type, gf_real x, g
     return GF_OK;
 }
 
+/* Redistribute a row (a characteristic from the discontinuity to the boundary) at equal arc
+   lengths, quadratic interpolation in arc length (x, y, p, psi), ends kept; scratch holds m+1
+   nodes. Used while the steps along the discontinuity grow from the corner (see the manual). */
+GF__PRIVATE void gf__disc_resample(gf_moc_node *row, int m, gf_moc_node *scr, gf_real *arc) {
+    int c, j = 0;
+    arc[0] = GF_R(0.0);
+    for (c = 1; c <= m; c++)
+        arc[c] = arc[c - 1] + GF_SQRT((row[c].x - row[c - 1].x) * (row[c].x - row[c - 1].x) +
+                                      (row[c].y - row[c - 1].y) * (row[c].y - row[c - 1].y));
+    for (c = 0; c <= m; c++) scr[c] = row[c];
+    for (c = 1; c < m; c++) {
+        gf_real t = arc[m] * (gf_real)c / (gf_real)m, s0, s1, s2, w0, w1, w2;
+        int a;
+        while (j < m - 1 && arc[j + 1] < t) j++;
+        a = j == 0 ? 0 : (j >= m - 1 ? m - 2 : j - 1 + (t - arc[j] > arc[j + 1] - t ? 1 : 0));
+        if (a > m - 2) a = m - 2;
+        s0 = arc[a]; s1 = arc[a + 1]; s2 = arc[a + 2];
+        w0 = (t - s1) * (t - s2) / ((s0 - s1) * (s0 - s2));
+        w1 = (t - s0) * (t - s2) / ((s1 - s0) * (s1 - s2));
+        w2 = (t - s0) * (t - s1) / ((s2 - s0) * (s2 - s1));
+        row[c].x = w0 * scr[a].x + w1 * scr[a + 1].x + w2 * scr[a + 2].x;
+        row[c].y = w0 * scr[a].y + w1 * scr[a + 1].y + w2 * scr[a + 2].y;
+        row[c].p = w0 * scr[a].p + w1 * scr[a + 1].p + w2 * scr[a + 2].p;
+        row[c].psi = w0 * scr[a].psi + w1 * scr[a + 1].psi + w2 * scr[a + 2].psi;
+    }
+}
+
 /* One strip: type ALPHA (discontinuity reached along alpha, boundary = axis along beta) or BETA
    (reached along beta, boundary = wall along alpha), from the corner state cs. Ends when the
    discontinuity meets the other boundary: the hit node in *hit. */
@@ -2346,7 +2439,7 @@ GF__PRIVATE gf_status gf__disc_strip(gf__disc_run *run, int si, int type, const 
         gf_moc_node *row = nodes + (size_t)i * (size_t)(m + 1), *nx = row + (m + 1);
         gf__disc_state s;
         int hitting = 0;
-        if (run->pool_used + (size_t)(i + 2) * (size_t)(m + 1) > run->pool_cap)
+        if (run->pool_used + (size_t)(i + 3) * (size_t)(m + 1) > run->pool_cap)
             return gf__disc_fail(run, GF_ETOOSMALL, si, i + 1, "node pool full");
         cx.xd = xd;
         cx.yd = yd;
@@ -2409,8 +2502,8 @@ GF__PRIVATE gf_status gf__disc_strip(gf__disc_run *run, int si, int type, const 
             gf_real step = GF_SQRT((s.x - xd) * (s.x - xd) + (s.y - yd) * (s.y - yd));
             step_prev = step;
             sigma_prev = s.sigma;
-            if (!hitting && step > GF_R(0.0)) {
-                sigma = s.sigma * run->target / step;
+            if (!hitting && step > GF_R(0.0)) { /* at most x1.5 per row */
+                sigma = s.sigma * (step * GF_R(1.5) < run->target ? GF_R(1.5) : run->target / step);
                 if (sigma > GF_R(1.0)) sigma = GF_R(1.0);
                 if (sigma < GF_R(1e-6)) sigma = GF_R(1e-6);
             }
@@ -2445,6 +2538,10 @@ GF__PRIVATE gf_status gf__disc_strip(gf__disc_run *run, int si, int type, const 
             d->plain_nodes++;
             gf__disc_prof(run, rg.wall, -GF_R(1.0), &nx[m]);
         }
+        /* while the steps along the discontinuity are below half the target (growth from the
+           corner, or alpha-lines crowding at the discontinuity), redistribute the row at equal
+           arcs so that its first gap, and with it the natural step, follows the row length */
+        if (!hitting && m >= 3 && step_prev < GF_R(0.5) * run->target) gf__disc_resample(nx, m, nx + (m + 1), run->arc);
         if (hitting) {
             *hit = s;
             *rows_out = i + 2;
@@ -2464,7 +2561,7 @@ GF__PRIVATE void gf__disc_defaults(gf_moc_disc_scene *s) {
 }
 
 typedef struct gf__disc_layout {
-    size_t top, curve, rsf, pool, disc, corner, wall, axis, strips, total;
+    size_t top, curve, rsf, pool, disc, corner, wall, axis, strips, arc, total;
     size_t top_bytes, rsf_bytes, pool_nodes;
     int cap_disc, cap_prof;
 } gf__disc_layout;
@@ -2518,6 +2615,7 @@ GF__PRIVATE gf_status gf__disc_plan(const gf_moc_disc_scene *s, gf__disc_layout 
     if (!gf__moc_add(&at, (size_t)L->cap_prof, sizeof(gf_moc_node), &L->wall)) goto overflow;
     if (!gf__moc_add(&at, (size_t)L->cap_prof, sizeof(gf_moc_node), &L->axis)) goto overflow;
     if (!gf__moc_add(&at, (size_t)s->max_strips + 1, sizeof(gf_moc_disc_strip), &L->strips)) goto overflow;
+    if (!gf__moc_add(&at, n1, sizeof(gf_real), &L->arc)) goto overflow;
     if (!gf_size_add(at, 32, &at)) goto overflow;
     L->total = at;
     return GF_OK;
@@ -2705,6 +2803,7 @@ GFDEF gf_status gf_moc_disc_init(const gf_moc_disc_scene *scene, void *buf, size
         run.target = s.step_ratio * chord / (gf_real)s.base.n;
         run.ctol = s.disc_tol;
         run.max_iter = s.base.max_iter;
+        run.arc = (gf_real *)(base + L.arc);
         d->disc = (gf_moc_disc_node *)(base + L.disc);
         d->corner = (gf_moc_disc_node *)(base + L.corner);
         d->wall = (gf_moc_node *)(base + L.wall);

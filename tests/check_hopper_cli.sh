@@ -94,7 +94,7 @@ done
 # bad input: non-zero exit, message on stderr, nothing on stdout
 for args in "--theta-w 0" "--theta-w 90" "--phi-w 31" "--phi-w -1" "--phi 0" "--n 0" "--n 2.5" "--start middle" \
             "--velocity-scheme third" "--solver lu" "--r-out 8" "--r-top -1" "--theta-w nan" "--bogus" "--n" \
-            "--theta-w 60 --phi 20 --phi-w 19.8"; do
+            "--phi 20 --phi-w 25"; do
   # shellcheck disable=SC2086
   $EXE $args > $B/bad.out 2> $B/bad.err; rc=$?
   if [ $rc -ne 0 ] && [ ! -s $B/bad.out ] && [ -s $B/bad.err ]; then ok "rejects '$args'"
