@@ -9,7 +9,7 @@
      err_max           the largest of the four
      err_dense         max over 257 angles of |psi_bar - ref| and |gamma - ref| (dense output)
    against a reference computed here independently: shooting (secant) with classical RK4 in long
-   double, 16384 steps (error ~1e-19, below double rounding). Time: median over several batches
+   double, 16384 steps (error <~1e-18 from the observed h^4 law, below double rounding). Time: median over several batches
    of processor time per solve. Output: a table on stdout, DIR/rsf_bench.csv, DIR/rsf_bench.svg
    (log10 error vs log10 time) and DIR/rsf_bench.md (the cheapest setting reaching 1e-12).
 
