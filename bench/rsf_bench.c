@@ -9,8 +9,8 @@
      err_max           the largest of the four
      err_dense         max over 257 angles of |psi_bar - ref| and |gamma - ref| (dense output)
    against a reference computed here independently: shooting (secant) with classical RK4 in long
-   double, 16384 steps (error <~1e-18 from the observed h^4 law, below double rounding). Time: median over several batches
-   of processor time per solve. Output: a table on stdout, DIR/rsf_bench.csv, DIR/rsf_bench.svg
+   double, 16384 steps (error <~1e-18 from the observed h^4 law, below double rounding).
+   Time: median over several batches of processor time per solve. Output: a table on stdout, DIR/rsf_bench.csv, DIR/rsf_bench.svg
    (log10 error vs log10 time) and DIR/rsf_bench.md (the cheapest setting reaching 1e-12).
 
      build/rsf_bench [--out-dir DIR] [--repeats N] [--only rk4:STEPS|dopri5:RTOL] [--case 1|2]
