@@ -2401,6 +2401,8 @@ GF__PRIVATE gf_status gf__disc_strip(gf__disc_run *run, int si, int type, const 
     gf__moc_region rg;
     gf__disc_ctx cx;
     gf_real delta = d->scene.corner_size * r_corner, sigma = GF_R(1.0), zprev = zeta0;
+    /* the target step scales with the corner's distance from the apex (self-similar regions) */
+    gf_real target = run->target * r_corner / d->scene.base.r_top;
     gf_real step_prev = GF_R(0.0), sigma_prev = GF_R(1.0);
     gf_real xd = cs->x, yd = cs->y, etaprev = cs->eta, psimprev = cs->psim;
     gf_status st;
@@ -2503,7 +2505,7 @@ GF__PRIVATE gf_status gf__disc_strip(gf__disc_run *run, int si, int type, const 
             step_prev = step;
             sigma_prev = s.sigma;
             if (!hitting && step > GF_R(0.0)) { /* at most x1.5 per row */
-                sigma = s.sigma * (step * GF_R(1.5) < run->target ? GF_R(1.5) : run->target / step);
+                sigma = s.sigma * (step * GF_R(1.5) < target ? GF_R(1.5) : target / step);
                 if (sigma > GF_R(1.0)) sigma = GF_R(1.0);
                 if (sigma < GF_R(1e-6)) sigma = GF_R(1e-6);
             }
@@ -2541,7 +2543,7 @@ GF__PRIVATE gf_status gf__disc_strip(gf__disc_run *run, int si, int type, const 
         /* while the steps along the discontinuity are below half the target (growth from the
            corner, or alpha-lines crowding at the discontinuity), redistribute the row at equal
            arcs so that its first gap, and with it the natural step, follows the row length */
-        if (!hitting && m >= 3 && step_prev < GF_R(0.5) * run->target) gf__disc_resample(nx, m, nx + (m + 1), run->arc);
+        if (!hitting && m >= 3 && step_prev < GF_R(0.5) * target) gf__disc_resample(nx, m, nx + (m + 1), run->arc);
         if (hitting) {
             *hit = s;
             *rows_out = i + 2;
