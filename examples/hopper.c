@@ -304,7 +304,7 @@ static void open_field(gfio_svg *s, FILE *f, const gf_moc *m, const char *title)
 static int write_svgs(const options *o, const gf_moc *m, const gf_rsf *rsf) {
     int n = m->n, r, j, k, step = n / 40 > 1 ? n / 40 : 1;
     double *px = (double *)malloc(4 * (size_t)(n + 1) * sizeof(double)), *py = px ? px + (n + 1) : NULL;
-    double x0, x1, y0, y1, h;
+    double x0, x1, y0, y1;
     char title[200];
     gfio_svg s;
     FILE *f;
@@ -315,7 +315,7 @@ static int write_svgs(const options *o, const gf_moc *m, const gf_rsf *rsf) {
     bbox(m, &x0, &x1, &y0, &y1);
     /* characteristic mesh (Fig. 4.18): rows and f-lines of every region */
     if (!(f = gfio_open(o->out, "mesh.svg"))) goto fail;
-    snprintf(title, sizeof title, "characteristic mesh: theta_w %g, phi %g, phi_w %g deg, N %d, %d regions%s",
+    snprintf(title, sizeof title, "mesh (Fig. 4.18): %g/%g/%g deg, N %d, %d regions%s",
              o->theta_w, o->phi, o->phi_w, n, m->regions, step > 1 ? " (every few lines)" : "");
     open_field(&s, f, m, title);
     for (r = 0; r < m->regions; r++) {
@@ -349,7 +349,7 @@ static int write_svgs(const options *o, const gf_moc *m, const gf_rsf *rsf) {
 
     /* principal stress field (Fig. 4.19): crosses along s1 and s2, length ~ magnitude */
     if (!(f = gfio_open(o->out, "stress.svg"))) goto fail;
-    snprintf(title, sizeof title, "principal stresses (compression; length ~ magnitude): theta_w %g, phi %g, phi_w %g deg",
+    snprintf(title, sizeof title, "principal stresses (Fig. 4.19): %g/%g/%g deg",
              o->theta_w, o->phi, o->phi_w);
     open_field(&s, f, m, title);
     {
@@ -378,8 +378,8 @@ static int write_svgs(const options *o, const gf_moc *m, const gf_rsf *rsf) {
                     gfio_svg_segment(&s, X - a2 * c1, Y + a2 * s1, X + a2 * c1, Y - a2 * s1, gfio_color(0), 1.2);
                 }
     }
-    gfio_svg_legend(&s, "major (s2, most compressive)", gfio_color(0), 0);
-    gfio_svg_legend(&s, "minor (s1)", gfio_color(1), 0);
+    gfio_svg_legend(&s, "s2 (major)", gfio_color(0), 0);
+    gfio_svg_legend(&s, "s1 (minor)", gfio_color(1), 0);
     gfio_svg_close(&s);
     if (gfio_close(f)) goto fail;
 
@@ -389,8 +389,8 @@ static int write_svgs(const options *o, const gf_moc *m, const gf_rsf *rsf) {
         size_t i;
         double vmax = 0.0, L = 0.6 * x1 / (double)(n / sub + 1) / (double)(m->regions > 4 ? 2 : 1);
         if (!(f = gfio_open(o->out, "velocity.svg"))) goto fail;
-        snprintf(title, sizeof title, "velocity (arrows, length ~ speed): theta_w %g, phi %g, phi_w %g deg, %s scheme",
-                 o->theta_w, o->phi, o->phi_w, o->scheme ? "thesis" : "second-order");
+        snprintf(title, sizeof title, "velocity (Fig. 4.20): %g/%g/%g deg, %s",
+                 o->theta_w, o->phi, o->phi_w, o->scheme ? "thesis scheme" : "2nd order");
         open_field(&s, f, m, title);
         for (i = 0; i < m->n_mesh; i++) {
             gf_real vx, vy;
@@ -433,8 +433,9 @@ static int write_svgs(const options *o, const gf_moc *m, const gf_rsf *rsf) {
             for (i = 0; i < nv; i++)
                 if ((double)v[i].p > pmax) pmax = (double)v[i].p;
         }
-        snprintf(title, sizeof title, "pressure p on the wall and the axis: MOC (N %d) and radial field", n);
-        gfio_svg_begin(&s, f, 800.0, 520.0, 0.0, x1 * 1.25, 0.0, pmax * 1.05 / 1000.0, 0, title, "r (m)", "p (kPa)");
+        snprintf(title, sizeof title, "p on the wall and the axis: MOC (N %d) and radial field (Fig. 4.17)", n);
+        gfio_svg_open(&s, f, 1300.0, 520.0);
+        gfio_svg_axes(&s, 0.0, 0.0, 650.0, 520.0, 0.0, x1 * 1.25, 0.0, pmax * 1.05 / 1000.0, 0, title, "r (m)", "p (kPa)");
         for (pass = 0; pass < 2; pass++) {
             const gf_moc_node *v = pass ? m->axis : m->wall;
             int i, nv = pass ? m->n_axis : m->n_wall;
@@ -450,9 +451,43 @@ static int write_svgs(const options *o, const gf_moc *m, const gf_rsf *rsf) {
             gfio_svg_legend(&s, pass ? "axis: MOC" : "wall: MOC", gfio_color(pass), 0);
             if (rsf) gfio_svg_legend(&s, pass ? "axis: radial field" : "wall: radial field", gfio_color(pass + 2), 1);
         }
+        if (rsf) { /* relative error against the radial field (Figs 4.21, 4.22) */
+            double lo = 0.0, hi = -30.0;
+            for (pass = 0; pass < 2; pass++) {
+                const gf_moc_node *v = pass ? m->axis : m->wall;
+                int i, nv = pass ? m->n_axis : m->n_wall;
+                for (i = 0; i < nv; i++) {
+                    double x = (double)v[i].x, y = (double)v[i].y, pe = 0, pse = 0, e;
+                    exact_at(rsf, rho_g, x, y, &pe, &pse);
+                    e = fabs((double)v[i].p - pe) / pe;
+                    if (!(e > 0)) continue; /* exact (initial curve ends): not plotted */
+                    e = log10(e);
+                    if (e < lo) lo = e;
+                    if (e > hi) hi = e;
+                }
+            }
+            if (hi < lo) { /* every error exactly zero */
+                lo = -17.0;
+                hi = 0.0;
+            }
+            gfio_svg_axes(&s, 650.0, 0.0, 650.0, 520.0, 0.0, x1 * 1.25, lo - 0.2, hi + 0.2, 0,
+                          "relative error of p against the radial field (Figs 4.21/4.22)", "r (m)",
+                          "log10 |p - p_radial| / p_radial");
+            for (pass = 0; pass < 2; pass++) {
+                const gf_moc_node *v = pass ? m->axis : m->wall;
+                int i, nv = pass ? m->n_axis : m->n_wall;
+                for (i = 0; i < nv; i++) {
+                    double x = (double)v[i].x, y = (double)v[i].y, pe = 0, pse = 0, e;
+                    exact_at(rsf, rho_g, x, y, &pe, &pse);
+                    e = fabs((double)v[i].p - pe) / pe;
+                    a[i] = sqrt(x * x + y * y);
+                    a[cnt + i] = e > 0 ? log10(e) : (double)NAN;
+                }
+                gfio_svg_points(&s, nv, a, a + cnt, 2.0, gfio_color(pass));
+                gfio_svg_legend(&s, pass ? "axis" : "wall", gfio_color(pass), 0);
+            }
+        }
         free(a);
-        h = 0;
-        (void)h;
     }
     gfio_svg_close(&s);
     if (gfio_close(f)) goto fail;
