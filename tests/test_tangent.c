@@ -181,7 +181,7 @@ static void random_rate(double e[3], double *d_tensor) {
     }
 }
 
-static double worst;
+static double worst, worst10;
 static void test_closed_form_vs_first_principles(void) {
     /* H e against the 6x6 solve (long double) for every nu regime. The closed form costs a few
        roundings of each of its two terms (term_scale) and the inputs' rounding is shared, so 16 eps
@@ -257,15 +257,16 @@ static void plastic_part(const state *st, const double e[3], const double sr[3],
 
 static void test_flow_rule_of_plastic_part(void) {
     /* dp = e - D^-1 H e satisfies (3.10) and (3.11)+(3.46), computed here from raw stresses (not with
-       gf_ds_flow_residuals, which is checked against this afterwards). Rounding scale: |e| times the
-       amplification |D^-1||H| <= 1e1 * (1 + |Gn|/G) ~ 1e5 at the sampled extremes: tolerance 256 eps
-       relative to |e| + |D^-1||sr| (the size of the terms that cancel). */
+       gf_ds_flow_residuals, which is checked against this afterwards). Rounding: H e carries an error
+       ~ eps T (T = term_scale), so dp one of ~ eps (|e| + T/G) (sc10); the rotation term of (3.11)
+       divides the stress-rate error by q: + 3 sin(phi - nu) T/q (sc11), i.e. (G/q)-times larger in
+       realistic states; (3.47) is q times (3.11). Tolerances 16 eps of these. */
     int k, mode;
     for (mode = 0; mode < 3; ++mode)
         for (k = 0; k < NRAND; ++k) {
             state st;
             gf_real H[9], sr_r[3], dp_r[3], s_r2[2];
-            double Hd[9], e[3], sr[3], dp[3], phi, nu, dxy, sxy, rot, r10, r11, scale, scale_sr;
+            double Hd[9], e[3], sr[3], dp[3], phi, nu, dxy, sxy, rot, r10, r11, scale, scale_sr, T;
             int i;
             random_state(&st, mode);
             phi = R(st.phi);
@@ -275,26 +276,28 @@ static void test_flow_rule_of_plastic_part(void) {
             random_rate(e, NULL);
             matvec(Hd, e, sr);
             plastic_part(&st, e, sr, dp);
-            scale = norm3(e) + (fabs(sr[0]) + fabs(sr[1])) / st.G + fabs(sr[2]) / st.G;
+            T = term_scale(&st, e);
+            scale = norm3(e) + 3 * T / st.G;
+            scale_sr = 3 * sin(phi - nu) * T / st.q;
             dxy = st.sd[0] - st.sd[1];
             sxy = st.sd[2];
             rot = (dxy * sr[2] - sxy * (sr[0] - sr[1])) / (4 * st.q * st.q); /* (3.46) */
-            scale_sr = (fabs(dxy) * fabs(sr[2]) + fabs(sxy) * (fabs(sr[0]) + fabs(sr[1]))) /
-                       (4 * st.q * st.q);
             /* (3.10) multiplied by sin nu (regular at nu = 0); dp[2] = 2 dp_xy */
             r10 = sin(nu) * ((dp[0] - dp[1]) * dxy / (2 * st.q) + dp[2] * sxy / st.q) -
                   cos(phi - nu) * (dp[0] + dp[1]);
-            GFT_NEAR(r10, 0.0, 256 * EPS * scale, "(3.10) on dp");
+            GFT_NEAR(r10, 0.0, 16 * EPS * scale, "(3.10) on dp");
             /* (3.11) multiplied by cos nu */
             r11 = cos(nu) * ((dp[0] - dp[1]) * sxy / st.q - dp[2] * dxy / (2 * st.q)) -
                   2 * sin(phi - nu) * rot;
-            GFT_NEAR(r11, 0.0, 256 * EPS * (scale + scale_sr), "(3.11) with (3.46) on dp");
+            GFT_NEAR(r11, 0.0, 16 * EPS * (scale + scale_sr), "(3.11) with (3.46) on dp");
+            worst = fmax(worst, fabs(r11) / (EPS * (scale + scale_sr)));
+            worst10 = fmax(worst10, fabs(r10) / (EPS * scale));
             if (mode == 0) {
                 /* Spencer, nu = 0: tr dp = 0 (3.34) and (3.47) in raw stresses, tensor dp_xy */
                 double l47 = sxy * (dp[0] - dp[1]) - 0.5 * dp[2] * dxy;
                 double r47 = sin(phi) / (2 * st.q) * (dxy * sr[2] - sxy * (sr[0] - sr[1]));
-                GFT_NEAR(dp[0] + dp[1], 0.0, 256 * EPS * scale, "(3.34) tr dp = 0");
-                GFT_NEAR(l47, r47, 256 * EPS * st.q * (scale + scale_sr), "(3.47)");
+                GFT_NEAR(dp[0] + dp[1], 0.0, 16 * EPS * scale, "(3.34) tr dp = 0");
+                GFT_NEAR(l47, r47, 16 * EPS * st.q * (scale + scale_sr), "(3.47)");
             }
             /* the library's residual function agrees */
             for (i = 0; i < 3; ++i) {
@@ -302,8 +305,8 @@ static void test_flow_rule_of_plastic_part(void) {
                 dp_r[i] = (gf_real)dp[i];
             }
             GFT_CHECK(gf_ds_flow_residuals(st.s, sr_r, dp_r, st.phi, st.nu, s_r2) == GF_OK, "res");
-            GFT_NEAR(s_r2[0], 0.0, 256 * EPS * scale, "gf_ds_flow_residuals (3.10)");
-            GFT_NEAR(s_r2[1], 0.0, 256 * EPS * (scale + scale_sr), "gf_ds_flow_residuals (3.11)");
+            GFT_NEAR(s_r2[0], 0.0, 16 * EPS * scale, "gf_ds_flow_residuals (3.10)");
+            GFT_NEAR(s_r2[1], 0.0, 16 * EPS * (scale + scale_sr), "gf_ds_flow_residuals (3.11)");
         }
     { /* and it does flag a wrong plastic rate: the elastic one (dp = e) violates (3.10) */
         state st;
@@ -518,6 +521,49 @@ static void test_bad_input(void) {
 }
 
 
+/* rotate a symmetric tensor given as (t_xx, t_yy, t_xy) by theta: R t R^T */
+static void rotate_tensor(const double t[3], double th, double out[3]) {
+    double c = cos(th), sn = sin(th);
+    out[0] = c * c * t[0] + sn * sn * t[1] - 2 * c * sn * t[2];
+    out[1] = sn * sn * t[0] + c * c * t[1] + 2 * c * sn * t[2];
+    out[2] = c * sn * (t[0] - t[1]) + (c * c - sn * sn) * t[2];
+}
+
+static void test_frame_invariance(void) {
+    /* Objectivity of the constitutive law: for a rotation R of the frame, H(R s R^T) applied to
+       R d R^T must be R (H(s) d) R^T (the Jaumann rate is objective, so H may depend on the frame
+       only through s). Tensors are rotated here as 2x2 matrices; the engineering shear enters only
+       through the Voigt conversion, so this fails if the shear scaling is mixed (the printed (3.59)
+       column is not objective: see test_thesis_route_sec33). 16 eps of the term scale. */
+    int k, mode;
+    for (mode = 0; mode < 3; ++mode)
+        for (k = 0; k < NRAND / 2; ++k) {
+            state st, sr;
+            gf_real H1[9], H2[9];
+            double Hd1[9], Hd2[9], th = urand(-PI, PI), e[3], dt[3], dtr[3], er[3], s1[3], s1r[3];
+            double s2[3], srot[3], scale;
+            int i;
+            random_state(&st, mode);
+            sr = st;
+            rotate_tensor(st.sd, th, srot);
+            for (i = 0; i < 3; ++i) sr.s[i] = (gf_real)srot[i];
+            gf_ds_tangent(st.s, st.E, st.poisson, st.phi, st.nu, H1);
+            GFT_CHECK(gf_ds_tangent(sr.s, st.E, st.poisson, st.phi, st.nu, H2) == GF_OK, "rotated");
+            to_double9(H1, Hd1);
+            to_double9(H2, Hd2);
+            random_rate(e, dt);
+            rotate_tensor(dt, th, dtr);
+            er[0] = dtr[0]; er[1] = dtr[1]; er[2] = 2 * dtr[2];
+            matvec(Hd1, e, s1);
+            rotate_tensor(s1, th, s1r);
+            matvec(Hd2, er, s2);
+            scale = term_scale(&st, e) * (1 + 1 / fabs(1 - st.G * sin(R(st.phi) - R(st.nu)) /
+                                                           (st.q * cos(R(st.nu)))));
+            for (i = 0; i < 3; ++i)
+                GFT_NEAR(s2[i], s1r[i], 16 * EPS * scale, "H(R s R^T) R d R^T = R (H d) R^T");
+        }
+}
+
 /* The thesis's own route (3.33)-(3.61) at nu = 0, with the corrections of DESIGN sec. 4: d^p =
    alpha s - beta s_ring (3.33) with beta = sin(phi)/(2q) (3.49), alpha from consistency (3.56),
    lambda = a^T D s; sigma_ring = D^lambda d + beta D^lambda s_ring (3.57), D^lambda = D (I - s a^T D
@@ -582,12 +628,18 @@ static void test_thesis_route_sec33(void) {
         }
         thesis_route_nu0(&st, 1.0, Hm);
         a[0] = st.C + st.sp; a[1] = -st.C + st.sp; a[2] = 2 * st.S;
-        for (j = 0; j < 3; ++j) {
-            double t = 0;
-            for (i = 0; i < 3; ++i) t += a[i] * Hm[3 * i + j];
-            cons = fmax(cons, fabs(t) / sc);
+        /* the helper is long double, rounded once to double per entry: a few eps of the mixed
+           matrix's own entry scale */
+        {
+            double scm = 0;
+            for (i = 0; i < 9; ++i) scm = fmax(scm, fabs(Hm[i]) + st.K + st.G);
+            for (j = 0; j < 3; ++j) {
+                double t = 0;
+                for (i = 0; i < 3; ++i) t += a[i] * Hm[3 * i + j];
+                cons = fmax(cons, fabs(t) / scm);
+            }
         }
-        GFT_NEAR(cons, 0.0, 64 * 2.2e-16, "mixed conventions: still consistent");
+        GFT_NEAR(cons, 0.0, 16 * 2.2e-16, "mixed conventions: still consistent");
         e[0] = -st.S / 2; e[1] = st.S / 2; e[2] = st.C;
         matvec(Hm, e, he);
         Gn = st.G / (1 - st.G * st.sp / st.q);
@@ -683,12 +735,15 @@ int main(void) {
     worst = 0;
     GFT_RUN(test_consistency);
     printf("# max |a^T H e| = %.3g eps of the term scale\n", worst);
+    worst = 0;
     GFT_RUN(test_flow_rule_of_plastic_part);
+    printf("# max (3.10) residual %.3g eps of sc10, (3.11) %.3g eps of sc11\n", worst10, worst);
     GFT_RUN(test_limits_nu0_and_nu_phi);
     GFT_RUN(test_structure_rank_and_rotation_stiffness);
     GFT_RUN(test_singular_and_indefinite);
     GFT_RUN(test_loading_criterion);
     GFT_RUN(test_bad_input);
+    GFT_RUN(test_frame_invariance);
     GFT_RUN(test_thesis_route_sec33);
     GFT_RUN(test_printed_h_is_singular);
     return gft_summary("test_tangent");
