@@ -1489,42 +1489,127 @@ GF__PRIVATE gf_status gf__la_band_lu(gf_fem_matrix *m, gf_fem_factor_info *f) {
      U(i,j) = A(i,j) - sum_k L(i,k) U(k,j),             first[j] <= i <= j,
      L(j,i) = (A(j,i) - sum_k L(j,k) U(k,i)) / U(i,i),  first[j] <= i < j,
    k over max(first[i], first[j]) .. i-1: the overlap of the two envelopes. Both sums run over
-   contiguous memory (column i of U / row i of L share the offsets of column j): no index
-   arithmetic in the inner loop, and the loops stay inside the envelope. */
+   contiguous memory (column i of U and row i of L share the offsets): no index arithmetic in the
+   inner loop, and every loop stays inside the envelope.
+   Speed: GF__SKY_BLOCK consecutive columns are computed together for the rows above them, so
+   each column i of U / row i of L is loaded once per block instead of once per column (the
+   envelope of a big mesh does not fit in cache: this cuts the memory traffic by the block size),
+   with 2 x GF__SKY_BLOCK independent sums in flight. The block's own small triangle is then
+   done column by column. */
+#define GF__SKY_BLOCK 4
+
+/* U(i,j) and L(j,i) of one column j from the overlap k0..i-1; dinv = 1/U(i,i). */
+GF__PRIVATE void gf__la_lu_pair(const gf_real *ui, const gf_real *li, gf_real *uj, gf_real *lj,
+                                int k0, int i, gf_real dinv) {
+    gf_real su0 = GF_R(0.0), su1 = GF_R(0.0), sl0 = GF_R(0.0), sl1 = GF_R(0.0);
+    int k;
+    for (k = k0; k + 2 <= i; k += 2) {
+        su0 += li[k] * uj[k];
+        sl0 += lj[k] * ui[k];
+        su1 += li[k + 1] * uj[k + 1];
+        sl1 += lj[k + 1] * ui[k + 1];
+    }
+    if (k < i) {
+        su0 += li[k] * uj[k];
+        sl0 += lj[k] * ui[k];
+    }
+    uj[i] -= su0 + su1;
+    lj[i] = (lj[i] - (sl0 + sl1)) * dinv;
+}
+
 GF__PRIVATE gf_status gf__la_sky_lu(gf_fem_matrix *m, gf_fem_factor_info *f) {
-    int n = m->n, i, j;
+    int n = m->n, i, j0, b;
     const int *first = m->first;
     const size_t *off = m->off;
     gf_real *u = m->u, *l = m->l;
     double flops = 0.0;
-    for (j = 0; j < n; ++j) {
-        int fj = first[j];
-        gf_real *uj = u + off[j], *lj = l + off[j];
-        gf_status st;
-        if (fj < j) lj[fj] /= u[off[fj] + (size_t)fj];
-        for (i = fj + 1; i < j; ++i) {
-            int fi = first[i], k0 = fi > fj ? fi : fj, len = i - k0, k;
-            const gf_real *ui = u + off[i], *li = l + off[i];
-            gf_real su0 = GF_R(0.0), su1 = GF_R(0.0), sl0 = GF_R(0.0), sl1 = GF_R(0.0);
-            /* the two dot products share k: four streams, one loop */
-            for (k = k0; k + 2 <= i; k += 2) {
-                su0 += li[k] * uj[k];
-                sl0 += lj[k] * ui[k];
-                su1 += li[k + 1] * uj[k + 1];
-                sl1 += lj[k + 1] * ui[k + 1];
-            }
-            if (k < i) {
-                su0 += li[k] * uj[k];
-                sl0 += lj[k] * ui[k];
-            }
-            uj[i] -= su0 + su1;
-            lj[i] = (lj[i] - (sl0 + sl1)) / ui[i];
-            flops += 4.0 * (double)len + 1.0;
+    gf_status st;
+    for (j0 = 0; j0 < n; j0 += GF__SKY_BLOCK) {
+        int nb = n - j0 < GF__SKY_BLOCK ? n - j0 : GF__SKY_BLOCK, fb[GF__SKY_BLOCK], fmin, fmax;
+        gf_real *ub[GF__SKY_BLOCK], *lb[GF__SKY_BLOCK];
+        fmin = fmax = first[j0];
+        for (b = 0; b < nb; ++b) {
+            fb[b] = first[j0 + b];
+            ub[b] = u + off[j0 + b];
+            lb[b] = l + off[j0 + b];
+            if (fb[b] < fmin) fmin = fb[b];
+            if (fb[b] > fmax) fmax = fb[b];
         }
-        uj[j] -= gf__la_dot(lj + fj, uj + fj, j - fj);
-        flops += 2.0 * (double)(j - fj);
-        st = gf__la_pivot(m, f, j, uj[j]);
-        if (st != GF_OK) return st;
+        /* rows above the block */
+        for (i = fmin; i < j0; ++i) {
+            int fi = first[i];
+            const gf_real *ui = u + off[i], *li = l + off[i];
+            gf_real dinv = GF_R(1.0) / ui[i];
+            if (nb == 4 && i >= fmax) { /* all four columns reach row i: one pass over col i */
+                gf_real *u0 = ub[0], *u1 = ub[1], *u2 = ub[2], *u3 = ub[3];
+                gf_real *l0 = lb[0], *l1 = lb[1], *l2 = lb[2], *l3 = lb[3];
+                int s0 = fi > fb[0] ? fi : fb[0], s1 = fi > fb[1] ? fi : fb[1];
+                int s2 = fi > fb[2] ? fi : fb[2], s3 = fi > fb[3] ? fi : fb[3], S = s0, k;
+                gf_real su0 = GF_R(0.0), su1 = GF_R(0.0), su2 = GF_R(0.0), su3 = GF_R(0.0);
+                gf_real sl0 = GF_R(0.0), sl1 = GF_R(0.0), sl2 = GF_R(0.0), sl3 = GF_R(0.0);
+                if (s1 > S) S = s1;
+                if (s2 > S) S = s2;
+                if (s3 > S) S = s3;
+                for (k = S; k < i; ++k) { /* common overlap */
+                    gf_real a = li[k], c = ui[k];
+                    su0 += a * u0[k];
+                    sl0 += l0[k] * c;
+                    su1 += a * u1[k];
+                    sl1 += l1[k] * c;
+                    su2 += a * u2[k];
+                    sl2 += l2[k] * c;
+                    su3 += a * u3[k];
+                    sl3 += l3[k] * c;
+                }
+                /* columns that start higher than the others: their extra part alone */
+                if (s0 < S) {
+                    su0 += gf__la_dot(li + s0, u0 + s0, S - s0);
+                    sl0 += gf__la_dot(l0 + s0, ui + s0, S - s0);
+                }
+                if (s1 < S) {
+                    su1 += gf__la_dot(li + s1, u1 + s1, S - s1);
+                    sl1 += gf__la_dot(l1 + s1, ui + s1, S - s1);
+                }
+                if (s2 < S) {
+                    su2 += gf__la_dot(li + s2, u2 + s2, S - s2);
+                    sl2 += gf__la_dot(l2 + s2, ui + s2, S - s2);
+                }
+                if (s3 < S) {
+                    su3 += gf__la_dot(li + s3, u3 + s3, S - s3);
+                    sl3 += gf__la_dot(l3 + s3, ui + s3, S - s3);
+                }
+                u0[i] -= su0;
+                u1[i] -= su1;
+                u2[i] -= su2;
+                u3[i] -= su3;
+                l0[i] = (l0[i] - sl0) * dinv;
+                l1[i] = (l1[i] - sl1) * dinv;
+                l2[i] = (l2[i] - sl2) * dinv;
+                l3[i] = (l3[i] - sl3) * dinv;
+                flops += 4.0 * (double)(4 * i - s0 - s1 - s2 - s3) + 4.0;
+            } else {
+                for (b = 0; b < nb; ++b)
+                    if (i >= fb[b]) {
+                        int k0 = fi > fb[b] ? fi : fb[b];
+                        gf__la_lu_pair(ui, li, ub[b], lb[b], k0, i, dinv);
+                        flops += 4.0 * (double)(i - k0) + 1.0;
+                    }
+            }
+        }
+        /* the block's own triangle, column by column, then each pivot */
+        for (b = 0; b < nb; ++b) {
+            int j = j0 + b;
+            for (i = fb[b] > j0 ? fb[b] : j0; i < j; ++i) {
+                int fi = first[i], k0 = fi > fb[b] ? fi : fb[b];
+                const gf_real *ui = u + off[i];
+                gf__la_lu_pair(ui, l + off[i], ub[b], lb[b], k0, i, GF_R(1.0) / ui[i]);
+                flops += 4.0 * (double)(i - k0) + 1.0;
+            }
+            ub[b][j] -= gf__la_dot(lb[b] + fb[b], ub[b] + fb[b], j - fb[b]);
+            flops += 2.0 * (double)(j - fb[b]);
+            st = gf__la_pivot(m, f, j, ub[b][j]);
+            if (st != GF_OK) return st;
+        }
     }
     f->flops = flops;
     {
@@ -1540,35 +1625,85 @@ GF__PRIVATE gf_status gf__la_sky_lu(gf_fem_matrix *m, gf_fem_factor_info *f) {
 /* Skyline LDL^T (active column, Bathe's COLSOL): for column j
      g_ij = A(i,j) - sum_k L(k,i) g_kj,  first[j] < i < j   (column j keeps g while it grows)
      L(i,j) = g_ij / d_i,  d_j = A(j,j) - sum_i L(i,j) g_ij.
-   Column i holds L^T (unit, above its diagonal) and d_i on the diagonal. */
+   Column i holds L^T (unit, above its diagonal) and d_i on the diagonal. Blocked like the LU:
+   the rows above a block of GF__SKY_BLOCK columns are done for all of them in one pass. */
 GF__PRIVATE gf_status gf__la_sky_ldlt(gf_fem_matrix *m, gf_fem_factor_info *f) {
-    int n = m->n, i, j;
+    int n = m->n, i, j0, b;
     const int *first = m->first;
     const size_t *off = m->off;
     gf_real *u = m->u;
     double flops = 0.0;
     gf_real gmax = GF_R(0.0);
-    for (j = 0; j < n; ++j) {
-        int fj = first[j];
-        gf_real *uj = u + off[j], d;
-        gf_status st;
-        for (i = fj + 1; i < j; ++i) {
-            int fi = first[i], k0 = fi > fj ? fi : fj;
-            uj[i] -= gf__la_dot(u + off[i] + (size_t)k0, uj + k0, i - k0);
-            flops += 2.0 * (double)(i - k0);
+    gf_status st;
+    for (j0 = 0; j0 < n; j0 += GF__SKY_BLOCK) {
+        int nb = n - j0 < GF__SKY_BLOCK ? n - j0 : GF__SKY_BLOCK, fb[GF__SKY_BLOCK], fmin, fmax;
+        gf_real *ub[GF__SKY_BLOCK];
+        fmin = fmax = first[j0];
+        for (b = 0; b < nb; ++b) {
+            fb[b] = first[j0 + b];
+            ub[b] = u + off[j0 + b];
+            if (fb[b] < fmin) fmin = fb[b];
+            if (fb[b] > fmax) fmax = fb[b];
         }
-        d = uj[j];
-        for (i = fj; i < j; ++i) {
-            gf_real g = uj[i], lij = g / u[off[i] + (size_t)i];
-            if (GF_FABS(g) > gmax) gmax = GF_FABS(g);
-            uj[i] = lij;
-            d -= lij * g;
+        /* rows above the block: g_ij; row fb[b] itself needs no sum */
+        for (i = fmin + 1; i < j0; ++i) {
+            int fi = first[i];
+            const gf_real *ui = u + off[i];
+            if (nb == 4 && i > fmax) {
+                gf_real *u0 = ub[0], *u1 = ub[1], *u2 = ub[2], *u3 = ub[3];
+                int s0 = fi > fb[0] ? fi : fb[0], s1 = fi > fb[1] ? fi : fb[1];
+                int s2 = fi > fb[2] ? fi : fb[2], s3 = fi > fb[3] ? fi : fb[3], S = s0, k;
+                gf_real g0 = GF_R(0.0), g1 = GF_R(0.0), g2 = GF_R(0.0), g3 = GF_R(0.0);
+                if (s1 > S) S = s1;
+                if (s2 > S) S = s2;
+                if (s3 > S) S = s3;
+                for (k = S; k < i; ++k) {
+                    gf_real c = ui[k];
+                    g0 += c * u0[k];
+                    g1 += c * u1[k];
+                    g2 += c * u2[k];
+                    g3 += c * u3[k];
+                }
+                if (s0 < S) g0 += gf__la_dot(ui + s0, u0 + s0, S - s0);
+                if (s1 < S) g1 += gf__la_dot(ui + s1, u1 + s1, S - s1);
+                if (s2 < S) g2 += gf__la_dot(ui + s2, u2 + s2, S - s2);
+                if (s3 < S) g3 += gf__la_dot(ui + s3, u3 + s3, S - s3);
+                u0[i] -= g0;
+                u1[i] -= g1;
+                u2[i] -= g2;
+                u3[i] -= g3;
+                flops += 2.0 * (double)(4 * i - s0 - s1 - s2 - s3);
+            } else {
+                for (b = 0; b < nb; ++b)
+                    if (i > fb[b]) {
+                        int k0 = fi > fb[b] ? fi : fb[b];
+                        ub[b][i] -= gf__la_dot(ui + k0, ub[b] + k0, i - k0);
+                        flops += 2.0 * (double)(i - k0);
+                    }
+            }
         }
-        flops += 3.0 * (double)(j - fj);
-        uj[j] = d;
-        if (GF_FABS(d) > gmax) gmax = GF_FABS(d);
-        st = gf__la_pivot(m, f, j, d);
-        if (st != GF_OK) return st;
+        /* the block's own triangle, then each column's normalisation and pivot */
+        for (b = 0; b < nb; ++b) {
+            int j = j0 + b, i0 = fb[b] + 1 > j0 ? fb[b] + 1 : j0;
+            gf_real *uj = ub[b], d;
+            for (i = i0; i < j; ++i) {
+                int fi = first[i], k0 = fi > fb[b] ? fi : fb[b];
+                uj[i] -= gf__la_dot(u + off[i] + (size_t)k0, uj + k0, i - k0);
+                flops += 2.0 * (double)(i - k0);
+            }
+            d = uj[j];
+            for (i = fb[b]; i < j; ++i) {
+                gf_real g = uj[i], lij = g / u[off[i] + (size_t)i];
+                if (GF_FABS(g) > gmax) gmax = GF_FABS(g);
+                uj[i] = lij;
+                d -= lij * g;
+            }
+            flops += 3.0 * (double)(j - fb[b]);
+            uj[j] = d;
+            if (GF_FABS(d) > gmax) gmax = GF_FABS(d);
+            st = gf__la_pivot(m, f, j, d);
+            if (st != GF_OK) return st;
+        }
     }
     f->flops = flops;
     f->growth = f->anorm > GF_R(0.0) ? gmax / f->anorm : GF_R(0.0);
