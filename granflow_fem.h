@@ -719,6 +719,7 @@ typedef struct gf_fem_discharge {
     gf_fem_discharge_config cfg; /* resolved */
     int ndof;                    /* equations (open-outlet numbering) */
     gf_real t;                   /* time (s): -settle_time at the start, 0 at the opening */
+    gf_real h_last;              /* size of the last accepted (sub)step (s) */
     int opened;                  /* 1 once the outlet has opened */
     /* state (after each accepted step) */
     gf_real *v;                  /* 2 nnodes velocities (x, y) (m/s) */
@@ -4942,6 +4943,7 @@ GF__PRIVATE void gf__fem_dis_accept(gf_fem_discharge *d, gf_real h, int open_now
     d->step_change = den > GF_R(0.0) ? GF_SQRT(num / den) : GF_R(0.0);
     d->at_rest_ = rest;
     d->t += h;
+    d->h_last = h;
     d->steps++;
     if (open_now) d->opened = 1;
     gf__fem_dis_flags(d);

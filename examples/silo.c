@@ -8,12 +8,14 @@
    (double shearing, sec. 3.3) filling by load steps and modified Newton-Raphson.
    Prints a CSV header and one data line (elements, dofs, iterations, plastic points, the largest
    wall pressure, seconds, ...); with --out DIR writes wall.csv, fields.vtk, wall_pressure.svg.
-   --discharge (issue 7) is not implemented yet and is rejected.
+   build/silo --discharge [options] [--dt S --t-end S --ramp S --probe-every K] [--out DIR]: the
+   dynamic discharge (issue 7, examples/silo_discharge.h): one CSV line, wall_t.csv, probes.csv.
 
    Compile: cc -O2 -I. examples/silo.c -o build/silo -lm */
 #define GRANFLOW_IMPLEMENTATION
 #include "granflow_fem.h"
 #include "gf_io.h"
+#include "silo_discharge.h"
 #include <math.h>
 
 static void usage(FILE *f) {
@@ -22,8 +24,8 @@ static void usage(FILE *f) {
             "  The static filling state of a plane-strain silo (thesis ch. 5): bin over a wedge\n"
             "  hopper, half mesh, Q4 elements, Coulomb wall friction, closed outlet.\n"
             "mode:\n"
-            "  --static               static filling (default; the only mode so far)\n"
-            "  --discharge            dynamic discharge: NOT IMPLEMENTED YET (issue 7), rejected\n"
+            "  --static               static filling (default)\n"
+            "  --discharge            dynamic discharge from the settled static state (below)\n"
             "geometry (m, degrees):\n"
             "  --half-width B         bin half-width b > 0 (default 2)\n"
             "  --bin-height H         bin height > 0 (default 8)\n"
@@ -69,6 +71,7 @@ static void usage(FILE *f) {
             "  carries no friction and is listed as slip.\n"
             "seconds = processor time of mesh + assembly + solve. Errors: stderr, exit status 1\n"
             "(bad computation) or 2 (bad command line), no data line.\n");
+    silo_dis_usage(f);
 }
 
 typedef struct opts {
@@ -76,6 +79,7 @@ typedef struct opts {
     gf_fem_static_params par;
     gf_fem_static_config cfg;
     const char *out;
+    silo_dis_opts dis;
 } opts;
 
 /* 1 = go on, 0 = --help printed, -1 = error */
@@ -87,6 +91,7 @@ static int parse(int argc, char **argv, opts *o) {
     o->par = gf_fem_static_params_defaults();
     memset(&o->cfg, 0, sizeof(o->cfg));
     o->out = NULL;
+    silo_dis_defaults(&o->dis);
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
         if (gfio_is(a, "--help") || gfio_is(a, "-h")) {
@@ -94,11 +99,6 @@ static int parse(int argc, char **argv, opts *o) {
             return 0;
         }
         if (gfio_is(a, "--static")) continue;
-        if (gfio_is(a, "--discharge")) {
-            fprintf(stderr, "error: --discharge is not implemented yet (issue 7: dynamic "
-                            "discharge); only --static is available\n");
-            return -1;
-        }
         if (gfio_is(a, "--elastic")) {
             o->par.elastic = 1;
             continue;
@@ -158,6 +158,10 @@ static int parse(int argc, char **argv, opts *o) {
             continue;
         }
         if ((r = gfio_arg_string(argc, argv, &i, "--out", &o->out)) != 0) {
+            if (r < 0) return -1;
+            continue;
+        }
+        if ((r = silo_dis_parse(argc, argv, &i, &o->dis)) != 0) {
             if (r < 0) return -1;
             continue;
         }
@@ -307,6 +311,18 @@ int main(int argc, char **argv) {
     int r = parse(argc, argv, &o), w, nslip = 0, nstick = 0;
     if (r == 0) return 0;
     if (r < 0) return 2;
+    if (o.dis.on) { /* issue 7: examples/silo_discharge.h */
+        silo_dis_result dr;
+        int rc = silo_dis_run(&o.geo, &o.par, &o.cfg, &o.dis, o.out != NULL, o.out, &dr);
+        if (rc == 0 && o.out && silo_dis_svgs(o.out, &dr, "build/silo --discharge")) rc = 1;
+        if (rc == 0) {
+            silo_dis_header(stdout);
+            silo_dis_line(stdout, &dr);
+            if (o.out) fprintf(stderr, "wrote %s/wall_t.csv, probes.csv, flow.csv, *.vtk, *.svg\n", o.out);
+        }
+        silo_dis_free(&dr);
+        return rc;
+    }
     t0 = gfio_seconds();
     st = gf_fem_mesh_silo_create(&o.geo, NULL, &m);
     if (st != GF_OK) {

@@ -1,8 +1,9 @@
 #!/bin/sh
 # build/silo command line (issue 6): the default scene prints a CSV header with the promised
 # columns and exactly one data line; --out writes wall.csv (y_m,sigma_n_Pa,sigma_t_Pa,state),
-# fields.vtk and an SVG; --help documents every flag; bad input and --discharge (not yet
-# implemented, issue 7) go to stderr with a non-zero exit and no data line; the three storages
+# fields.vtk and an SVG; --help documents every flag; bad input (also a bad --discharge flag;
+# the discharge mode itself: check_silo_discharge_cli.sh) goes to stderr with a non-zero exit and
+# no data line; the three storages
 # print the same wall pressure.
 cd "$(dirname "$0")/.." || exit 2
 B=build/tests/silo_cli
@@ -62,7 +63,7 @@ done
 
 # bad input: non-zero exit, message on stderr, nothing on stdout
 for args in "--mu-w -0.1" "--E 0" "--poisson 0.5" "--outlet-half-width 3" "--nx 0" "--rho nan" \
-            "--hopper-angle 95" "--discharge" "--bogus" "--nx" "--storage lu" "--phi 30 --dilatancy 40" "--anderson 0"; do
+            "--hopper-angle 95" "--discharge --dt 0" "--bogus" "--nx" "--storage lu" "--phi 30 --dilatancy 40" "--anderson 0"; do
   # shellcheck disable=SC2086
   $EXE $args > $B/bad.out 2> $B/bad.err; rc=$?
   if [ $rc -ne 0 ] && [ ! -s $B/bad.out ] && [ -s $B/bad.err ]; then ok "rejects '$args'"

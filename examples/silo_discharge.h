@@ -1,0 +1,460 @@
+/* silo_discharge.h - the discharge mode shared by examples/silo.c (--discharge) and
+   examples/silo_study.c: run the static filling, settle, open the outlet, record probes and wall
+   profiles, write wall_t.csv, probes.csv, flow.csv, VTK snapshots and SVG plots. Example code
+   (static functions), not part of the kit. Needs granflow_fem.h (with the implementation) and
+   gf_io.h included before it. */
+#ifndef SILO_DISCHARGE_H
+#define SILO_DISCHARGE_H
+#include <math.h>
+#include <stdlib.h>
+
+typedef struct silo_dis_opts {
+    int on;                      /* --discharge given */
+    gf_fem_discharge_params par; /* viscosity, ramp, settle */
+    gf_fem_discharge_config cfg; /* dt, friction model, ... */
+    double t_end;                /* s after the opening */
+    int probe_every;             /* probes.csv row every K steps */
+    int snapshots;               /* wall profiles / VTK snapshots after the opening */
+    int no_vtk;
+} silo_dis_opts;
+
+GFIO_FN void silo_dis_defaults(silo_dis_opts *o) {
+    memset(o, 0, sizeof *o);
+    o->par = gf_fem_discharge_params_defaults();
+    o->cfg.dt = 1e-3;
+    o->t_end = 2.0;
+    o->probe_every = 1;
+    o->snapshots = 10;
+}
+
+GFIO_FN void silo_dis_usage(FILE *f) {
+    fprintf(f,
+            "discharge (--discharge; thesis sec. 5.6-5.7; geometry and material flags as above):\n"
+            "  --dt S                 time step s, (0, 1] (default 1e-3); failed steps are cut\n"
+            "                         back down to dt/1024, then the run stops with a status\n"
+            "  --t-end S              simulated time after the opening s, > 0 (default 2)\n"
+            "  --ramp S               outlet forces fall linearly to zero over S s, >= 0 (0.2)\n"
+            "  --settle S             closed-outlet dynamic steps before the opening s, >= 0 (0.1)\n"
+            "  --viscosity MU         viscosity of (5.3) Pa s, >= 0 (Table 5.2: 1000)\n"
+            "  --friction M           exact (Coulomb stick/slip/open, default) | smooth\n"
+            "                         (sign(v_t) ~ v_t/sqrt(v_t^2 + eps^2), eps = --smooth-v)\n"
+            "  --smooth-v V           regularisation velocity m/s, > 0 (default 1e-3)\n"
+            "  --probe-every K        a probes.csv row every K steps, >= 1 (default 1)\n"
+            "  --snapshots N          wall profiles and VTK snapshots after the opening (10)\n"
+            "  --no-vtk               no VTK snapshots with --out\n"
+            "  In discharge mode --nh 0 (the default) means hopper rows about twice as tall as\n"
+            "  the outlet elements are wide (nh = ceil(nx h_hopper / (2 r_outlet))): coarser\n"
+            "  hopper rows let the discrete system arch elastically over the outlet and stop.\n"
+            "  The mesh is fixed and the silo stays full: the top is a free surface the material\n"
+            "  crosses (top_inflow vs outlet_flow shows the imbalance of the fixed-mesh model).\n"
+            "discharge stdout: a CSV header and one data line\n"
+            "  elements,dofs,steps,newton_iterations,max_wall_sigma_n_Pa,outlet_flow_m2_s,seconds,\n"
+            "  factorizations,cutbacks,contact_passes,top_inflow_m2_s,sigma_n_transition_Pa,\n"
+            "  sigma_n_outlet_Pa,sigma_n_transition_static_Pa,sigma_n_outlet_static_Pa,\n"
+            "  plastic_points,residual,unsettled_steps\n"
+            "  flows are over the half mesh (the symmetric silo discharges twice), means over the\n"
+            "  last 10%% of the steps (the plastic flow is noisy step to step); the probes are the\n"
+            "  hopper wall node just below the transition and the one next to the outlet, at t-end;\n"
+            "  max_wall_sigma_n_Pa = the largest wall pressure over the whole run.\n"
+            "discharge --out DIR: wall_t.csv (t_s,y_m,x_m,sigma_n_Pa,sigma_t_Pa,v_t_m_s,state at\n"
+            "  the static start and the snapshot times), probes.csv (t_s,sigma_n_transition_Pa,\n"
+            "  sigma_n_outlet_Pa), flow.csv (t_s,outlet_flow_m2_s,top_inflow_m2_s),\n"
+            "  fields_NN.vtk, wall_pressure_t.svg (Figs 5.9-5.11), probes.svg (Figs 5.12-5.13).\n");
+}
+
+/* 1 = consumed, 0 = not a discharge flag, -1 = error (message printed). */
+GFIO_FN int silo_dis_parse(int argc, char **argv, int *i, silo_dis_opts *o) {
+    static const char *const models[] = {"exact", "smooth", NULL};
+    double v;
+    int r, k;
+    const char *a = argv[*i];
+    if (gfio_is(a, "--discharge")) {
+        o->on = 1;
+        return 1;
+    }
+    if (gfio_is(a, "--no-vtk")) {
+        o->no_vtk = 1;
+        return 1;
+    }
+#define SILO_DIS_DBL(flag, lo, olo, hi, ohi, target)                                           \
+    if ((r = gfio_arg_double(argc, argv, i, flag, lo, olo, hi, ohi, &v)) != 0) {               \
+        if (r < 0) return -1;                                                                  \
+        target;                                                                                \
+        return 1;                                                                              \
+    }
+    SILO_DIS_DBL("--dt", 0, 1, 1, 0, o->cfg.dt = (gf_real)v)
+    SILO_DIS_DBL("--t-end", 0, 1, 1e4, 0, o->t_end = v)
+    SILO_DIS_DBL("--ramp", 0, 0, 1e4, 0, o->par.ramp_time = (gf_real)v)
+    SILO_DIS_DBL("--settle", 0, 0, 1e4, 0, o->par.settle_time = (gf_real)v)
+    SILO_DIS_DBL("--viscosity", 0, 0, 1e12, 0, o->par.viscosity = (gf_real)v)
+    SILO_DIS_DBL("--smooth-v", 0, 1, 1e3, 0, o->cfg.smooth_v = (gf_real)v)
+#undef SILO_DIS_DBL
+    if ((r = gfio_arg_int(argc, argv, i, "--probe-every", 1, 100000000, &o->probe_every)) != 0)
+        return r < 0 ? -1 : 1;
+    if ((r = gfio_arg_int(argc, argv, i, "--snapshots", 1, 1000, &o->snapshots)) != 0)
+        return r < 0 ? -1 : 1;
+    if ((r = gfio_arg_choice(argc, argv, i, "--friction", models, &k)) != 0) {
+        if (r < 0) return -1;
+        o->cfg.friction = k ? GF_FEM_FRICTION_SMOOTH : GF_FEM_FRICTION_EXACT;
+        return 1;
+    }
+    return 0;
+}
+
+/* The discharge default of the hopper rows (see the usage text). */
+GFIO_FN void silo_dis_geometry(gf_fem_silo_geometry *g) {
+    if (g->nh == 0 && g->hopper_angle > 0 && g->outlet_half_width > 0) {
+        double hh = (double)((g->half_width - g->outlet_half_width) / tan((double)g->hopper_angle));
+        double n = ceil((double)g->nx * hh / (2.0 * (double)g->outlet_half_width));
+        g->nh = n < 1 ? 1 : n > 20000 ? 20000 : (int)n;
+    }
+}
+
+typedef struct silo_dis_result {
+    int elements, dofs, nwall, steps, iterations, factorizations, cutbacks, passes, plastic;
+    int unsettled;
+    double max_sigma_n, outlet_flow, top_flow, p_tr, p_out, p_tr0, p_out0, residual, seconds;
+    /* histories (only with record != 0) */
+    int nrow, caprow;
+    double *row; /* nrow x 5: t, p_tr, p_out, q, top */
+    int nsnap;
+    double *snap_t, *snap_sn, *wall_y; /* nsnap, nsnap x nwall, nwall */
+    unsigned *wall_tag;
+} silo_dis_result;
+
+GFIO_FN void silo_dis_free(silo_dis_result *r) {
+    free(r->row);
+    free(r->snap_t);
+    free(r->snap_sn);
+    free(r->wall_y);
+    free(r->wall_tag);
+    memset(r, 0, sizeof *r);
+}
+
+static const char *silo_dis_state(int s) {
+    return s == GF_FEM_WALL_STICK ? "adhesion" : s == GF_FEM_WALL_SLIP ? "slip" : "open";
+}
+
+GFIO_FN int silo_dis_vtk(const char *dir, int k, const gf_fem_discharge *d) {
+    const gf_fem_mesh *m = d->mesh;
+    int nn = m->nnodes, ne = m->nelems, i, c;
+    double *buf = (double *)malloc(sizeof(double) * (size_t)(4 * nn + 5 * ne));
+    char name[64];
+    gfio_vtk v;
+    FILE *f;
+    if (!buf) return -1;
+    for (i = 0; i < nn; i++) {
+        buf[i] = (double)m->x[i];
+        buf[nn + i] = (double)m->y[i];
+        buf[2 * nn + i] = (double)d->v[2 * i];
+        buf[3 * nn + i] = (double)d->v[2 * i + 1];
+    }
+    for (i = 0; i < ne; i++) {
+        const gf_real *s = d->sigma + 27 * i + 12; /* centroid = Gauss point 4 */
+        int pl = 0, g;
+        for (g = 0; g < 9; g++) pl += d->plastic[9 * i + g];
+        for (c = 0; c < 3; c++) buf[4 * nn + c * ne + i] = (double)s[c];
+        buf[4 * nn + 3 * ne + i] = -0.5 * (double)(s[0] + s[1]);
+        buf[4 * nn + 4 * ne + i] = pl / 9.0;
+    }
+    snprintf(name, sizeof name, "fields_%02d.vtk", k);
+    f = gfio_open(dir, name);
+    if (!f) {
+        free(buf);
+        return -1;
+    }
+    snprintf(name, sizeof name, "granflow silo discharge t = %.6g s (SI, tension +)", (double)d->t);
+    gfio_vtk_begin(&v, f, name, nn, buf, buf + nn);
+    gfio_vtk_cells(&v, ne, 4, m->elem, GFIO_VTK_QUAD);
+    gfio_vtk_point_vectors(&v, "velocity_m_s", buf + 2 * nn, buf + 3 * nn);
+    gfio_vtk_cell_scalars(&v, "sigma_xx_Pa", buf + 4 * nn);
+    gfio_vtk_cell_scalars(&v, "sigma_yy_Pa", buf + 4 * nn + ne);
+    gfio_vtk_cell_scalars(&v, "sigma_xy_Pa", buf + 4 * nn + 2 * ne);
+    gfio_vtk_cell_scalars(&v, "p_Pa", buf + 4 * nn + 3 * ne);
+    gfio_vtk_cell_scalars(&v, "plastic_fraction", buf + 4 * nn + 4 * ne);
+    free(buf);
+    return gfio_close(f);
+}
+
+GFIO_FN void silo_dis_wall_rows(FILE *f, const gf_fem_discharge *d) {
+    int w;
+    for (w = 0; w < d->nwall; w++) {
+        int n = d->wall_node[w];
+        gfio_num(f, (double)d->t);
+        gfio_csv_num(f, (double)d->mesh->y[n]);
+        gfio_csv_num(f, (double)d->mesh->x[n]);
+        gfio_csv_num(f, (double)d->wall_sigma_n[w]);
+        gfio_csv_num(f, (double)d->wall_sigma_t[w]);
+        gfio_csv_num(f, (double)d->wall_vt[w]);
+        gfio_csv_str(f, silo_dis_state(d->wall_state[w]));
+        fputc('\n', f);
+    }
+}
+
+GFIO_FN int silo_dis_snapshot(silo_dis_result *r, const gf_fem_discharge *d, FILE *wall_csv,
+                              const char *dir, int vtk) {
+    int w;
+    r->snap_t[r->nsnap] = (double)d->t;
+    for (w = 0; w < d->nwall; w++) r->snap_sn[(size_t)r->nsnap * (size_t)d->nwall + (size_t)w] =
+        (double)d->wall_sigma_n[w];
+    if (wall_csv) silo_dis_wall_rows(wall_csv, d);
+    if (dir && vtk && silo_dis_vtk(dir, r->nsnap, d)) return -1;
+    r->nsnap++;
+    return 0;
+}
+
+/* Static filling, settle, discharge to o->t_end. record: keep histories (for --out / plots);
+   dir: write the files there (NULL: none). Returns 0, 1 on a computation error (message on
+   stderr). */
+GFIO_FN int silo_dis_run(const gf_fem_silo_geometry *geo_in, const gf_fem_static_params *par,
+                         const gf_fem_static_config *scfg, const silo_dis_opts *o, int record,
+                         const char *dir, silo_dis_result *r) {
+    gf_fem_silo_geometry geo = *geo_in;
+    gf_fem_mesh m;
+    gf_fem_static s;
+    gf_fem_discharge d;
+    gf_status st;
+    FILE *wall_csv = NULL, *probes = NULL, *flow = NULL;
+    double t0 = gfio_seconds(), next_snap, qsum = 0, tsum = 0;
+    int rc = 1, w, nstep, tail, k, total;
+    memset(r, 0, sizeof *r);
+    silo_dis_geometry(&geo);
+    st = gf_fem_mesh_silo_create(&geo, NULL, &m);
+    if (st != GF_OK) {
+        fprintf(stderr, "error: mesh: %s: %s\n", gf_status_string(st), m.why);
+        return 1;
+    }
+    st = gf_fem_static_create(&m, par, scfg, NULL, &s);
+    if (st == GF_OK) st = gf_fem_static_solve(&s);
+    if (st != GF_OK) {
+        fprintf(stderr, "error: static filling: %s: %s\n", gf_status_string(st), s.why);
+        gf_fem_static_destroy(&s);
+        gf_fem_mesh_destroy(&m);
+        return 1;
+    }
+    st = gf_fem_discharge_create(&s, &o->par, &o->cfg, NULL, &d);
+    if (st != GF_OK) {
+        fprintf(stderr, "error: discharge solver: %s: %s\n", gf_status_string(st), d.why);
+        gf_fem_static_destroy(&s);
+        gf_fem_mesh_destroy(&m);
+        return 1;
+    }
+    r->elements = m.nelems;
+    r->dofs = d.ndof;
+    r->nwall = d.nwall;
+    r->p_tr0 = (double)d.probe_sigma_n[0];
+    r->p_out0 = (double)d.probe_sigma_n[1];
+    nstep = (int)ceil(o->t_end / (double)d.cfg.dt - 1e-9);
+    total = nstep;
+    tail = nstep / 10 > 0 ? nstep / 10 : 1;
+    if (record) {
+        r->caprow = total / (o->probe_every > 0 ? o->probe_every : 1) + 4;
+        r->row = (double *)malloc(sizeof(double) * 5 * (size_t)r->caprow);
+        r->snap_t = (double *)malloc(sizeof(double) * (size_t)(o->snapshots + 3));
+        r->snap_sn = (double *)malloc(sizeof(double) * (size_t)(o->snapshots + 3) * (size_t)(d.nwall + 1));
+        r->wall_y = (double *)malloc(sizeof(double) * (size_t)(d.nwall + 1));
+        r->wall_tag = (unsigned *)malloc(sizeof(unsigned) * (size_t)(d.nwall + 1));
+        if (!r->row || !r->snap_t || !r->snap_sn || !r->wall_y || !r->wall_tag) {
+            fprintf(stderr, "error: out of memory\n");
+            goto done;
+        }
+        for (w = 0; w < d.nwall; w++) {
+            r->wall_y[w] = (double)m.y[d.wall_node[w]];
+            r->wall_tag[w] = m.tag[d.wall_node[w]];
+        }
+    }
+    if (dir) {
+        wall_csv = gfio_open(dir, "wall_t.csv");
+        probes = gfio_open(dir, "probes.csv");
+        flow = gfio_open(dir, "flow.csv");
+        if (!wall_csv || !probes || !flow) goto done;
+        fprintf(wall_csv, "t_s,y_m,x_m,sigma_n_Pa,sigma_t_Pa,v_t_m_s,state\n");
+        fprintf(probes, "t_s,sigma_n_transition_Pa,sigma_n_outlet_Pa\n");
+        fprintf(flow, "t_s,outlet_flow_m2_s,top_inflow_m2_s\n");
+    }
+    r->max_sigma_n = 0;
+    for (w = 0; w < d.nwall; w++)
+        if ((double)d.wall_sigma_n[w] > r->max_sigma_n) r->max_sigma_n = (double)d.wall_sigma_n[w];
+    if (record && silo_dis_snapshot(r, &d, wall_csv, dir, !o->no_vtk)) goto done; /* static */
+    st = gf_fem_discharge_run(&d, 0); /* settle with the outlet closed */
+    if (st != GF_OK) {
+        fprintf(stderr, "error: settling: %s: %s\n", gf_status_string(st), d.why);
+        goto done;
+    }
+    next_snap = o->t_end / o->snapshots;
+    for (k = 0; k <= nstep; k++) {
+        if (k > 0) {
+            double h = o->t_end - (double)d.t;
+            if (h > (double)d.cfg.dt) h = (double)d.cfg.dt;
+            if (h <= 1e-12 * (double)d.cfg.dt) break;
+            st = gf_fem_discharge_step(&d, (gf_real)h);
+            if (st != GF_OK) {
+                fprintf(stderr, "error: discharge at t = %g s: %s: %s\n", (double)d.t,
+                        gf_status_string(st), d.why);
+                goto done;
+            }
+            for (w = 0; w < d.nwall; w++)
+                if ((double)d.wall_sigma_n[w] > r->max_sigma_n)
+                    r->max_sigma_n = (double)d.wall_sigma_n[w];
+            if (k > nstep - tail) {
+                qsum += (double)d.outlet_flow;
+                tsum += (double)d.top_flow;
+            }
+        }
+        if (record && (k % o->probe_every == 0 || k == nstep) && r->nrow < r->caprow) {
+            double *row = r->row + 5 * r->nrow++;
+            row[0] = (double)d.t;
+            row[1] = (double)d.probe_sigma_n[0];
+            row[2] = (double)d.probe_sigma_n[1];
+            row[3] = (double)d.outlet_flow;
+            row[4] = (double)d.top_flow;
+            if (probes) {
+                gfio_csv_row(probes, 3, row);
+                gfio_num(flow, row[0]);
+                gfio_csv_num(flow, row[3]);
+                gfio_csv_num(flow, row[4]);
+                fputc('\n', flow);
+            }
+        }
+        if (record && k > 0 && (double)d.t >= next_snap - 1e-9 && r->nsnap < o->snapshots + 2) {
+            if (silo_dis_snapshot(r, &d, wall_csv, dir, !o->no_vtk)) goto done;
+            next_snap += o->t_end / o->snapshots;
+        }
+    }
+    r->steps = d.steps;
+    r->iterations = d.iterations;
+    r->factorizations = d.factorizations;
+    r->cutbacks = d.cutbacks;
+    r->passes = d.contact_passes;
+    r->plastic = d.plastic_points;
+    r->unsettled = d.unsettled_steps;
+    r->outlet_flow = qsum / tail;
+    r->top_flow = tsum / tail;
+    r->p_tr = (double)d.probe_sigma_n[0];
+    r->p_out = (double)d.probe_sigma_n[1];
+    r->residual = (double)d.residual;
+    rc = 0;
+done:
+    r->seconds = gfio_seconds() - t0;
+    if (wall_csv && gfio_close(wall_csv)) rc = 1;
+    if (probes && gfio_close(probes)) rc = 1;
+    if (flow && gfio_close(flow)) rc = 1;
+    if (dir && (!wall_csv || !probes || !flow)) rc = 1;
+    gf_fem_discharge_destroy(&d);
+    gf_fem_static_destroy(&s);
+    gf_fem_mesh_destroy(&m);
+    return rc;
+}
+
+GFIO_FN void silo_dis_header(FILE *f) {
+    fprintf(f, "elements,dofs,steps,newton_iterations,max_wall_sigma_n_Pa,outlet_flow_m2_s,seconds,"
+               "factorizations,cutbacks,contact_passes,top_inflow_m2_s,sigma_n_transition_Pa,"
+               "sigma_n_outlet_Pa,sigma_n_transition_static_Pa,sigma_n_outlet_static_Pa,"
+               "plastic_points,residual,unsettled_steps\n");
+}
+
+GFIO_FN void silo_dis_line(FILE *f, const silo_dis_result *r) {
+    fprintf(f, "%d,%d,%d,%d,", r->elements, r->dofs, r->steps, r->iterations);
+    gfio_num(f, r->max_sigma_n);
+    gfio_csv_num(f, r->outlet_flow);
+    gfio_csv_num(f, r->seconds);
+    fprintf(f, ",%d,%d,%d", r->factorizations, r->cutbacks, r->passes);
+    gfio_csv_num(f, r->top_flow);
+    gfio_csv_num(f, r->p_tr);
+    gfio_csv_num(f, r->p_out);
+    gfio_csv_num(f, r->p_tr0);
+    gfio_csv_num(f, r->p_out0);
+    fprintf(f, ",%d", r->plastic);
+    gfio_csv_num(f, r->residual);
+    fprintf(f, ",%d\n", r->unsettled);
+}
+
+/* Panel: wall pressure (kPa) vs height at the snapshot times (Figs 5.9-5.11); the static start
+   dashed. */
+GFIO_FN void silo_dis_panel_wall(gfio_svg *g, double left, double top, double w, double h,
+                                 const silo_dis_result *r, const char *title) {
+    double pmax = 1e-9, ymax = 0, *x = (double *)malloc(sizeof(double) * (size_t)(r->nwall + 1));
+    int k, i;
+    char lab[64];
+    if (!x) return;
+    for (k = 0; k < r->nsnap; k++)
+        for (i = 0; i < r->nwall; i++) {
+            double v = r->snap_sn[(size_t)k * (size_t)r->nwall + (size_t)i] / 1000;
+            if (v > pmax) pmax = v;
+        }
+    for (i = 0; i < r->nwall; i++)
+        if (r->wall_y[i] > ymax) ymax = r->wall_y[i];
+    gfio_svg_axes(g, left, top, w, h, 0, pmax * 1.05, 0, ymax, 0, title,
+                  "normal wall pressure (kPa)", "height y (m)");
+    for (k = 0; k < r->nsnap; k++) {
+        for (i = 0; i < r->nwall; i++) x[i] = r->snap_sn[(size_t)k * (size_t)r->nwall + (size_t)i] / 1000;
+        gfio_svg_polyline(g, r->nwall, x, r->wall_y, gfio_color(k), k == 0 ? 2 : 1.3, k == 0);
+        if (k == 0 || k == r->nsnap - 1 || k == r->nsnap / 2) {
+            snprintf(lab, sizeof lab, k == 0 ? "static (t = %.2g s)" : "t = %.2g s", r->snap_t[k]);
+            gfio_svg_legend(g, lab, gfio_color(k), k == 0);
+        }
+    }
+    free(x);
+}
+
+/* Panel: probe pressures vs time (Figs 5.12-5.13). which = 1 transition, 2 outlet. */
+GFIO_FN void silo_dis_panel_probe(gfio_svg *g, double left, double top, double w, double h,
+                                  const silo_dis_result *const *r, const char *const *labels,
+                                  int nres, int which, const char *title) {
+    double pmax = 1e-9, tmin = 0, tmax = 1e-9, *x, *y;
+    int k, i, cap = 0;
+    for (k = 0; k < nres; k++) {
+        if (r[k]->nrow > cap) cap = r[k]->nrow;
+        for (i = 0; i < r[k]->nrow; i++) {
+            double v = r[k]->row[5 * i + which] / 1000;
+            if (v > pmax) pmax = v;
+            if (r[k]->row[5 * i] > tmax) tmax = r[k]->row[5 * i];
+            if (r[k]->row[5 * i] < tmin) tmin = r[k]->row[5 * i];
+        }
+    }
+    x = (double *)malloc(sizeof(double) * (size_t)(cap + 1));
+    y = (double *)malloc(sizeof(double) * (size_t)(cap + 1));
+    if (!x || !y) {
+        free(x);
+        free(y);
+        return;
+    }
+    gfio_svg_axes(g, left, top, w, h, tmin, tmax, 0, pmax * 1.05, 0, title, "time t (s)",
+                  "normal wall pressure (kPa)");
+    for (k = 0; k < nres; k++) {
+        for (i = 0; i < r[k]->nrow; i++) {
+            x[i] = r[k]->row[5 * i];
+            y[i] = r[k]->row[5 * i + which] / 1000;
+        }
+        gfio_svg_polyline(g, r[k]->nrow, x, y, gfio_color(k), 1.5, 0);
+        gfio_svg_legend(g, labels[k], gfio_color(k), 0);
+    }
+    free(x);
+    free(y);
+}
+
+/* wall_pressure_t.svg and probes.svg of one run. */
+GFIO_FN int silo_dis_svgs(const char *dir, const silo_dis_result *r, const char *what) {
+    gfio_svg g;
+    FILE *f = gfio_open(dir, "wall_pressure_t.svg");
+    const silo_dis_result *one[1];
+    const char *lab[1];
+    char title[160];
+    if (!f) return -1;
+    gfio_svg_open(&g, f, 640, 720);
+    snprintf(title, sizeof title, "wall pressure during discharge, %s", what);
+    silo_dis_panel_wall(&g, 0, 0, 640, 720, r, title);
+    gfio_svg_close(&g);
+    if (gfio_close(f)) return -1;
+    f = gfio_open(dir, "probes.svg");
+    if (!f) return -1;
+    one[0] = r;
+    lab[0] = what;
+    gfio_svg_open(&g, f, 1100, 420);
+    silo_dis_panel_probe(&g, 0, 0, 550, 420, one, lab, 1, 1, "hopper wall below the transition");
+    silo_dis_panel_probe(&g, 550, 0, 550, 420, one, lab, 1, 2, "hopper wall near the outlet");
+    gfio_svg_close(&g);
+    return gfio_close(f);
+}
+
+#endif /* SILO_DISCHARGE_H */
