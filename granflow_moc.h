@@ -144,6 +144,9 @@
                      regions do not shrink towards the apex
      GF_ENOCONV      a node solver did not converge within max_iter (region, row, node named)
      GF_ESINGULAR    a degenerate intersection (parallel chords, chord parallel to a boundary)
+     GF_EMESH        characteristics of one family cross (a chord turns back): the data on the
+                     initial curve are incompatible with the boundaries - a stress
+                     discontinuity (sec. 4.8) that this march does not track
      GF_EDOMAIN      a node left the hopper, or p <= 0
      GF_ENONFINITE   a non-finite value appeared
      GF_EUNSUPPORTED velocity from the radial field with nu > 0 ((4.72) is exact for nu = 0 only)
@@ -995,10 +998,16 @@ GF__PRIVATE gf_status gf__moc_region_stress(gf__moc_run *run, const gf__moc_regi
     const gf__moc_k *k = run->k;
     int n = run->n, j, kk, it;
     gf_status st;
+    /* orientation: every chord along a row runs the way the initial curve runs, every f-chord
+       the way the first boundary chord runs; a chord turning back means the characteristics of
+       one family cross (overlapping fields: a stress discontinuity, sec. 4.8) */
+    gf_real so_sign = GF__MOC_W(run, 0, 1)->so, sf_sign = GF_R(0.0);
     for (j = 1; j <= n; j++) {
         gf__moc_wn R;
         memset(&R, 0, sizeof R);
         st = gf__moc_boundary_node(k, rg, GF__MOC_W(run, j - 1, 1), &R);
+        if (j == 1) sf_sign = R.sf;
+        if (st == GF_OK && !(R.sf * sf_sign > GF_R(0.0))) st = GF_EMESH;
         if (st == GF_OK && !(R.p > GF_R(0.0))) st = GF_EDOMAIN;
         if (st == GF_OK && !(R.x > GF_R(0.0))) st = GF_EDOMAIN;
         if (st != GF_OK) return gf__moc_fail(run, st, rg->index, j, 0, rg->wall ? "wall node" : "axis node");
@@ -1023,7 +1032,10 @@ GF__PRIVATE gf_status gf__moc_region_stress(gf__moc_run *run, const gf__moc_regi
             run->interior++;
             if (it > run->max_node_iter) run->max_node_iter = it;
             if (st == GF_OK && !gf__moc_inside(k, &R)) st = GF_EDOMAIN;
-            if (st != GF_OK) return gf__moc_fail(run, st, rg->index, j, kk, "interior node");
+            if (st == GF_OK && !(R.so * so_sign > GF_R(0.0) && R.sf * sf_sign > GF_R(0.0))) st = GF_EMESH;
+            if (st != GF_OK)
+                return gf__moc_fail(run, st, rg->index, j, kk,
+                                    st == GF_EMESH ? "characteristics cross (a stress discontinuity?)" : "interior node");
             *GF__MOC_W(run, j, kk) = R;
             if (run->track) gf__moc_track_stress(run, &R);
         }
@@ -2211,9 +2223,25 @@ GF__PRIVATE gf_status gf__disc_node(gf__disc_ctx *c, gf__disc_state *s, gf_real 
     hs[0] = hs[1] = hs[2] = GF_R(3e-3);
 #endif
     *iters = 0;
+    if (!c->hit) { /* nearly parallel chords: a long step can leave the "+" field; shorten it */
+        for (it = 0; it < 40; it++) {
+            if (gf__disc_residual(c, s, F) == GF_OK) break;
+            s->sigma *= GF_R(0.5);
+        }
+    }
     for (it = 1; it <= max_iter; it++) {
         gf_real e = GF_R(0.0);
         if ((st = gf__disc_residual(c, s, F)) != GF_OK) return st;
+        /* residual test too: the interpolated "+" state is only continuous across cell edges,
+           where Newton with a finite-difference Jacobian can stall at rounding level */
+        if (it > 1 && GF_FABS(F[0]) <= GF_R(0.01) * tol && GF_FABS(F[1]) <= GF_R(0.1) * tol &&
+            GF_FABS(F[2]) <= GF_R(0.1) * tol) {
+            *iters = it - 1;
+            return GF_OK;
+        }
+#ifdef GF_DISC_DEBUG
+        fprintf(stderr, "it %d hit %d psim %.15g eta %.15g sigma %.6g F %.3g %.3g %.3g R %.9g %.9g\n", it, c->hit, (double)s->psim, (double)s->eta, (double)s->sigma, (double)F[0], (double)F[1], (double)F[2], (double)s->x, (double)s->y);
+#endif
         for (q = 0; q < m; q++) { /* finite-difference Jacobian of the full residual */
             gf__disc_state t = *s;
             int r;
@@ -2452,6 +2480,17 @@ GF__PRIVATE gf_status gf__disc_strip(gf__disc_run *run, int si, int type, const 
         cx.s1 = GF_SQRT((row[1].x - row[0].x) * (row[1].x - row[0].x) + (row[1].y - row[0].y) * (row[1].y - row[0].y));
         cx.s2 = cx.s1 + GF_SQRT((cx.r2->x - row[1].x) * (cx.r2->x - row[1].x) + (cx.r2->y - row[1].y) * (cx.r2->y - row[1].y));
         if (m < 2) cx.s2 = GF_R(2.0) * cx.s1; /* linear */
+        /* P_I control: the chord from P_I meets the discontinuity at the small angle conv, so the
+           step is about sigma s1 / sin(conv); aim at min(target, 1.5 x the last step) */
+        {
+            gf_real ca = psimprev + (type == GF_MOC_DISC_ALPHA ? -k->eps : k->eps);
+            gf_real sconv = GF_FABS(GF_SIN(zprev - ca)), want;
+            want = step_prev > GF_R(0.0) ? GF_R(1.5) * step_prev : GF_R(2.0) * delta;
+            if (want > target) want = target;
+            sigma = cx.s1 > GF_R(0.0) ? want * sconv / cx.s1 : GF_R(1.0);
+            if (sigma > GF_R(1.0)) sigma = GF_R(1.0);
+            if (sigma < GF_R(1e-9)) sigma = GF_R(1e-9);
+        }
         memset(&s, 0, sizeof s);
         s.psim = psimprev;
         s.eta = etaprev;
@@ -2504,11 +2543,7 @@ GF__PRIVATE gf_status gf__disc_strip(gf__disc_run *run, int si, int type, const 
             gf_real step = GF_SQRT((s.x - xd) * (s.x - xd) + (s.y - yd) * (s.y - yd));
             step_prev = step;
             sigma_prev = s.sigma;
-            if (!hitting && step > GF_R(0.0)) { /* at most x1.5 per row */
-                sigma = s.sigma * (step * GF_R(1.5) < target ? GF_R(1.5) : target / step);
-                if (sigma > GF_R(1.0)) sigma = GF_R(1.0);
-                if (sigma < GF_R(1e-6)) sigma = GF_R(1e-6);
-            }
+
         }
         zprev = s.eta + zoff;
         xd = s.x;
@@ -2565,17 +2600,18 @@ GF__PRIVATE void gf__disc_defaults(gf_moc_disc_scene *s) {
 typedef struct gf__disc_layout {
     size_t top, curve, rsf, pool, disc, corner, wall, axis, strips, arc, total;
     size_t top_bytes, rsf_bytes, pool_nodes;
-    int cap_disc, cap_prof;
+    int cap_disc, cap_prof, regions;
 } gf__disc_layout;
 
 /* the plain-march scene of region 0 on the top curve */
 GF__PRIVATE gf_moc_scene gf__disc_top_scene(const gf_moc_disc_scene *s, const gf_real *x, const gf_real *y,
-                                            const gf_real *p, const gf_real *psi) {
+                                            const gf_real *p, const gf_real *psi, int regions) {
     gf_moc_scene t = s->base;
-    t.outputs = GF_MOC_OUT_MESH | GF_MOC_OUT_WALL;
+    /* psi_A = 0: no discontinuity, the plain march over the whole domain (regions from r_out) */
+    t.outputs = s->psi_a == GF_R(0.0) ? GF_MOC_OUT_WALL | GF_MOC_OUT_AXIS : GF_MOC_OUT_MESH | GF_MOC_OUT_WALL;
     t.start = GF_MOC_START_TOP;
     t.richardson = 0;
-    t.regions = 1;
+    t.regions = s->psi_a == GF_R(0.0) ? regions : 1;
     t.init_x = x; t.init_y = y; t.init_p = p; t.init_psi = psi;
     t.init_va = t.init_vb = NULL;
     return t;
@@ -2587,9 +2623,18 @@ GF__PRIVATE gf_status gf__disc_plan(const gf_moc_disc_scene *s, gf__disc_layout 
     gf_moc_scene t;
     gf_rsf_params par = gf__moc_rsf_params(&s->base);
     gf_status st;
+    int regions = 1;
     memset(L, 0, sizeof *L);
     dummy[0] = GF_R(0.0);
-    t = gf__disc_top_scene(s, dummy, dummy, dummy, dummy); /* only the presence is read */
+    if (s->psi_a == GF_R(0.0)) {
+        gf_moc_scene b = s->base;
+        b.regions = 0;
+        b.init_x = b.init_y = b.init_p = b.init_psi = NULL;
+        st = gf__moc_count_regions(&b, &regions, why);
+        if (st != GF_OK) return st;
+    }
+    L->regions = regions;
+    t = gf__disc_top_scene(s, dummy, dummy, dummy, dummy, regions); /* only the presence is read */
     st = gf_moc_workspace_size(&t, &L->top_bytes);
     if (st != GF_OK) {
         gf__why(why, "the region-0 march: %s", gf_status_string(st));
@@ -2608,6 +2653,11 @@ GF__PRIVATE gf_status gf__disc_plan(const gf_moc_disc_scene *s, gf__disc_layout 
     if (rows > 2000000000u) goto overflow;
     L->cap_disc = (int)rows + 2 * s->max_strips + 4;
     L->cap_prof = (int)rows + (int)n1 + 4 * s->max_strips + 8;
+    if (regions > 1) {
+        size_t pr = (size_t)((regions + 1) / 2) * (size_t)s->base.n + 1;
+        if (pr > 2000000000u) goto overflow;
+        if ((int)pr > L->cap_prof) L->cap_prof = (int)pr;
+    }
     if (!gf__moc_add(&at, L->top_bytes, 1, &L->top)) goto overflow;
     if (!gf__moc_add(&at, 4 * n1, sizeof(gf_real), &L->curve)) goto overflow;
     if (!gf__moc_add(&at, L->rsf_bytes, 1, &L->rsf)) goto overflow;
@@ -2780,7 +2830,7 @@ GFDEF gf_status gf_moc_disc_init(const gf_moc_disc_scene *scene, void *buf, size
     /* S0: region 0 of the plain march on the top curve (the "+" field above AD) */
     {
         gf_moc top;
-        ts = gf__disc_top_scene(&s, d->top_x, d->top_y, d->top_p, d->top_psi);
+        ts = gf__disc_top_scene(&s, d->top_x, d->top_y, d->top_p, d->top_psi, L.regions);
         st = gf_moc_init(&ts, base + L.top, L.top_bytes, &top);
         if (st != GF_OK) {
             gf__why(d->why, "region ABC: %s", top.why);
@@ -2814,6 +2864,13 @@ GFDEF gf_status gf_moc_disc_init(const gf_moc_disc_scene *scene, void *buf, size
         d->mesh = top.mesh;
         d->n_mesh = top.n_mesh;
         for (i = 0; i < top.n_wall; i++) gf__disc_prof(&run, 1, -GF_R(1.0), &top.wall[i]);
+        if (s.psi_a == GF_R(0.0)) { /* the continuous field: no discontinuity */
+            for (i = 0; i < top.n_axis; i++) gf__disc_prof(&run, 0, -GF_R(1.0), &top.axis[i]);
+            d->mesh = NULL;
+            d->n_mesh = 0;
+            d->why[0] = '\0';
+            return GF_OK;
+        }
     }
     /* corner A */
     type = GF_MOC_DISC_ALPHA;

@@ -409,6 +409,19 @@ static void test_user_curve(void) {
     if (run(&s, &b) != GF_OK) return;
     for (i = 0; i < a.n_wall; i++) d = fmax(d, fabs(a.wall[i].p - b.wall[i].p) / a.wall[i].p + fabs(a.wall[i].v_beta - b.wall[i].v_beta));
     GFT_CHECK(d < 1e-13, "same march from the same curve: %.2e", d);
+    {   /* incompatible data: psi raised by 5 deg at the axis end (DESIGN sec. 5, discontinuities):
+           the axis region's characteristics overlap; the march reports where, not a wrong field */
+        gf_real psi2[31];
+        gf_moc c;
+        gf_status st;
+        for (i = 0; i <= 30; i++) psi2[i] = psi[i] + gf_rad(5.0) * (1 - th[i] / s.theta_w);
+        s.init_psi = psi2;
+        st = gf_moc_create(&s, NULL, &c);
+        GFT_CHECK(st == GF_EMESH && c.fail_region >= 1 && c.fail_row >= 1 && strstr(c.why, "cross"),
+                  "incompatible curve: %s region %d row %d node %d: %s", gf_status_name(st), c.fail_region, c.fail_row, c.fail_node, c.why);
+        gf_moc_destroy(&c);
+        s.init_psi = psi;
+    }
     /* a non-finite point is refused */
     gf_moc_destroy(&b);
     p[3] = (gf_real)NAN;
