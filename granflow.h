@@ -1912,6 +1912,7 @@ GFDEF gf_status gf_rsf_polar_stress(const gf_rsf *rsf, gf_real r, gf_real theta,
     q = r * rho_g * g; /* (4.50) */
     c2 = GF_COS(GF_R(2.0) * pb);
     csc = GF_R(1.0) / GF_SIN(rsf->par.phi);
+    if (!GF_ISFINITE(q * (csc + GF_R(1.0)))) return GF_ENONFINITE; /* r rho_g overflows */
     if (s_rr) *s_rr = -q * (csc - c2);                /* (4.47) */
     if (s_tt) *s_tt = -q * (csc + c2);                /* (4.48) */
     if (s_rt) *s_rt = q * GF_SIN(GF_R(2.0) * pb);     /* (4.49) */
@@ -1920,17 +1921,19 @@ GFDEF gf_status gf_rsf_polar_stress(const gf_rsf *rsf, gf_real r, gf_real theta,
 
 GFDEF gf_status gf_rsf_point(const gf_rsf *rsf, gf_real r, gf_real theta, gf_real rho_g,
                              gf_real *x, gf_real *y, gf_real *p, gf_real *psi) {
-    gf_real pb = GF_R(0.0), g = GF_R(0.0);
+    gf_real pb = GF_R(0.0), g = GF_R(0.0), pp;
     gf_status st;
     if (!GF_ISFINITE(r) || r < GF_R(0.0) || !GF_ISFINITE(rho_g) || rho_g < GF_R(0.0))
         return GF_EINVAL;
     st = gf_rsf_eval(rsf, theta, &pb, &g);
     if (st != GF_OK) return st;
     if (!gf__rsf_in_range(rsf, &theta)) return GF_EDOMAIN;
+    pp = r * rho_g * g / GF_SIN(rsf->par.phi);
+    if (!GF_ISFINITE(pp)) return GF_ENONFINITE; /* r rho_g overflows */
     /* (4.56) */
     if (x) *x = r * GF_COS(theta);
     if (y) *y = r * GF_SIN(theta);
-    if (p) *p = r * rho_g * g / GF_SIN(rsf->par.phi);
+    if (p) *p = pp;
     if (psi) *psi = pb + theta;
     return GF_OK;
 }
@@ -1945,7 +1948,7 @@ GF__PRIVATE gf_real gf__rsf_beta_slope(const gf_rsf *rsf, gf_real theta) {
 
 GFDEF gf_status gf_rsf_beta_line(const gf_rsf *rsf, gf_real r0, int n, int panels,
                                  gf_real *theta, gf_real *r) {
-    gf_real tw, lnr = GF_R(0.0);
+    gf_real tw, lnr = GF_R(0.0), ri;
     int i, j;
     if (!rsf || rsf->nknots < 2 || !theta || !r || n < 1 || panels < 0 || panels % 2 != 0 ||
         !GF_ISFINITE(r0) || !(r0 > GF_R(0.0)))
@@ -1964,9 +1967,10 @@ GFDEF gf_status gf_rsf_beta_line(const gf_rsf *rsf, gf_real r0, int n, int panel
             sum += (j % 2 ? GF_R(4.0) : GF_R(2.0)) *
                    gf__rsf_beta_slope(rsf, a + hp * (gf_real)j);
         lnr += sum * hp / GF_R(3.0);
+        ri = r0 * GF_EXP(lnr);
+        if (!GF_ISFINITE(ri)) return GF_ENONFINITE; /* r0 too large: never write Inf */
         theta[i + 1] = b;
-        r[i + 1] = r0 * GF_EXP(lnr);
-        if (!GF_ISFINITE(r[i + 1])) return GF_ENONFINITE;
+        r[i + 1] = ri;
     }
     return GF_OK;
 }
@@ -2016,8 +2020,9 @@ GFDEF gf_status gf_rsf_velocity_h(const gf_rsf *rsf, int m, const gf_real *theta
             cum += gf__rsf_h_simpson(rsf, k, rsf->theta[k], rsf->theta[k + 1], panels);
         kc = kt;
         integral = cum + gf__rsf_h_simpson(rsf, kt, rsf->theta[kt], t, panels);
-        h[j] = -GF_EXP(integral); /* (4.72) with C = -1 */
-        if (!GF_ISFINITE(h[j])) return GF_ENONFINITE;
+        integral = -GF_EXP(integral); /* (4.72) with C = -1 */
+        if (!GF_ISFINITE(integral)) return GF_ENONFINITE;
+        h[j] = integral;
     }
     return GF_OK;
 }

@@ -653,6 +653,34 @@ static void test_bad_input(void) {
     GFT_CHECK(gf_rsf_polar_stress(&r, 1, 0, -GF_R(1.0), &v, &v, &v) == GF_EINVAL, "rho_g < 0");
     GFT_CHECK(gf_rsf_polar_stress(&r, -1, 0, 1, &v, &v, &v) == GF_EINVAL, "r < 0");
     GFT_CHECK(gf_rsf_point(&r, 1, 0, nan_, &v, &v, &v, &v) == GF_EINVAL, "rho_g NaN");
+    {
+        /* finite inputs whose product overflows: a status, never Inf in the outputs */
+#ifdef GRANFLOW_REAL_FLOAT
+        gf_real big = GF_R(1e30);
+#else
+        gf_real big = GF_R(1e200);
+#endif
+        v = 7;
+        GFT_CHECK(gf_rsf_point(&r, big, 0, big, NULL, NULL, &v, NULL) == GF_ENONFINITE && v == 7,
+                  "r rho_g overflow (point)");
+        GFT_CHECK(gf_rsf_polar_stress(&r, big, 0, big, &v, NULL, NULL) == GF_ENONFINITE &&
+                      v == 7, "r rho_g overflow (polar stress)");
+    }
+    {
+        /* r0 near the largest real: r grows along the line (case 1) and overflows; nothing
+           non-finite may be written */
+#ifdef GRANFLOW_REAL_FLOAT
+        gf_real huge = GF_R(3.3e38);
+#else
+        gf_real huge = GF_R(1.7e308);
+#endif
+        gf_real tb[5], rb[5];
+        int i, finite = 1;
+        for (i = 0; i < 5; i++) tb[i] = rb[i] = 0;
+        GFT_CHECK(gf_rsf_beta_line(&r, huge, 4, 2, tb, rb) == GF_ENONFINITE, "beta line overflow");
+        for (i = 0; i < 5; i++) finite = finite && GF_ISFINITE(rb[i]) && GF_ISFINITE(tb[i]);
+        GFT_CHECK(finite, "no Inf written by the beta line");
+    }
     GFT_CHECK(gf_rsf_beta_line(&r, 1, 1, 3, th, rr) == GF_EINVAL, "odd panels");
     GFT_CHECK(gf_rsf_beta_line(&r, 1, 0, 2, th, rr) == GF_EINVAL, "n = 0");
     GFT_CHECK(gf_rsf_beta_line(&r, 0, 1, 2, th, rr) == GF_EINVAL, "r0 = 0");
