@@ -206,6 +206,42 @@ static void test_gradient_finite_differences(void) {
     }
 }
 
+static void test_psi_rate_finite_differences(void) {
+    /* (3.46): the rate of psi along a stress rate r is [(s_xx - s_yy) r_xy - s_xy (r_xx - r_yy)]/(4q^2);
+       gf_ds_flow_residuals forms it analytically (with ep = 0, nu = 0, phi = 30 deg its r[1] is
+       -2 sin(phi) rot = -rot). Against central differences of psi from gf_stress_to_pqpsi along
+       s + h r, h = eps^(1/3) scale/|r|: truncation and rounding ~ eps^(2/3) (scale/q)^3 |r|/q;
+       tolerance 64 times that, with q/p >= 0.1. */
+    int k;
+    for (k = 0; k < 500; ++k) {
+        double p, q, psi, scale, rr[3], h, nr, rot_ref, fd;
+        gf_real s[3], sp[3], sm[3], rg[3], ep[3] = {0, 0, 0}, res[2], pp, qq, psp, psm;
+        int i;
+        random_pqpsi(&p, &q, &psi);
+        q = p * urand(0.1, 1.0);
+        scale = p + q;
+        gf_stress_from_pqpsi((gf_real)p, (gf_real)q, (gf_real)psi, s);
+        for (i = 0; i < 3; ++i) {
+            rr[i] = urand(-1, 1) * scale;
+            rg[i] = (gf_real)rr[i];
+            rr[i] = R(rg[i]);
+        }
+        nr = fabs(rr[0]) + fabs(rr[1]) + fabs(rr[2]);
+        h = cbrt(EPS) * scale / nr;
+        for (i = 0; i < 3; ++i) {
+            sp[i] = (gf_real)(R(s[i]) + h * rr[i]);
+            sm[i] = (gf_real)(R(s[i]) - h * rr[i]);
+        }
+        gf_stress_to_pqpsi(sp, &pp, &qq, &psp);
+        gf_stress_to_pqpsi(sm, &pp, &qq, &psm);
+        fd = dpsi_mod_pi(R(psp), R(psm)) / (2 * h);
+        rot_ref = ((R(s[0]) - R(s[1])) * rr[2] - R(s[2]) * (rr[0] - rr[1])) / (4 * q * q);
+        GFT_CHECK(gf_ds_flow_residuals(s, rg, ep, (gf_real)(PI / 6), 0, res) == GF_OK, "flow res");
+        GFT_NEAR(fd, rot_ref, 64 * pow(EPS, 2.0 / 3.0) * pow(scale / q, 3) * nr / q, "(3.46) vs FD");
+        GFT_NEAR(-R(res[1]), rot_ref, 16 * EPS * scale * nr / (q * q), "library (3.46)");
+    }
+}
+
 static void test_drift_return(void) {
     /* After the return f = 0 to rounding and p, psi are unchanged (16 eps as for the round trip);
        p <= 0 goes to the apex (0, 0, 0). */
@@ -376,6 +412,7 @@ int main(void) {
     GFT_RUN(test_jaumann_rigid_rotation);
     GFT_RUN(test_yield_on_constructed_states);
     GFT_RUN(test_gradient_finite_differences);
+    GFT_RUN(test_psi_rate_finite_differences);
     GFT_RUN(test_drift_return);
     GFT_RUN(test_wall_condition);
     GFT_RUN(test_elastic_matrix);
