@@ -508,7 +508,9 @@ GFDEF void gf_rsf_destroy(gf_rsf *rsf);
    pointers may be NULL. The functions below share these rules for theta. */
 GFDEF gf_status gf_rsf_eval(const gf_rsf *rsf, gf_real theta, gf_real *psi_bar, gf_real *gamma);
 
-/* Polar stresses (4.47)-(4.50) at (r, theta) for unit weight rho_g = rho*g (tension positive). */
+/* Polar stresses (4.47)-(4.50) at (r, theta) for unit weight rho_g = rho*g (tension positive).
+   Here and in gf_rsf_point: GF_EINVAL for r < 0, rho_g < 0 (negative density) or NaN/Inf;
+   GF_ENONFINITE (outputs untouched) when r rho_g overflows. */
 GFDEF gf_status gf_rsf_polar_stress(const gf_rsf *rsf, gf_real r, gf_real theta, gf_real rho_g,
                                     gf_real *s_rr, gf_real *s_tt, gf_real *s_rt);
 
