@@ -12,6 +12,12 @@
 #include <stdio.h>
 #include <string.h>
 
+#if defined(__GNUC__) || defined(__clang__)
+#define GFT_UNUSED __attribute__((unused))
+#else
+#define GFT_UNUSED
+#endif
+
 static int gft_cases_passed, gft_cases_failed, gft_case_checks_failed, gft_case_skipped;
 static const char *gft_case_name = "";
 
@@ -70,13 +76,13 @@ static const char *gft_case_name = "";
         fflush(stdout);                                                                        \
     } while (0)
 
-static int gft_summary(const char *program) {
+static GFT_UNUSED int gft_summary(const char *program) {
     printf("# %s: %d passed, %d failed\n", program, gft_cases_passed, gft_cases_failed);
     return gft_cases_failed ? 1 : 0;
 }
 
 /* Deterministic xorshift64* in [0, 1): tests are reproducible. */
-static double gft_rand(unsigned long long *s) {
+static GFT_UNUSED double gft_rand(unsigned long long *s) {
     *s ^= *s >> 12;
     *s ^= *s << 25;
     *s ^= *s >> 27;
@@ -89,14 +95,14 @@ static double gft_rand(unsigned long long *s) {
 typedef struct gft_failing_alloc {
     long calls, fail_at, live;
 } gft_failing_alloc;
-static void *gft_fail_alloc(size_t n, void *user) {
+static GFT_UNUSED void *gft_fail_alloc(size_t n, void *user) {
     gft_failing_alloc *f = (gft_failing_alloc *)user;
     f->calls++;
     if (f->fail_at && f->calls == f->fail_at) return NULL;
     f->live++;
     return malloc(n);
 }
-static void gft_fail_free(void *p, void *user) {
+static GFT_UNUSED void gft_fail_free(void *p, void *user) {
     gft_failing_alloc *f = (gft_failing_alloc *)user;
     if (p) f->live--;
     free(p);
