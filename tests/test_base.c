@@ -26,6 +26,7 @@ static void test_allocator_hooks(void) {
     GFT_CHECK(p != NULL && f.calls == 1 && f.live == 1, "hook used");
     gf_free(&a, p);
     GFT_CHECK(f.live == 0, "free hook used");
+    f.calls = 0; /* count afresh: the next call is 1, the one after it 2 */
     f.fail_at = 2;
     p = gf_alloc(&a, 10);
     GFT_CHECK(gf_alloc(&a, 10) == NULL, "second allocation fails as asked");
