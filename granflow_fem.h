@@ -14,6 +14,47 @@
 
    CONVENTIONS: those of granflow.h; silo: x horizontal from the axis of symmetry, y vertical up,
    bin of half-width b above a symmetric hopper; the mesh covers the half x >= 0. SI units.
+   LINEAR ALGEBRA (manual begin)
+   --------------
+   The linear systems of sec. 5.6 (static K a = p; discharge A da = r, A = M/dt + Mc + C + dt K,
+   non-symmetric because of H and the friction rows) through one interface over three storages,
+   all own code (no BLAS/LAPACK):
+     GF_FEM_DENSE    n x n row-major; LU with partial pivoting (small systems, reference)
+     GF_FEM_BANDED   the LAPACK dgbtrf layout (ldab = 2kl+ku+1, kl = ku = bandwidth, kl fill
+                     rows); LU with partial pivoting (dgbtf2's algorithm)
+     GF_FEM_SKYLINE  (default) variable band: U by columns, L by rows over the same envelope;
+                     Crout LU without pivoting, or LDL^T when desc.symmetric (one triangle kept)
+   The envelope comes from a gf_fem_pattern built from the element equation numbers; it sizes
+   every storage exactly. Use:
+     gf_fem_pattern p;  gf_fem_pattern_create(neq, NULL, &p);
+     gf_fem_pattern_add_elements(&p, nel, 8, eq);        // eq: nel x 8, -1 = constrained DOF
+     gf_fem_matrix_desc d = {0};  d.pattern = &p;         // skyline, non-symmetric values
+     gf_fem_matrix A;  gf_fem_matrix_create(&d, NULL, &A);
+     for each element e: gf_fem_matrix_add_element(&A, 8, eq + 8*e, ke);  // ke 8x8 row-major
+     gf_fem_matrix_factor(&A, &info);                     // in place
+     gf_fem_matrix_solve(&A, b, x);                       // as often as needed (modified NR)
+     gf_fem_matrix_zero(&A); ...re-assemble...            // next matrix, no reallocation
+   Renumber first (a silo numbered up its height has a huge profile): gf_fem_rcm_alloc on the
+   node connectivity gives new_of_old; number eq = 2*new_of_old[node] + k; the report holds the
+   profile and flop estimate before and after. Options, zero = default: gf_fem_matrix_desc
+   storage (skyline), symmetric (0), pivot_tol (100 eps relative to max|A|; < 0: only exact
+   zeros fail); gf_fem_rcm_desc dofs_per_node (1), always_rcm (0: the input numbering is kept
+   when its profile is not larger). Export: gf_fem_matrix_triplets/_csr into caller arrays
+   (count first with NULL arrays); Matrix Market through a caller callback (write_mm, e.g. around
+   fwrite) or into a caller buffer (format_mm): the library does no IO itself.
+   WARNINGS
+   - Factoring overwrites the matrix: get/mul/residual/export/add then refuse (GF_EINVAL) until
+     gf_fem_matrix_zero. Keep an unfactored copy (gf_fem_matrix_copy) for residuals.
+   - The skyline LU does not pivot. It suits matrices whose pivots stay away from zero (the SPD
+     elastic K; A while M/dt + C dominates, DESIGN sec. 6), not the indefinite tangent. A small
+     pivot gives GF_ESINGULAR naming the equation, never NaN; info.negative_pivots (LDL^T: the
+     number of negative eigenvalues), info.growth and info.pivot_ratio flag trouble early.
+   - An entry outside the pattern is refused (GF_EINVAL naming (i,j)): couple extra equations
+     (wall constraints, friction) with gf_fem_pattern_add before sizing the matrix.
+   - NaN/Inf entries: GF_ENONFINITE at factor; solve never returns NaN/Inf (x zeroed on overflow).
+   - Memory: skyline 2 x profile reals (non-symmetric) or 1 x (symmetric); banded (3 bw + 1) n.
+   Speed (bench/solver_bench, silo matrices, RCM order): see the ratios in bench/out/solver.md.
+   LINEAR ALGEBRA (manual end)
 */
 #ifndef GRANFLOW_FEM_H
 #define GRANFLOW_FEM_H
@@ -109,7 +150,8 @@ typedef struct gf_fem_factor_info {
     int pivot_min_eq;     /* equation of the smallest pivot (the failing one on GF_ESINGULAR) */
     int negative_pivots;  /* number of negative pivots: for LDL^T the number of negative
                              eigenvalues (Sylvester's inertia); an SPD check for free */
-    double flops;         /* floating-point operations spent (estimate for dense/banded) */
+    double flops;         /* floating-point operations: skyline and dense as done (dense skips
+                             zero multipliers), banded the nominal count of LAPACK's dgbtf2 */
 } gf_fem_factor_info;
 
 typedef struct gf_fem_matrix {
@@ -1388,6 +1430,7 @@ GF__PRIVATE gf_status gf__la_pivot(gf_fem_matrix *m, gf_fem_factor_info *f, int 
 GF__PRIVATE gf_status gf__la_dense_lu(gf_fem_matrix *m, gf_fem_factor_info *f) {
     int n = m->n, i, j, k;
     gf_real *a = m->a, umax = GF_R(0.0);
+    double flops = 0.0;
     for (k = 0; k < n; ++k) {
         int p = k;
         gf_real best = GF_FABS(a[(size_t)k * (size_t)n + (size_t)k]), inv;
@@ -1419,12 +1462,14 @@ GF__PRIVATE gf_status gf__la_dense_lu(gf_fem_matrix *m, gf_fem_factor_info *f) {
             gf_real *ri = a + (size_t)i * (size_t)n;
             gf_real lik = ri[k] * inv;
             ri[k] = lik;
-            if (lik != GF_R(0.0))
+            if (lik != GF_R(0.0)) { /* zero multipliers (sparse FE rows) cost nothing */
                 for (j = k + 1; j < n; ++j) ri[j] -= lik * rk[j];
+                flops += 2.0 * (double)(n - 1 - k);
+            }
         }
     }
     f->growth = f->anorm > GF_R(0.0) ? umax / f->anorm : GF_R(0.0);
-    f->flops = 2.0 / 3.0 * (double)n * (double)n * (double)n;
+    f->flops = flops; /* operations done; a full matrix: 2/3 n^3 */
     return GF_OK;
 }
 

@@ -1,0 +1,328 @@
+/* fem_discharge_bench.c - silo discharge (issue 7): cost per step, time-step error, skips.
+
+   build/fem_discharge_bench --out-dir DIR [--quick]
+
+   Scene: DESIGN sec. 6 prototype silo scaled to the bench (b = 1 m, 6 m bin, 30 deg hopper,
+   outlet half-width 0.25 m, Table 5.2, mu_w = 0.25), nx elements across, 3 nx bin rows and
+   3 nx hopper rows.
+   1. cost: 0.1 s of flow after an immediate opening (ramp 0.1 s) on nx = 4, 6, 8 (dense only
+      up to 6) with each storage: processor seconds per step split into assembly,
+      factorisation, linear solves and residuals (the solver's clock hook), the fraction of the
+      time in the linear solver (factor + solves), Newton iterations and factorisations per step.
+   2. dt: error of the probe pressures (transition, outlet) at t = 0.1 s vs dt and time, on the
+      elastic-viscous transient of the test (E = 1 MPa, mu = 2e4 Pa s; reference: Richardson
+      extrapolation 2 p(dt_min) - p(2 dt_min), first order) and on the plastic flow at
+      t = 0.3 s (reference: the smallest dt; no order claimed: stick/slip and loading switches).
+   3. skips: what each skip saves (same scene, same steps, default vs the skip turned off):
+      closed outlet at rest, plastic tangents only at plastic points, no friction iteration on
+      a frictionless wall, no history/VTK without --out (the CLI driver), Anderson on/off.
+   Writes DIR/fem_discharge_bench.csv, .md and .svg (log error vs log seconds). */
+#define GRANFLOW_IMPLEMENTATION
+#include "granflow_fem.h"
+#include "examples/gf_io.h"
+#include "examples/silo_discharge.h"
+#include <math.h>
+
+static double bench_clock(void *user) {
+    (void)user;
+    return gfio_seconds();
+}
+
+typedef struct scene {
+    gf_fem_mesh m;
+    gf_fem_static s;
+    gf_fem_discharge d;
+} scene;
+
+static gf_fem_silo_geometry geo(int nx) {
+    gf_fem_silo_geometry g = gf_fem_silo_geometry_defaults();
+    g.half_width = 1;
+    g.bin_height = 6;
+    g.nx = nx;
+    g.ny = 3 * nx;
+    g.nh = 3 * nx;
+    return g;
+}
+
+static int make(scene *sc, int nx, const gf_fem_static_params *p, int storage,
+                const gf_fem_discharge_params *dp, const gf_fem_discharge_config *dc) {
+    gf_fem_silo_geometry g = geo(nx);
+    gf_fem_static_config c;
+    gf_fem_discharge_config d2 = *dc;
+    memset(&c, 0, sizeof c);
+    c.storage = storage;
+    d2.clock = bench_clock;
+    memset(sc, 0, sizeof *sc);
+    if (gf_fem_mesh_silo_create(&g, NULL, &sc->m) != GF_OK) return -1;
+    if (gf_fem_static_create(&sc->m, p, &c, NULL, &sc->s) != GF_OK ||
+        gf_fem_static_solve(&sc->s) != GF_OK) {
+        fprintf(stderr, "static: %s\n", sc->s.why);
+        return -1;
+    }
+    if (gf_fem_discharge_create(&sc->s, dp, &d2, NULL, &sc->d) != GF_OK) {
+        fprintf(stderr, "discharge: %s\n", sc->d.why);
+        return -1;
+    }
+    return 0;
+}
+
+static void unmake(scene *sc) {
+    gf_fem_discharge_destroy(&sc->d);
+    gf_fem_static_destroy(&sc->s);
+    gf_fem_mesh_destroy(&sc->m);
+}
+
+/* processor seconds of gf_fem_discharge_run(t_end) on a fresh scene; -1 on failure */
+static double timed(int nx, const gf_fem_static_params *p, int storage,
+                    const gf_fem_discharge_params *dp, const gf_fem_discharge_config *dc,
+                    double t_end, scene *keep) {
+    scene sc;
+    double t0, t;
+    if (make(&sc, nx, p, storage, dp, dc)) {
+        unmake(&sc);
+        return -1;
+    }
+    t0 = gfio_seconds();
+    if (gf_fem_discharge_run(&sc.d, (gf_real)t_end) != GF_OK) {
+        fprintf(stderr, "run: %s\n", sc.d.why);
+        unmake(&sc);
+        return -1;
+    }
+    t = gfio_seconds() - t0;
+    if (keep)
+        *keep = sc;
+    else
+        unmake(&sc);
+    return t;
+}
+
+int main(int argc, char **argv) {
+    const char *dir = NULL;
+    int quick = 0, i, r, k, nx, st;
+    static const int storages[3] = {GF_FEM_DENSE, GF_FEM_BANDED, GF_FEM_SKYLINE};
+    static const char *const sname[3] = {"dense", "banded", "skyline"};
+    FILE *csv, *md, *svgf;
+    gf_fem_static_params p = gf_fem_static_params_defaults();
+    gf_fem_discharge_params dp = gf_fem_discharge_params_defaults();
+    gf_fem_discharge_config dc;
+    double ex[2][8], ey[2][8], px[2][8], py[2][8];
+    int ne[2] = {0, 0}, np2[2] = {0, 0};
+    for (i = 1; i < argc; i++) {
+        if (gfio_is(argv[i], "--quick")) {
+            quick = 1;
+            continue;
+        }
+        if ((r = gfio_arg_string(argc, argv, &i, "--out-dir", &dir)) != 0) {
+            if (r < 0) return 2;
+            continue;
+        }
+        if (gfio_is(argv[i], "--help")) {
+            printf("usage: fem_discharge_bench --out-dir DIR [--quick]\n");
+            return 0;
+        }
+        fprintf(stderr, "error: unknown argument '%s'\n", argv[i]);
+        return 2;
+    }
+    if (!dir) {
+        fprintf(stderr, "error: --out-dir DIR is required\n");
+        return 2;
+    }
+    csv = gfio_open(dir, "fem_discharge_bench.csv");
+    md = gfio_open(dir, "fem_discharge_bench.md");
+    if (!csv || !md) return 1;
+    fprintf(csv, "section,case,storage,nx,dofs,steps,seconds,s_per_step,assembly_s,factor_s,"
+                 "solve_s,residual_s,linear_solver_fraction,iterations_per_step,"
+                 "factorizations_per_step,dt_s,error_transition_Pa,error_outlet_Pa\n");
+    fprintf(md, "# fem_discharge_bench (processor time, `build/fem_discharge_bench --out-dir %s%s`)\n\n",
+            dir, quick ? " --quick" : "");
+
+    /* 1. cost per step vs DOF and storage */
+    fprintf(md, "## 1. cost per step (0.1 s of flow, dt 1e-3, mu_w 0.25)\n\n"
+                "| storage | nx | dofs | ms/step | assembly | factor | solves | residuals | "
+                "linear solver share | iterations/step |\n|---|---|---|---|---|---|---|---|---|---|\n");
+    memset(&dc, 0, sizeof dc);
+    dp.settle_time = 0;
+    dp.ramp_time = 0.1;
+    for (nx = 4; nx <= (quick ? 4 : 8); nx += 2)
+        for (st = 0; st < 3; st++) {
+            scene sc;
+            double t, steps, lin;
+            if (storages[st] == GF_FEM_DENSE && nx > 6) continue;
+            t = timed(nx, &p, storages[st], &dp, &dc, 0.1, &sc);
+            if (t < 0) continue;
+            steps = sc.d.steps;
+            lin = (sc.d.time_factor + sc.d.time_solve) / (t > 0 ? t : 1);
+            fprintf(csv, "cost,flow,%s,%d,%d,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.4f,%.3f,%.3f,,,\n",
+                    sname[st], nx, sc.d.ndof, sc.d.steps, t, t / steps, sc.d.time_assembly,
+                    sc.d.time_factor, sc.d.time_solve, sc.d.time_residual, lin,
+                    sc.d.iterations / steps, sc.d.factorizations / steps);
+            fprintf(md, "| %s | %d | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.0f%% | %.1f |\n",
+                    sname[st], nx, sc.d.ndof, 1e3 * t / steps, 1e3 * sc.d.time_assembly / steps,
+                    1e3 * sc.d.time_factor / steps, 1e3 * sc.d.time_solve / steps,
+                    1e3 * sc.d.time_residual / steps, 100 * lin, sc.d.iterations / steps);
+            unmake(&sc);
+        }
+
+    /* 2. error vs dt vs time */
+    fprintf(md, "\n## 2. probe pressure error vs dt\n\n| problem | dt (s) | seconds | error "
+                "transition (Pa) | error outlet (Pa) |\n|---|---|---|---|---|\n");
+    for (k = 0; k < 2; k++) {
+        double dts[7] = {8e-3, 4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4}, pr[7][2], tm[7], ref[2];
+        int n = quick ? 5 : 7, j;
+        gf_fem_static_params pk = p;
+        gf_fem_discharge_params dk = dp;
+        double T = k == 0 ? 0.1 : 0.3;
+        if (k == 0) {
+            pk.elastic = 1;
+            pk.E = 1e6;
+            dk.viscosity = 2e4;
+            dk.ramp_time = 0.2;
+        }
+        for (j = 0; j < n; j++) {
+            scene sc;
+            memset(&dc, 0, sizeof dc);
+            dc.dt = (gf_real)dts[j];
+            if (k == 0) {
+                dc.rtol = 1e-10;
+                dc.vtol = 1e-10;
+            }
+            tm[j] = timed(4, &pk, GF_FEM_BANDED, &dk, &dc, T, &sc);
+            if (tm[j] < 0) {
+                pr[j][0] = pr[j][1] = NAN;
+                continue;
+            }
+            pr[j][0] = (double)sc.d.probe_sigma_n[0];
+            pr[j][1] = (double)sc.d.probe_sigma_n[1];
+            unmake(&sc);
+        }
+        for (j = 0; j < 2; j++)
+            ref[j] = k == 0 ? 2 * pr[n - 1][j] - pr[n - 2][j] : pr[n - 1][j];
+        for (j = 0; j < n - (k == 1); j++) {
+            double e0 = fabs(pr[j][0] - ref[0]), e1 = fabs(pr[j][1] - ref[1]);
+            fprintf(csv, "dt,%s,banded,4,,,%.6g,,,,,,,,,%.6g,%.6g,%.6g\n",
+                    k == 0 ? "elastic_viscous" : "plastic", tm[j], dts[j], e0, e1);
+            fprintf(md, "| %s%g) | %g | %.3f | %.4g | %.4g |\n",
+                    k == 0 ? "elastic-viscous (Richardson ref. from dt " : "plastic flow (ref. dt ",
+                    dts[n - 1], dts[j], tm[j], e0, e1);
+            if (e0 > 0 && tm[j] > 0) {
+                ex[k][ne[k]] = log10(tm[j]);
+                ey[k][ne[k]++] = log10(e0);
+            }
+            if (e1 > 0 && tm[j] > 0) {
+                px[k][np2[k]] = log10(tm[j]);
+                py[k][np2[k]++] = log10(e1);
+            }
+        }
+    }
+
+    /* 3. what each skip saves */
+    fprintf(md, "\n## 3. skips (same scene and steps; default vs the skip off)\n\n| skip | with "
+                "(s) | without (s) | saving | note |\n|---|---|---|---|---|\n");
+    {
+        struct {
+            const char *name;
+            unsigned noskip;
+            int closed, anderson_off;
+            double mu;
+            double t_end;
+        } cases[4] = {{"closed outlet at rest: no A, no M/Mc, no iteration", GF_FEM_NOSKIP_REST, 1, 0, 0.25, 0.1},
+                      {"H only at plastic points (loading test + tangent)", GF_FEM_NOSKIP_PLASTIC, 0, 0, 0.25, 0.1},
+                      {"no friction iteration on a frictionless wall", GF_FEM_NOSKIP_FRICTION, 0, 0, 0.0, 0.1},
+                      {"Anderson acceleration (depth 5) vs plain modified NR", 0, 0, 1, 0.25, 0.05}};
+        for (k = 0; k < 4; k++) {
+            gf_fem_static_params pk = p;
+            gf_fem_discharge_params dk = dp;
+            scene a, b;
+            double ta, tb;
+            pk.mu_w = (gf_real)cases[k].mu;
+            dk.keep_closed = cases[k].closed;
+            memset(&dc, 0, sizeof dc);
+            ta = timed(6, &pk, GF_FEM_BANDED, &dk, &dc, cases[k].t_end, &a);
+            dc.noskip = cases[k].noskip;
+            if (cases[k].anderson_off) {
+                dc.anderson = -1;
+                dc.max_iter = 3000;
+            }
+            tb = timed(6, &pk, GF_FEM_BANDED, &dk, &dc, cases[k].t_end, &b);
+            if (ta < 0 || tb < 0) {
+                fprintf(md, "| %s | failed | | | |\n", cases[k].name);
+                if (ta >= 0) unmake(&a);
+                if (tb >= 0) unmake(&b);
+                continue;
+            }
+            fprintf(csv, "skip,%d,banded,6,%d,%d,%.6g,,,,,,,%.3f,%.3f,,,\n", k, a.d.ndof, a.d.steps,
+                    ta, a.d.iterations / (double)a.d.steps, a.d.factorizations / (double)a.d.steps);
+            fprintf(csv, "noskip,%d,banded,6,%d,%d,%.6g,,,,,,,%.3f,%.3f,,,\n", k, b.d.ndof, b.d.steps,
+                    tb, b.d.iterations / (double)b.d.steps, b.d.factorizations / (double)b.d.steps);
+            fprintf(md, "| %s | %.3f | %.3f | %.1fx | iterations/step %.1f vs %.1f, factorizations "
+                        "%d vs %d, contact passes %d vs %d |\n",
+                    cases[k].name, ta, tb, ta > 0 ? tb / ta : 0, a.d.iterations / (double)a.d.steps,
+                    b.d.iterations / (double)b.d.steps, a.d.factorizations, b.d.factorizations,
+                    a.d.contact_passes, b.d.contact_passes);
+            unmake(&a);
+            unmake(&b);
+        }
+        { /* history and VTK only with --out: the CLI driver with and without recording */
+            gf_fem_silo_geometry g = geo(4);
+            gf_fem_static_config c;
+            silo_dis_opts o;
+            silo_dis_result ra, rb;
+            double t0, t1, t2;
+            char sub[512];
+            memset(&c, 0, sizeof c);
+            silo_dis_defaults(&o);
+            o.t_end = 0.1;
+            o.par.settle_time = 0;
+            snprintf(sub, sizeof sub, "%s/fem_discharge_bench_out", dir);
+            t0 = gfio_seconds();
+            if (silo_dis_run(&g, &p, &c, &o, 0, NULL, &ra) == 0) {
+                t1 = gfio_seconds();
+                if (silo_dis_run(&g, &p, &c, &o, 1, sub, &rb) == 0) {
+                    t2 = gfio_seconds();
+                    fprintf(md, "| no history/VTK unless asked (CLI driver, nx 4, 0.1 s) | %.3f | "
+                                "%.3f | %.2fx | %d probe rows, %d snapshots written |\n",
+                            t1 - t0, t2 - t1, (t2 - t1) / (t1 - t0 > 0 ? t1 - t0 : 1), rb.nrow,
+                            rb.nsnap);
+                    silo_dis_free(&rb);
+                }
+                silo_dis_free(&ra);
+            }
+        }
+    }
+    svgf = gfio_open(dir, "fem_discharge_bench.svg");
+    if (svgf) {
+        gfio_svg g;
+        double lo, hi, ylo, yhi, all[32], ally[32];
+        int m = 0;
+        for (k = 0; k < 2; k++)
+            for (i = 0; i < ne[k]; i++) {
+                all[m] = ex[k][i];
+                ally[m++] = ey[k][i];
+            }
+        for (k = 0; k < 2; k++)
+            for (i = 0; i < np2[k]; i++) {
+                all[m] = px[k][i];
+                ally[m++] = py[k][i];
+            }
+        gfio_range(m, all, 0.05, &lo, &hi);
+        gfio_range(m, ally, 0.05, &ylo, &yhi);
+        gfio_svg_begin(&g, svgf, 720, 520, lo, hi, ylo, yhi, 0,
+                       "discharge: probe pressure error vs processor time (dt 8e-3 ... 2.5e-4)",
+                       "log10 seconds", "log10 |error| (Pa)");
+        gfio_svg_polyline(&g, ne[0], ex[0], ey[0], gfio_color(0), 2, 0);
+        gfio_svg_points(&g, ne[0], ex[0], ey[0], 3, gfio_color(0));
+        gfio_svg_polyline(&g, np2[0], px[0], py[0], gfio_color(1), 2, 0);
+        gfio_svg_polyline(&g, ne[1], ex[1], ey[1], gfio_color(2), 2, 1);
+        gfio_svg_polyline(&g, np2[1], px[1], py[1], gfio_color(3), 2, 1);
+        gfio_svg_legend(&g, "elastic-viscous, transition probe", gfio_color(0), 0);
+        gfio_svg_legend(&g, "elastic-viscous, outlet probe", gfio_color(1), 0);
+        gfio_svg_legend(&g, "plastic flow, transition probe", gfio_color(2), 1);
+        gfio_svg_legend(&g, "plastic flow, outlet probe", gfio_color(3), 1);
+        gfio_svg_close(&g);
+        gfio_close(svgf);
+    }
+    gfio_close(csv);
+    gfio_close(md);
+    fprintf(stderr, "wrote %s/fem_discharge_bench.{csv,md,svg}\n", dir);
+    return 0;
+}
