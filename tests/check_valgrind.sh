@@ -2,8 +2,9 @@
 # valgrind on every example's default scene (issue 8): built like tests/check_examples.sh does
 # (plain cc, here with -g), run as `make demo` runs it (--out DIR) under
 #   valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect
-# "ok" = no memory error and no leak. A run longer than GF_VALGRIND_TIMEOUT seconds (default 120)
-# is reported "skipped:" (valgrind is ~30x slower; the example is checked under ASan elsewhere).
+# "ok" = no memory error and no leak. A run using more than GF_VALGRIND_TIMEOUT CPU seconds
+# (default 120; CPU, not wall time, so a loaded machine does not skip it) is reported "skipped:"
+# (valgrind is ~30-50x slower than native; the silo default scene takes ~20 CPU s).
 # Skipped visibly when valgrind is not installed.
 cd "$(dirname "$0")/.." || exit 2
 B=build/tests/valgrind
@@ -19,10 +20,10 @@ for src in examples/*.c; do
     echo "not ok - valgrind: example $n does not build"; head -20 $B/$n.build; continue
   fi
   rm -rf $B/out-$n
-  timeout $T valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect \
-    --log-file=$B/$n.vg $B/$n --out $B/out-$n > $B/$n.stdout 2> $B/$n.stderr
+  ( ulimit -t $T; exec timeout 1800 valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect \
+    --log-file=$B/$n.vg $B/$n --out $B/out-$n > $B/$n.stdout 2> $B/$n.stderr )
   rc=$?
-  if [ $rc = 124 ]; then echo "skipped: valgrind: example $n default scene (longer than $T s under valgrind)"
+  if [ $rc = 124 ] || [ $rc = 137 ] || [ $rc = 152 ]; then echo "skipped: valgrind: example $n default scene (more than $T CPU s under valgrind)"
   elif [ $rc = 0 ] && [ ! -s $B/$n.vg ]; then echo "ok - valgrind: example $n default scene, no memory error, no leak"
   else echo "not ok - valgrind: example $n default scene (exit $rc)"; head -40 $B/$n.vg; tail -5 $B/$n.stderr; fi
 done
