@@ -163,16 +163,26 @@
    THREAD SAFETY: no static or global data is written. Different gf_moc objects may be used
    from different threads at once; one object must not be used by two threads at once.
 
-   EXTENDING (stress discontinuities, issue 4). The march is driven by a region descriptor
-   (gf__moc_region: boundary, f-family, boundary angle and psi) and a region-local node
-   accessor W(j, k) over either the front (in place) or the region grid; the node solvers
-   (gf__moc_interior_node, gf__moc_boundary_node) take explicit P, Q and return the signed chord
-   lengths, so a tracker can (a) march a region in grid mode, (b) insert discontinuity nodes
-   between (j, k-1) and (j, k) with their own solver, splitting a row into the parts on both
-   sides, and (c) hand the next region a far side that it builds itself (the initial-curve
-   handover is one function, gf__moc_next_initial). Node records carry x, y, p, psi, the chords
-   from both parents (sf, so) and the velocity, which is all a tracker needs to interpolate the
-   "+" state along a row.
+   EXTENDING (stress discontinuities, issue 4): what exists to build on
+     - gf__moc_region {index, wall, f_alpha, theta_b, psi_b} describes a region; the sequence
+       comes from gf__moc_region_desc (start and parity) - a tracker can describe sub-regions
+       the same way.
+     - gf__moc_wn is the working node: x, y, p, psi, the signed chords from both parents
+       (sf: from the f-parent (j-1, k+1), so: from the other parent (j, k-1)), the velocity
+       (va, vb) and the psi derivatives (go, gf). Everything a tracker needs to interpolate the
+       "+" state along a row is in the node.
+     - GF__MOC_W(run, j, k) is the only accessor: the front (in place, O(N)) or the region grid
+       (O(N^2), run->grid = 1). A tracker should run its regions in grid mode.
+     - gf__moc_interior_node(k, P, Q, S, &R, &it) and gf__moc_boundary_node(k, rg, A, &R) are
+       pure functions of explicit parents; gf__moc_interior_residual gives the residuals and
+       the analytic Jacobian of the averaged (4.23)/(4.24) for a discontinuity node's Newton.
+     - gf__moc_region_stress marches one region; crossing characteristics (a chord turning
+       back) stop it with GF_EMESH naming region, row and node: that is where a discontinuity
+       starts. gf__moc_region_velocity marches the velocity of a region grid afterwards.
+     - gf__moc_next_initial hands the far side to the next region: the one place a tracker
+       replaces to hand over a curve with a discontinuity point on it.
+     - The caller-supplied initial curve (init_x ... init_vb, regions > 0) already accepts the
+       incompatible top curve of DESIGN sec. 5 (psi_A != 0).
 
    LIMITS: passive state, cohesionless material, constant phi; the velocity initial curve of the
    radial field needs nu = 0; second-order velocity needs N >= 4 (smaller N use first-order
@@ -180,7 +190,10 @@
    The outlet start is inherently ill-conditioned (its error grows exponentially with the march,
    thesis sec. 4.9.1). Coarse meshes with many thin regions (theta_w <= 10 deg, N <= 5) can put a
    node outside the hopper: GF_EDOMAIN names it. Float build: p keeps second order down to
-   ~1e-5, the velocity error meets a rounding floor of ~2e-4 near N = 40.
+   ~1e-5; the second-order velocity does not: its error is ~3e-5 after one region at N = 160
+   and grows along the march (~2e-4 at N = 40, ~1e-3 at N = 160 over the 8 regions of case 1),
+   a rounding amplification not yet traced (not the radial field's accuracy, not the node
+   tolerance, not the cross-derivative stencils). Use double for velocity.
    gf_moc_create/gf_moc_init overwrite *moc: destroy a previous result first.
 
    REVISION HISTORY
@@ -404,7 +417,7 @@ GFDEF void gf_moc_velocity_xy(const gf_moc *moc, const gf_moc_node *nd, gf_real 
      psi_a        psi at A (rad), |psi_a| < pi/4                            defaults(): 5 deg
      scene        GF_MOC_DISC_SWITCH / GF_MOC_DISC_TRANSITION (unsupported)  SWITCH
      outputs      GF_MOC_DISC_OUT_MESH                                      0 (profiles only)
-     max_rows     rows per strip before GF_ENOCONV ("stalled")              8 n + 64
+     max_rows     rows per strip before GF_ENOCONV ("stalled")              16 n + 64
      max_strips   strips before GF_ENOCONV                                   64
      step_ratio   target step along a discontinuity / mean top chord        1
      corner_size  corner start row length / r_corner                        0.1 / n^2
@@ -1044,13 +1057,15 @@ GF__PRIVATE gf_status gf__moc_region_stress(gf__moc_run *run, const gf__moc_regi
     return GF_OK;
 }
 
-/* 3-point derivative at point i (0, 1 or 2) of a quadratic through (s0,f0), (s1,f1), (s2,f2) */
+/* 3-point derivative at point i (0, 1 or 2) of a quadratic through (s0,f0), (s1,f1), (s2,f2),
+   written with differences of f (the weights sum to zero): psi itself is O(1) while the
+   differences are O(h), so this keeps the rounding at eps |f'| instead of eps |f|/h. */
 GF__PRIVATE gf_real gf__moc_d3(gf_real s0, gf_real s1, gf_real s2, gf_real f0, gf_real f1,
                                gf_real f2, int i) {
     gf_real h1 = s1 - s0, h2 = s2 - s1;
-    if (i == 0) return -(GF_R(2.0) * h1 + h2) / (h1 * (h1 + h2)) * f0 + (h1 + h2) / (h1 * h2) * f1 - h1 / (h2 * (h1 + h2)) * f2;
-    if (i == 1) return -h2 / (h1 * (h1 + h2)) * f0 + (h2 - h1) / (h1 * h2) * f1 + h1 / (h2 * (h1 + h2)) * f2;
-    return h2 / (h1 * (h1 + h2)) * f0 - (h1 + h2) / (h1 * h2) * f1 + (h1 + GF_R(2.0) * h2) / (h2 * (h1 + h2)) * f2;
+    if (i == 0) return (h1 + h2) / (h1 * h2) * (f1 - f0) - h1 / (h2 * (h1 + h2)) * (f2 - f0);
+    if (i == 1) return -h2 / (h1 * (h1 + h2)) * (f0 - f1) + h1 / (h2 * (h1 + h2)) * (f2 - f1);
+    return h2 / (h1 * (h1 + h2)) * (f0 - f2) - (h1 + h2) / (h1 * h2) * (f1 - f2);
 }
 
 /* derivatives along a line of m nodes: values f, cumulative arc s -> d */
@@ -2239,9 +2254,6 @@ GF__PRIVATE gf_status gf__disc_node(gf__disc_ctx *c, gf__disc_state *s, gf_real 
             *iters = it - 1;
             return GF_OK;
         }
-#ifdef GF_DISC_DEBUG
-        fprintf(stderr, "it %d hit %d psim %.15g eta %.15g sigma %.6g F %.3g %.3g %.3g R %.9g %.9g\n", it, c->hit, (double)s->psim, (double)s->eta, (double)s->sigma, (double)F[0], (double)F[1], (double)F[2], (double)s->x, (double)s->y);
-#endif
         for (q = 0; q < m; q++) { /* finite-difference Jacobian of the full residual */
             gf__disc_state t = *s;
             int r;
@@ -2390,10 +2402,11 @@ GF__PRIVATE gf_status gf__disc_corner(const gf__moc_k *k, int type, gf_real x, g
     return GF_OK;
 }
 
-/* Redistribute a row (a characteristic from the discontinuity to the boundary) at equal arc
-   lengths, quadratic interpolation in arc length (x, y, p, psi), ends kept; scratch holds m+1
-   nodes. Used while the steps along the discontinuity grow from the corner (see the manual). */
-GF__PRIVATE void gf__disc_resample(gf_moc_node *row, int m, gf_moc_node *scr, gf_real *arc) {
+/* Redistribute a row (a characteristic from the discontinuity to the boundary): first gap f1 of
+   its arc length, the others equal; quadratic interpolation in arc length (x, y, p, psi), ends
+   kept; scratch holds m+1 nodes. Used while the steps along the discontinuity grow from the
+   corner (see the manual). */
+GF__PRIVATE void gf__disc_resample(gf_moc_node *row, int m, gf_moc_node *scr, gf_real *arc, gf_real f1) {
     int c, j = 0;
     arc[0] = GF_R(0.0);
     for (c = 1; c <= m; c++)
@@ -2401,7 +2414,8 @@ GF__PRIVATE void gf__disc_resample(gf_moc_node *row, int m, gf_moc_node *scr, gf
                                       (row[c].y - row[c - 1].y) * (row[c].y - row[c - 1].y));
     for (c = 0; c <= m; c++) scr[c] = row[c];
     for (c = 1; c < m; c++) {
-        gf_real t = arc[m] * (gf_real)c / (gf_real)m, s0, s1, s2, w0, w1, w2;
+        /* the first gap is f1 of the row, the others equal */
+        gf_real t = arc[m] * (f1 + (GF_R(1.0) - f1) * (gf_real)(c - 1) / (gf_real)(m - 1)), s0, s1, s2, w0, w1, w2;
         int a;
         while (j < m - 1 && arc[j + 1] < t) j++;
         a = j == 0 ? 0 : (j >= m - 1 ? m - 2 : j - 1 + (t - arc[j] > arc[j + 1] - t ? 1 : 0));
@@ -2578,7 +2592,8 @@ GF__PRIVATE gf_status gf__disc_strip(gf__disc_run *run, int si, int type, const 
         /* while the steps along the discontinuity are below half the target (growth from the
            corner, or alpha-lines crowding at the discontinuity), redistribute the row at equal
            arcs so that its first gap, and with it the natural step, follows the row length */
-        if (!hitting && m >= 3 && step_prev < GF_R(0.5) * target) gf__disc_resample(nx, m, nx + (m + 1), run->arc);
+        if (!hitting && m >= 3 && step_prev < GF_R(0.5) * target)
+            gf__disc_resample(nx, m, nx + (m + 1), run->arc, GF_R(1.0) / (gf_real)m);
         if (hitting) {
             *hit = s;
             *rows_out = i + 2;
@@ -2590,7 +2605,7 @@ GF__PRIVATE gf_status gf__disc_strip(gf__disc_run *run, int si, int type, const 
 
 GF__PRIVATE void gf__disc_defaults(gf_moc_disc_scene *s) {
     gf__moc_apply_defaults(&s->base);
-    if (s->max_rows == 0) s->max_rows = 8 * s->base.n + 64;
+    if (s->max_rows == 0) s->max_rows = 16 * s->base.n + 64;
     if (s->max_strips == 0) s->max_strips = 64;
     if (s->step_ratio == GF_R(0.0)) s->step_ratio = GF_R(1.0);
     if (s->corner_size == GF_R(0.0)) s->corner_size = GF_R(0.1) / ((gf_real)s->base.n * (gf_real)s->base.n);
