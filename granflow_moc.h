@@ -192,8 +192,9 @@
    node outside the hopper: GF_EDOMAIN names it. Float build: p keeps second order down to
    ~1e-5; the second-order velocity does not: its error is ~3e-5 after one region at N = 160
    and grows along the march (~2e-4 at N = 40, ~1e-3 at N = 160 over the 8 regions of case 1),
-   a rounding amplification not yet traced (not the radial field's accuracy, not the node
-   tolerance, not the cross-derivative stencils). Use double for velocity.
+   because the cross derivatives divide node-to-node rounding noise of psi (a few ulps) by h
+   and the march sums those terms over ~N steps per region: error ~ N x regions x ulp(psi).
+   Use double for velocity.
    gf_moc_create/gf_moc_init overwrite *moc: destroy a previous result first.
 
    REVISION HISTORY
