@@ -132,7 +132,9 @@
      GF_MOC_OUT_MESH      every node: moc.mesh[0..n_mesh-1], index via gf_moc_node_index
      GF_MOC_OUT_VELOCITY  velocity (v_alpha, v_beta) in every output node (sec. 4.7)
      GF_MOC_OUT_EXACT_ERROR  compare every node with the radial stress field (and radial
-                          velocity): max_rel_err_p, max_abs_err_psi, max_rel_err_v, profiles
+                          velocity (4.72), exact for nu = 0 only): max_rel_err_p,
+                          max_abs_err_psi, max_rel_err_v, the profiles' and Richardson errors
+   (0 = WALL | AXIS: a scene that wants only the error figures asks for EXACT_ERROR alone.)
    Memory: without MESH and VELOCITY the march keeps only the current front, (N+1) nodes; with
    either it keeps one region's grid, (N+1)(N+2)/2 nodes (velocity is computed region by region
    after the region's stress, DESIGN sec. 5); MESH adds the whole mesh.
@@ -307,7 +309,7 @@ typedef struct gf_moc {
     gf_real max_rel_err_p, max_abs_err_psi, max_rel_err_v;
     gf_real max_rel_err_p_wall, max_rel_err_p_axis;
     gf_real max_rel_err_p_wall_richardson, max_rel_err_p_axis_richardson;
-    gf_real max_abs_vn;   /* max |normal velocity| over wall and axis nodes (velocity only) */
+    gf_real max_abs_vn;   /* max |v_n|/|v| over wall and axis nodes (velocity only; -1 without) */
     /* where a march failure happened (-1 otherwise) */
     int fail_region, fail_row, fail_node;
     char why[128];
@@ -2515,7 +2517,8 @@ GF__PRIVATE gf_status gf__disc_strip(gf__disc_run *run, int si, int type, const 
         /* past the other boundary: solve the corner with sigma as the third unknown */
         if (st == GF_OK || st == GF_EDOMAIN) {
             gf_real out = rg.wall ? -s.y : (s.y * k->ctw - s.x * k->stw);
-            if (st == GF_EDOMAIN || out > GF_R(0.0)) {
+            /* past the boundary, or so close that the last step would be degenerate */
+            if (st == GF_EDOMAIN || out > GF_R(-0.3) * target) {
                 gf__disc_state h = s;
                 int it2 = 0;
                 /* start from the sigma that puts R on the boundary along the previous direction,
