@@ -2,7 +2,8 @@
    random (often degenerate or inverted) corner coordinates; the half-silo generator on a decoded
    geometry; the mesh made degenerate on purpose (a node moved anywhere, NaN included); the static
    filling solver on decoded parameters and options (every storage, RCM, load steps, iteration
-   limits), then the section checks. Sizes capped so one input runs well under 5 s (nx <= 4,
+   limits), then the section checks and up to 4 discharge steps (decoded viscosity, ramp, dt,
+   Anderson depth, friction model, skips; max_iter <= 60, dt_min >= 1e-5). Sizes capped so one input runs well under 5 s (nx <= 4,
    ny <= 6, nh <= 3, max_iter <= 300, load_steps <= 4, max_passes <= 6). Oracle: gf_fuzz.h;
    after GF_OK or GF_ENOCONV ("the fields hold the last iterate") every field is finite. */
 #define GRANFLOW_IMPLEMENTATION
@@ -61,6 +62,77 @@ static void check_static(const gf_fem_static *s, const gf_fem_mesh *m) {
     gff_finite(s->wall_sigma_t, (size_t)s->nwall, "static.wall_sigma_t");
     gff_finite(&s->residual, 1, "static.residual");
     gff_finite(&s->weight, 1, "static.weight");
+}
+
+static void check_discharge(const gf_fem_discharge *d, const gf_fem_mesh *m) {
+    gff_finite(d->v, 2 * (size_t)m->nnodes, "discharge.v");
+    gff_finite(d->sigma, 27 * (size_t)m->nelems, "discharge.sigma");
+    gff_finite(d->sigma_s, 27 * (size_t)m->nelems, "discharge.sigma_s");
+    gff_finite(d->strain_rate, 27 * (size_t)m->nelems, "discharge.strain_rate");
+    gff_finite(d->reaction, 2 * (size_t)m->nnodes, "discharge.reaction");
+    gff_finite(d->wall_sigma_n, (size_t)d->nwall, "discharge.wall_sigma_n");
+    gff_finite(d->wall_sigma_t, (size_t)d->nwall, "discharge.wall_sigma_t");
+    gff_finite(d->wall_vt, (size_t)d->nwall, "discharge.wall_vt");
+    gff_finite(d->probe_sigma_n, 2, "discharge.probe_sigma_n");
+    gff_finite(&d->t, 1, "discharge.t");
+    gff_finite(&d->outlet_flow, 1, "discharge.outlet_flow");
+    gff_finite(&d->top_flow, 1, "discharge.top_flow");
+    gff_finite(&d->residual, 1, "discharge.residual");
+    gff_finite(&d->step_change, 1, "discharge.step_change");
+}
+
+/* A few discharge steps from the solved static state (decoded parameters and options). */
+static void fuzz_discharge(gff_in *in, const gf_fem_static *s, const gf_fem_mesh *m) {
+    gf_fem_discharge_params dp = gf_fem_discharge_params_defaults();
+    gf_fem_discharge_config dc;
+    gf_fem_discharge d;
+    gf_status st;
+    int k, nsteps;
+    memset(&dc, 0, sizeof dc);
+    if (gff_u8(in) & 1u) {
+        dp.viscosity = gff_real(in, 0, 1e5);
+        dp.ramp_time = gff_real(in, 0, 0.5);
+        dp.settle_time = gff_real(in, 0, 0.01);
+        dp.keep_closed = (int)(gff_u8(in) & 1u);
+    } else {
+        dp.settle_time = GF_R(0.002); /* reach the opening within the few steps below */
+        dp.ramp_time = GF_R(0.004);
+    }
+    if (gff_u8(in) & 1u) {
+        dc.storage = cap(in, 0, 3);
+        dc.dt = gff_real(in, 0, 0.05);
+        dc.dt_min = gff_real(in, 0, 1e-3);
+        dc.rtol = gff_real(in, 0, 1e-2);
+        dc.vtol = gff_real(in, 0, 1e-2);
+        dc.anderson = cap(in, -1, 8);
+        dc.max_passes = cap(in, 0, 4);
+        dc.friction = cap(in, 0, 1);
+        dc.smooth_v = gff_real(in, 0, 1e-2);
+        dc.convective = cap(in, -1, 1);
+        dc.mc_in_matrix = cap(in, -1, 1);
+        dc.noskip = gff_u8(in) & 7u;
+    }
+    dc.max_iter = cap(in, 1, 60); /* bounds the run time with the step cut-back */
+    if (!(GF_ISFINITE(dc.dt_min) && dc.dt_min > GF_R(1e-5)) || dc.dt_min == GF_R(0.0))
+        dc.dt_min = GF_R(2.5e-4); /* at most a few halvings per step */
+    st = gf_fem_discharge_create(s, &dp, &dc, NULL, &d);
+    gff_status(st, "gf_fem_discharge_create");
+    gff_why(d.why, "gf_fem_discharge_create");
+    if (st == GF_OK) {
+        check_discharge(&d, m);
+        nsteps = gff_int_in(in, 1, 4);
+        for (k = 0; k < nsteps; k++) {
+            gf_real h = gff_real(in, 0, 0.01);
+            st = gf_fem_discharge_step(&d, h);
+            gff_status(st, "gf_fem_discharge_step");
+            gff_why(d.why, "gf_fem_discharge_step");
+            GFF_T("discharge step h %a: %s %s\n", (double)h, gf_status_name(st), d.why);
+            check_discharge(&d, m); /* "never NaN/Inf": also after a failed step */
+            if (st != GF_OK) break;
+        }
+    }
+    gf_fem_discharge_destroy(&d);
+    gf_fem_discharge_destroy(&d);
 }
 
 static void fuzz_silo(gff_in *in) {
@@ -139,6 +211,7 @@ static void fuzz_silo(gff_in *in) {
         gff_why(s.why, "gf_fem_static_solve");
         GFF_T("solve %s: %s\n", gf_status_name(st), s.why);
         if (st == GF_OK || st == GF_ENOCONV) check_static(&s, &mesh);
+        if (st == GF_OK && (gff_u8(in) & 1u)) fuzz_discharge(in, &s, &mesh);
         if (st == GF_OK) {
             gf_real o[3];
             int j = gff_int(in, 0, mesh.nrows);
@@ -147,9 +220,9 @@ static void fuzz_silo(gff_in *in) {
             gff_status(st, "gf_fem_static_section");
             if (st == GF_OK) gff_finite(o, 3, "gf_fem_static_section");
             gff_fill(o, 3);
-            st = gf_fem_static_section_centroids(&s, j, &o[0]);
+            st = gf_fem_static_section_centroids(&s, j, &o[0], &o[1]);
             gff_status(st, "gf_fem_static_section_centroids");
-            if (st == GF_OK) gff_finite(o, 1, "gf_fem_static_section_centroids");
+            if (st == GF_OK) gff_finite(o, 2, "gf_fem_static_section_centroids");
         }
     }
     gf_fem_static_destroy(&s);
