@@ -2517,6 +2517,7 @@ GF__PRIVATE gf_status gf__disc_strip(gf__disc_run *run, int si, int type, const 
         /* past the other boundary: solve the corner with sigma as the third unknown */
         if (st == GF_OK || st == GF_EDOMAIN) {
             gf_real out = rg.wall ? -s.y : (s.y * k->ctw - s.x * k->stw);
+            int normal_ok = st == GF_OK;
             /* past the boundary, or so close that the last step would be degenerate */
             if (st == GF_EDOMAIN || out > GF_R(-0.3) * target) {
                 gf__disc_state h = s;
@@ -2544,8 +2545,13 @@ GF__PRIVATE gf_status gf__disc_strip(gf__disc_run *run, int si, int type, const 
                 st = gf__disc_node(&cx, &h, run->ctol, run->max_iter, &it2);
                 it += it2;
                 if (st == GF_OK && !(h.sigma > GF_R(0.0) && h.sigma <= GF_R(1.5))) st = GF_EDOMAIN;
-                s = h;
-                hitting = 1;
+                if (st == GF_OK) {
+                    s = h;
+                    hitting = 1;
+                } else if (normal_ok && out <= GF_R(0.0)) { /* near but not past: keep the plain step */
+                    st = GF_OK;
+                    cx.hit = 0;
+                }
             }
         }
         d->disc_iterations += it;
