@@ -1,0 +1,396 @@
+/* Stress discontinuities (issue 4; thesis sec. 4.8, 4.9.2-4.9.3; DESIGN sec. 5 "Discontinuities"):
+   the incompatible top curve, jump conditions at every discontinuity node, psi_A -> 0, the
+   convergence of the wall point D, the trends of sec. 4.9.3, the Table 4.1 sweep (N 20, 40 here;
+   N 80, 160 in tests/check_disc_sweep.sh), bad input, and the printed partial derivatives
+   (4.95)-(4.98) against finite differences. */
+#define GRANFLOW_IMPLEMENTATION
+#include "../granflow_moc.h"
+#include "gf_test.h"
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+static gf_moc_disc_scene scene(double tw, double phi, double phiw, double psi_a, int n) {
+    gf_moc_disc_scene s = gf_moc_disc_scene_defaults();
+    s.base.theta_w = gf_rad(tw);
+    s.base.phi = gf_rad(phi);
+    s.base.phi_w = gf_rad(phiw);
+    s.psi_a = gf_rad(psi_a);
+    s.base.n = n;
+    return s;
+}
+
+/* wall normal pressure (compression positive) of a profile entry, (4.73) with the wall normal */
+static double wall_pn(const gf_moc_disc *d, const gf_moc_node *o) {
+    gf_real snn = 0;
+    gf_moc_disc_tractions(o->p, o->psi, d->scene.base.phi, d->scene.base.theta_w + GF_PI / 2, &snn, NULL);
+    return -snn;
+}
+
+/* the wall profile at height x (linear between entries; -1 outside) */
+static double wall_at(const gf_moc_disc *d, double x) {
+    int i;
+    for (i = 1; i < d->n_wall; i++)
+        if (d->wall[i].x <= x && d->wall[i - 1].x >= x && d->wall[i - 1].x > d->wall[i].x) {
+            double t = (x - d->wall[i].x) / (d->wall[i - 1].x - d->wall[i].x);
+            return wall_pn(d, &d->wall[i]) * (1 - t) + wall_pn(d, &d->wall[i - 1]) * t;
+        }
+    return -1;
+}
+
+/* the first wall corner D: its "+" then "-" wall entries (equal x) */
+static int wall_corner(const gf_moc_disc *d, double *above, double *below) {
+    int i;
+    for (i = 1; i < d->n_wall; i++)
+        if (d->wall[i].x == d->wall[i - 1].x && d->wall[i].y == d->wall[i - 1].y) {
+            *above = wall_pn(d, &d->wall[i - 1]);
+            *below = wall_pn(d, &d->wall[i]);
+            return 1;
+        }
+    return 0;
+}
+
+static void test_top_curve_radial(void) {
+    /* psi_A = 0: the integrated (4.54)/(4.12) curve is the radial beta-line (4.55) with
+       p = r rho g gamma / sin phi (4.56); two independent quadratures (RK4 with 32 steps per gap
+       here, Simpson with 64 panels per gap in granflow.h): both ~1e-13, tolerance 1e-10 */
+    gf_moc_disc_scene s = scene(23, 30, 11.5, 0, 20);
+    gf_real x[21], y[21], p[21], psi[21], th[21], r[21];
+    gf_rsf rsf;
+    gf_rsf_params par = gf_rsf_params_defaults();
+    char why[128];
+    int i;
+    GFT_CHECK(gf_moc_disc_top_curve(&s, x, y, p, psi, why) == GF_OK, "top curve: %s", why);
+    GFT_CHECK(gf_rsf_create(&par, NULL, NULL, &rsf) == GF_OK, "rsf");
+    GFT_CHECK(gf_rsf_beta_line(&rsf, 7.0, 20, 64, th, r) == GF_OK, "beta line");
+    for (i = 0; i <= 20; i++) {
+        gf_real xe, ye, pe, psie;
+        gf_rsf_point(&rsf, r[i], th[i], 1800 * 9.81, &xe, &ye, &pe, &psie);
+        GFT_REL(x[i], xe, 1e-10, "x");
+        GFT_NEAR(y[i], ye, 1e-10 * r[i], "y");
+        GFT_REL(p[i], pe, 1e-10, "p");
+        GFT_NEAR(psi[i], psie, 1e-12, "psi");
+    }
+    /* psi_A != 0: psi(A) = psi_A, psi(B) = psi_w exactly, p(A) = p_RSF(A) */
+    s = scene(23, 30, 11.5, 5, 20);
+    GFT_CHECK(gf_moc_disc_top_curve(&s, x, y, p, psi, why) == GF_OK, "top curve: %s", why);
+    GFT_NEAR(psi[0], gf_rad(5.0), 1e-15, "psi(A)");
+    {
+        gf_real pw = 0, pe = 0, xe, ye, psie;
+        gf_wall_psi(s.base.theta_w, s.base.phi, s.base.phi_w, 1, &pw);
+        GFT_NEAR(psi[20], pw, 1e-15, "psi(B)");
+        gf_rsf_point(&rsf, 7.0, 0.0, 1800 * 9.81, &xe, &ye, &pe, &psie);
+        GFT_REL(p[0], pe, 1e-15, "p(A)");
+    }
+    gf_rsf_destroy(&rsf);
+}
+
+static void test_psi_a_zero_is_the_plain_march(void) {
+    gf_moc_disc_scene s = scene(23, 30, 11.5, 0, 20);
+    gf_moc_scene ps = gf_moc_scene_defaults();
+    gf_moc_disc d;
+    gf_moc moc;
+    int i;
+    ps.n = 20;
+    ps.outputs = GF_MOC_OUT_WALL | GF_MOC_OUT_AXIS;
+    GFT_CHECK(gf_moc_disc_create(&s, NULL, &d) == GF_OK, "psi_A = 0: %s", d.why);
+    GFT_CHECK(gf_moc_create(&ps, NULL, &moc) == GF_OK, "plain: %s", moc.why);
+    GFT_CHECK(d.n_disc == 0 && d.n_wall == moc.n_wall && d.n_axis == moc.n_axis, "n_disc %d wall %d/%d axis %d/%d",
+              d.n_disc, d.n_wall, moc.n_wall, d.n_axis, moc.n_axis);
+    /* same march, top curves from two quadratures (1e-13): 1e-9 */
+    for (i = 0; i < d.n_wall && i < moc.n_wall; i++) GFT_REL(d.wall[i].p, moc.wall[i].p, 1e-9, "wall p");
+    for (i = 0; i < d.n_axis && i < moc.n_axis; i++) GFT_REL(d.axis[i].p, moc.axis[i].p, 1e-9, "axis p");
+    gf_moc_destroy(&moc);
+    gf_moc_disc_destroy(&d);
+}
+
+static void test_jump_conditions(void) {
+    /* (4.75): sigma_nn and sigma_nt continuous at every discontinuity node to 1e-10 relative,
+       from stresses built independently (gf_stress_from_pqpsi, gf_stress_traction); Mohr-Coulomb
+       (2.7) on both sides. Case 1, psi_A = 5 deg, N = 40 and a steep narrow case. */
+    double cases[2][3] = {{23, 30, 11.5}, {15, 20, 14.5}};
+    int c, i;
+    for (c = 0; c < 2; c++) {
+        gf_moc_disc_scene s = scene(cases[c][0], cases[c][1], cases[c][2], 5, 40);
+        gf_moc_disc d;
+        double worst_t = 0, worst_f = 0;
+        gf_status st = gf_moc_disc_create(&s, NULL, &d);
+        GFT_CHECK(st == GF_OK, "create: %s %s", gf_status_name(st), d.why);
+        GFT_CHECK(d.n_disc > 100 && d.n_corners >= 3, "%d nodes, %d corners", d.n_disc, d.n_corners);
+        for (i = 0; i < d.n_disc; i++) {
+            const gf_moc_disc_node *q = &d.disc[i];
+            gf_real sp[3], sm[3], nnp, ntp, nnm, ntm, sphi = GF_SIN(s.base.phi), sc;
+            gf_stress_from_pqpsi(q->p_plus, q->p_plus * sphi, q->psi_plus, sp);
+            gf_stress_from_pqpsi(q->p_minus, q->p_minus * sphi, q->psi_minus, sm);
+            gf_stress_traction(sp, q->eta, &nnp, &ntp);
+            gf_stress_traction(sm, q->eta, &nnm, &ntm);
+            sc = fabs(nnp);
+            if (fabs(nnp - nnm) / sc > worst_t) worst_t = fabs(nnp - nnm) / sc;
+            if (fabs(ntp - ntm) / sc > worst_t) worst_t = fabs(ntp - ntm) / sc;
+            if (fabs(gf_mc_yield(sp, s.base.phi)) / q->p_plus > worst_f) worst_f = fabs(gf_mc_yield(sp, s.base.phi)) / q->p_plus;
+            if (fabs(gf_mc_yield(sm, s.base.phi)) / q->p_minus > worst_f) worst_f = fabs(gf_mc_yield(sm, s.base.phi)) / q->p_minus;
+            /* a real jump: not the trivial root psi- = psi+ */
+            GFT_CHECK(fabs(q->psi_plus - q->psi_minus) > 1e-4, "node %d: trivial root", i);
+        }
+        printf("#   case %g/%g/%g: %d discontinuity nodes, %d corners, traction mismatch %.2g, yield %.2g\n",
+               cases[c][0], cases[c][1], cases[c][2], d.n_disc, d.n_corners, worst_t, worst_f);
+        GFT_CHECK(worst_t <= 1e-10, "traction mismatch %.3g", worst_t);
+        GFT_CHECK(worst_f <= 1e-12, "yield %.3g", worst_f);
+        /* corners alternate: A (axis), D (wall), E (axis), ... and the types alpha, beta, ... */
+        for (i = 0; i < d.n_corners; i++) {
+            int on_axis = d.corner[i].y == 0;
+            GFT_CHECK(on_axis == (i % 2 == 0), "corner %d at (%g, %g)", i, d.corner[i].x, d.corner[i].y);
+            GFT_CHECK(d.corner[i].type == (i % 2 == 0 ? GF_MOC_DISC_ALPHA : GF_MOC_DISC_BETA), "type");
+            if (i) GFT_CHECK(d.corner[i].x < d.corner[i - 1].x, "corners go down");
+        }
+        GFT_CHECK(sqrt(d.corner[d.n_corners - 1].x * d.corner[d.n_corners - 1].x +
+                       d.corner[d.n_corners - 1].y * d.corner[d.n_corners - 1].y) < s.base.r_out,
+                  "tracked down to the outlet");
+        gf_moc_disc_destroy(&d);
+    }
+}
+
+static void test_design_reference(void) {
+    /* DESIGN sec. 5: case 1, psi_A = 5 deg: AD inside ABC meets the wall at D between B and C;
+       wall normal pressure drops by ~20% at D (p ratio ~0.89 applied twice) */
+    gf_moc_disc_scene s = scene(23, 30, 11.5, 5, 40);
+    gf_moc_disc d;
+    gf_moc_scene ps = gf_moc_scene_defaults();
+    gf_moc top;
+    double above = 0, below = 0, rD, rB, rC;
+    GFT_CHECK(gf_moc_disc_create(&s, NULL, &d) == GF_OK, "%s", d.why);
+    /* C: the last wall node of region 0 of the plain march */
+    ps.n = 40;
+    ps.regions = 1;
+    ps.outputs = GF_MOC_OUT_WALL;
+    GFT_CHECK(gf_moc_create(&ps, NULL, &top) == GF_OK, "plain");
+    rD = sqrt(d.corner[1].x * d.corner[1].x + d.corner[1].y * d.corner[1].y);
+    rB = sqrt(top.wall[0].x * top.wall[0].x + top.wall[0].y * top.wall[0].y);
+    rC = sqrt(top.wall[top.n_wall - 1].x * top.wall[top.n_wall - 1].x + top.wall[top.n_wall - 1].y * top.wall[top.n_wall - 1].y);
+    GFT_CHECK(rD < rB && rD > rC, "D at r %g, B %g, C %g", rD, rB, rC);
+    GFT_CHECK(wall_corner(&d, &above, &below), "wall corner in the profile");
+    printf("#   D at (%.4f, %.4f) m, r_D %.4f between C %.4f and B %.4f; wall sigma_nn %.0f -> %.0f Pa (x %.3f); "
+           "p ratios %.4f (AD) %.4f (DE)\n", d.corner[1].x, d.corner[1].y, rD, rC, rB, above, below, below / above,
+           d.disc[d.strips[0].disc0 + d.strips[0].ndisc - 1].p_minus / d.disc[d.strips[0].disc0 + d.strips[0].ndisc - 1].p_plus,
+           d.corner[1].p_minus / d.corner[1].p_plus);
+    GFT_CHECK(below / above > 0.75 && below / above < 0.85, "drop at D %.3f, DESIGN ~0.8", below / above);
+    GFT_CHECK(fabs(d.corner[1].p_minus / d.corner[1].p_plus - 0.89) < 0.01, "DE ratio %.4f", d.corner[1].p_minus / d.corner[1].p_plus);
+    gf_moc_destroy(&top);
+    gf_moc_disc_destroy(&d);
+}
+
+static void test_psi_a_to_zero(void) {
+    /* the jump -> 0 linearly in psi_A and the wall pressure -> the continuous field's */
+    double psis[4] = {4, 2, 1, 0.5}, jump[4], dev[4];
+    double hx[5] = {6.5, 5.5, 4.5, 3.5, 2.5};
+    gf_moc_disc_scene s0 = scene(23, 30, 11.5, 0, 40);
+    gf_moc_disc d0;
+    int k, j;
+    GFT_CHECK(gf_moc_disc_create(&s0, NULL, &d0) == GF_OK, "%s", d0.why);
+    for (k = 0; k < 4; k++) {
+        gf_moc_disc_scene s = scene(23, 30, 11.5, psis[k], 40);
+        gf_moc_disc d;
+        gf_status st = gf_moc_disc_create(&s, NULL, &d);
+        GFT_CHECK(st == GF_OK, "psi_A %g: %s", psis[k], d.why);
+        jump[k] = fabs(d.corner[0].p_minus / d.corner[0].p_plus - 1);
+        dev[k] = 0;
+        for (j = 0; j < 5; j++) {
+            double a = wall_at(&d, hx[j]), b = wall_at(&d0, hx[j]);
+            if (fabs(a - b) / b > dev[k]) dev[k] = fabs(a - b) / b;
+        }
+        printf("#   psi_A %.2f deg: jump at A |p-/p+ - 1| = %.3g, wall sigma_nn vs continuous (5 heights) %.3g\n",
+               psis[k], jump[k], dev[k]);
+        if (k) {
+            GFT_CHECK(jump[k] < 0.6 * jump[k - 1], "jump %g after %g", jump[k], jump[k - 1]);
+            GFT_CHECK(dev[k] < 0.75 * dev[k - 1], "deviation %g after %g", dev[k], dev[k - 1]);
+        }
+        gf_moc_disc_destroy(&d);
+    }
+    GFT_CHECK(dev[3] < 0.02, "psi_A 0.5 deg: %g", dev[3]);
+    gf_moc_disc_destroy(&d0);
+}
+
+static void test_position_converges(void) {
+    /* the wall point D as N doubles (case 1, psi_A = 5 deg): successive differences must fall at
+       least like order 1.5 (ratio 2.8); measured ~5 and ~7 (order 2.3-2.8, DESIGN: 2nd order) */
+    int ns[4] = {20, 40, 80, 160}, k;
+    double xd[4], yd[4];
+    for (k = 0; k < 4; k++) {
+        gf_moc_disc_scene s = scene(23, 30, 11.5, 5, ns[k]);
+        gf_moc_disc d;
+        GFT_CHECK(gf_moc_disc_create(&s, NULL, &d) == GF_OK, "N %d: %s", ns[k], d.why);
+        xd[k] = d.n_corners > 1 ? d.corner[1].x : 0;
+        yd[k] = d.n_corners > 1 ? d.corner[1].y : 0;
+        gf_moc_disc_destroy(&d);
+    }
+    for (k = 0; k + 2 < 4; k++) {
+        double d1 = hypot(xd[k] - xd[k + 1], yd[k] - yd[k + 1]), d2 = hypot(xd[k + 1] - xd[k + 2], yd[k + 1] - yd[k + 2]);
+        printf("#   D: N %d -> %d moves %.3g m, %d -> %d %.3g m: observed order %.2f\n", ns[k], ns[k + 1], d1,
+               ns[k + 1], ns[k + 2], d2, log(d1 / d2) / log(2.0));
+        GFT_CHECK(d1 / d2 > 2.8, "ratio %.3g", d1 / d2);
+    }
+}
+
+static void test_trends(void) {
+    /* sec. 4.9.3 at N = 40: wall sigma_nn at the height x = 6 m (above every D) and the jump at D */
+    double tw[3] = {15, 23, 30}, ph[3] = {20, 30, 35}, pw[3] = {11.5, 13, 14.5};
+    double v[3], jmp[3];
+    int k;
+    for (k = 0; k < 3; k++) { /* theta_w up: sigma_nn up, jump up */
+        gf_moc_disc_scene s = scene(tw[k], 30, 11.5, 5, 40);
+        gf_moc_disc d;
+        double a = 0, b = 0;
+        GFT_CHECK(gf_moc_disc_create(&s, NULL, &d) == GF_OK, "%s", d.why);
+        v[k] = wall_at(&d, 6.0);
+        GFT_CHECK(wall_corner(&d, &a, &b), "corner");
+        jmp[k] = a - b;
+        printf("#   theta_w %g: wall sigma_nn(x = 6 m) %.0f Pa, jump at D %.0f Pa\n", tw[k], v[k], jmp[k]);
+        if (k) GFT_CHECK(v[k] > v[k - 1] && jmp[k] > jmp[k - 1], "theta_w trend");
+        gf_moc_disc_destroy(&d);
+    }
+    for (k = 0; k < 3; k++) { /* phi up: sigma_nn down (smaller phi raises it) */
+        gf_moc_disc_scene s = scene(23, ph[k], 11.5, 5, 40);
+        gf_moc_disc d;
+        GFT_CHECK(gf_moc_disc_create(&s, NULL, &d) == GF_OK, "%s", d.why);
+        v[k] = wall_at(&d, 6.0);
+        printf("#   phi %g: wall sigma_nn(x = 6 m) %.0f Pa\n", ph[k], v[k]);
+        if (k) GFT_CHECK(v[k] < v[k - 1], "phi trend");
+        gf_moc_disc_destroy(&d);
+    }
+    for (k = 0; k < 3; k++) { /* phi_w up: sigma_nn down */
+        gf_moc_disc_scene s = scene(23, 30, pw[k], 5, 40);
+        gf_moc_disc d;
+        GFT_CHECK(gf_moc_disc_create(&s, NULL, &d) == GF_OK, "%s", d.why);
+        v[k] = wall_at(&d, 6.0);
+        printf("#   phi_w %g: wall sigma_nn(x = 6 m) %.0f Pa\n", pw[k], v[k]);
+        if (k) GFT_CHECK(v[k] < v[k - 1], "phi_w trend");
+        gf_moc_disc_destroy(&d);
+    }
+}
+
+static int finite_node(const gf_moc_node *o) {
+    return isfinite(o->x) && isfinite(o->y) && isfinite(o->p) && isfinite(o->psi) && o->p > 0;
+}
+
+static void test_sweep_small(void) {
+    /* Table 4.1 x N in {20, 40}: every case tracks to the outlet, nothing non-finite
+       (N 80 and 160: tests/check_disc_sweep.sh, outside the sanitizer passes) */
+    double tw[3] = {23, 15, 30}, ph[3] = {30, 20, 35}, pw[3] = {11.5, 13, 14.5};
+    int ns[2] = {20, 40}, q, a, b, c, i, ok = 0, all = 0;
+    for (q = 0; q < 2; q++)
+        for (a = 0; a < 3; a++)
+            for (b = 0; b < 3; b++)
+                for (c = 0; c < 3; c++) {
+                    gf_moc_disc_scene s = scene(tw[a], ph[b], pw[c], 5, ns[q]);
+                    gf_moc_disc d;
+                    gf_status st = gf_moc_disc_create(&s, NULL, &d);
+                    int good = st == GF_OK;
+                    all++;
+                    for (i = 0; good && i < d.n_disc; i++)
+                        good = isfinite(d.disc[i].x) && isfinite(d.disc[i].y) && isfinite(d.disc[i].eta) &&
+                               d.disc[i].p_plus > 0 && d.disc[i].p_minus > 0 && isfinite(d.disc[i].psi_minus);
+                    for (i = 0; good && i < d.n_wall; i++) good = finite_node(&d.wall[i]);
+                    for (i = 0; good && i < d.n_axis; i++) good = finite_node(&d.axis[i]);
+                    for (i = 0; good && (size_t)i < d.n_strip_nodes; i++) good = finite_node(&d.strip_nodes[i]);
+                    GFT_CHECK(good, "N %d, %g/%g/%g: %s %s", ns[q], tw[a], ph[b], pw[c], gf_status_name(st), d.why);
+                    ok += good;
+                    gf_moc_disc_destroy(&d);
+                }
+    printf("#   sweep: %d of %d cases tracked to the outlet\n", ok, all);
+}
+
+static void test_bad_input(void) {
+    gf_moc_disc_scene s = scene(23, 30, 11.5, -2, 20);
+    gf_moc_disc d;
+    gft_failing_alloc fa;
+    gf_allocator al;
+    size_t bytes = 0;
+    char buf[64];
+    GFT_CHECK(gf_moc_disc_create(&s, NULL, &d) == GF_EUNSUPPORTED && strstr(d.why, "fan"), "psi_A < 0: %s", d.why);
+    gf_moc_disc_destroy(&d);
+    s = scene(23, 30, 11.5, 5, 20);
+    s.scene = GF_MOC_DISC_TRANSITION;
+    GFT_CHECK(gf_moc_disc_create(&s, NULL, &d) == GF_EUNSUPPORTED && strstr(d.why, "transition"), "transition: %s", d.why);
+    gf_moc_disc_destroy(&d);
+    s = scene(23, 30, 35, 5, 20);
+    GFT_CHECK(gf_moc_disc_create(&s, NULL, &d) == GF_ENOSOLUTION, "phi_w > phi: %s", d.why);
+    gf_moc_disc_destroy(&d);
+    s = scene(23, 30, 11.5, 50, 20);
+    GFT_CHECK(gf_moc_disc_create(&s, NULL, &d) == GF_EINVAL, "psi_A 50 deg: %s", d.why);
+    gf_moc_disc_destroy(&d);
+    GFT_CHECK(gf_moc_disc_create(NULL, NULL, &d) == GF_EINVAL, "NULL scene");
+    s = scene(23, 30, 11.5, 5, 20);
+    GFT_CHECK(gf_moc_disc_workspace_size(&s, &bytes) == GF_OK && bytes > 0, "size");
+    GFT_CHECK(gf_moc_disc_init(&s, buf, sizeof buf, &d) == GF_ETOOSMALL, "too small");
+    memset(&fa, 0, sizeof fa);
+    fa.fail_at = 1;
+    al.alloc_fn = gft_fail_alloc;
+    al.free_fn = gft_fail_free;
+    al.user = &fa;
+    GFT_CHECK(gf_moc_disc_create(&s, &al, &d) == GF_ENOMEM && fa.live == 0, "ENOMEM");
+    gf_moc_disc_destroy(&d);
+    fa.fail_at = 0;
+    GFT_CHECK(gf_moc_disc_create(&s, &al, &d) == GF_OK, "with allocator");
+    gf_moc_disc_destroy(&d);
+    GFT_CHECK(fa.live == 0, "leak");
+}
+
+/* (4.88) F1 and (4.83) p- with psi+ and p+ held fixed, (4.85) x */
+static double F1(double psip, double psim, double eta, double sphi) {
+    return sin(2 * psip - 2 * eta) - sin(2 * psim - 2 * eta) + sphi * sin(2 * psim - 2 * psip);
+}
+static double pminus(double pp, double psip, double psim, double eta) {
+    return pp * sin(2 * psip - 2 * eta) / sin(2 * psim - 2 * eta);
+}
+static double x485(double xp, double yp, double xd, double yd, double psim, double eta, double eps) {
+    double ta = tan(psim - eps), tz = tan(eta + GF_PI / 2);
+    return (xp * ta - xd * tz + yd - yp) / (ta - tz);
+}
+
+static void test_printed_jacobians(void) {
+    /* (4.95), (4.96), dp-/d eta, dp-/d psi-, dx/d eta, dx/d psi- of sec. 4.8.1 against central
+       differences (h = 1e-6: truncation ~1e-12, rounding ~1e-10): they hold WITH psi+, p+ FIXED.
+       The tracker's residual interpolates psi+, p+ at the moving point, so its Jacobian has the
+       extra terms dF/d psi+ * d psi+/d(eta, psi-) that the printed formulas drop; dF1/d psi+ is
+       not small (checked below), hence the finite-difference Jacobian of the full residual. */
+    double sphi = 0.5, eps = GF_PI / 4 + GF_PI / 12, h = 1e-6;
+    unsigned long long seed = 7;
+    int t;
+    for (t = 0; t < 50; t++) {
+        double psip = 0.1 + 0.4 * gft_rand(&seed), psim = psip - 0.05 - 0.1 * gft_rand(&seed);
+        double eta = 0.5 * (psip + psim) + 0.5 * acos(sphi * cos(psip - psim)) + 0.05 * (gft_rand(&seed) - 0.5);
+        double pp = 1e5, xp = 5, yp = 1, xd = 5.2, yd = 0.8, z = eta + GF_PI / 2, c2, s2;
+        double fe = (F1(psip, psim, eta + h, sphi) - F1(psip, psim, eta - h, sphi)) / (2 * h);
+        double fm = (F1(psip, psim + h, eta, sphi) - F1(psip, psim - h, eta, sphi)) / (2 * h);
+        double fpl = (F1(psip + h, psim, eta, sphi) - F1(psip - h, psim, eta, sphi)) / (2 * h);
+        double pe = (pminus(pp, psip, psim, eta + h) - pminus(pp, psip, psim, eta - h)) / (2 * h);
+        double pm = (pminus(pp, psip, psim + h, eta) - pminus(pp, psip, psim - h, eta)) / (2 * h);
+        double xe = (x485(xp, yp, xd, yd, psim, eta + h, eps) - x485(xp, yp, xd, yd, psim, eta - h, eps)) / (2 * h);
+        double xm = (x485(xp, yp, xd, yd, psim + h, eta, eps) - x485(xp, yp, xd, yd, psim - h, eta, eps)) / (2 * h);
+        double ta = tan(psim - eps), tz = tan(z);
+        s2 = sin(2 * psim - 2 * eta);
+        c2 = cos(2 * psim - 2 * eta);
+        GFT_NEAR(fe, 2 * (cos(2 * psim - 2 * eta) - cos(2 * psip - 2 * eta)), 1e-8, "(4.95)");
+        GFT_NEAR(fm, 2 * (sphi * cos(2 * psip - 2 * psim) - cos(2 * psim - 2 * eta)), 1e-8, "(4.96)");
+        GFT_REL(pe, 2 * pp * sin(2 * psip - 2 * psim) / (s2 * s2), 1e-7, "dp-/d eta");
+        GFT_REL(pm, -2 * pp * c2 * sin(2 * psip - 2 * eta) / (s2 * s2), 1e-7, "dp-/d psi-");
+        /* d zeta = d eta: sec^2 zeta */
+        GFT_REL(xe, (1 + tz * tz) * ((xp - xd) * ta + yd - yp) / ((ta - tz) * (ta - tz)), 1e-6, "dx/d eta");
+        GFT_REL(xm, (1 + ta * ta) * ((xd - xp) * tz - yd + yp) / ((ta - tz) * (ta - tz)), 1e-6, "dx/d psi-");
+        GFT_CHECK(fabs(fpl) > 0.3 * fabs(fm), "dF1/d psi+ = %g vs dF1/d psi- = %g: not negligible", fpl, fm);
+    }
+}
+
+int main(void) {
+    GFT_RUN(test_top_curve_radial);
+    GFT_RUN(test_psi_a_zero_is_the_plain_march);
+    GFT_RUN(test_jump_conditions);
+    GFT_RUN(test_design_reference);
+    GFT_RUN(test_psi_a_to_zero);
+    GFT_RUN(test_position_converges);
+    GFT_RUN(test_trends);
+    GFT_RUN(test_sweep_small);
+    GFT_RUN(test_bad_input);
+    GFT_RUN(test_printed_jacobians);
+    return gft_summary("test_moc_disc");
+}
