@@ -266,6 +266,55 @@ static void oom_static(const gf_fem_static_config *cfg, const char *what) {
         gf_fem_static_destroy(&s);
         GFT_CHECK(f.live == 0, "%s k=%ld: destroy after failure", what, k);
     }
+    if (st == GF_OK) { /* the discharge solver from the solved static state */
+        gf_fem_discharge_params dp = gf_fem_discharge_params_defaults();
+        gf_fem_discharge_config dc;
+        gf_fem_discharge dref, d;
+        gf_status sd;
+        memset(&dc, 0, sizeof dc);
+        dp.settle_time = GF_R(0.001);
+        sd = gf_fem_discharge_create(&ref, &dp, &dc, NULL, &dref);
+        if (sd == GF_OK) sd = gf_fem_discharge_step(&dref, GF_R(1e-3));
+        if (sd == GF_OK) sd = gf_fem_discharge_step(&dref, GF_R(1e-3));
+        GFT_CHECK(sd == GF_OK, "%s: discharge reference %s (%s)", what, gf_status_name(sd), dref.why);
+        for (k = 1; sd == GF_OK && k <= MAX_K; k++) {
+            gf_allocator a = failing(&f, k);
+            gf_status s2;
+            before = gft_default_mallocs;
+            s2 = gf_fem_discharge_create(&ref, &dp, &dc, &a, &d);
+            if (s2 == GF_OK) s2 = gf_fem_discharge_step(&d, GF_R(1e-3));
+            if (s2 == GF_OK) s2 = gf_fem_discharge_step(&d, GF_R(1e-3));
+            GFT_CHECK(gft_default_mallocs == before, "%s discharge k=%ld: default malloc", what, k);
+            if (f.calls < k) {
+                GFT_CHECK(s2 == GF_OK, "%s discharge k=%ld: %s", what, k, gf_status_name(s2));
+                GFT_CHECK(s2 != GF_OK || memcmp(d.v, dref.v, 2 * (size_t)mesh.nnodes * sizeof(gf_real)) == 0,
+                          "%s discharge k=%ld: velocities differ from the default allocator's", what, k);
+                gf_fem_discharge_destroy(&d);
+                GFT_CHECK(f.live == 0, "%s discharge k=%ld: %ld live after destroy", what, k, f.live);
+                break;
+            }
+            GFT_CHECK(s2 == GF_ENOMEM, "%s discharge k=%ld: %s, not GF_ENOMEM", what, k, gf_status_name(s2));
+            GFT_CHECK(f.live == 0, "%s discharge k=%ld: %ld leaked", what, k, f.live);
+            GFT_CHECK(d.mem_ == NULL && d.v == NULL, "%s discharge k=%ld: struct not cleared", what, k);
+            gf_fem_discharge_destroy(&d);
+            GFT_CHECK(f.live == 0, "%s discharge k=%ld: destroy after failure", what, k);
+        }
+        GFT_CHECK(sd != GF_OK || (k >= 2 && k <= MAX_K), "%s discharge: k = %ld", what, k);
+        if (sd == GF_OK) {
+            size_t bytes = 0;
+            void *buf;
+            sd = gf_fem_discharge_workspace_size(&ref, &dp, &dc, &bytes, NULL);
+            buf = malloc(bytes);
+            before = gft_default_mallocs;
+            memset(&d, 0, sizeof d);
+            if (sd == GF_OK) sd = gf_fem_discharge_init(&ref, &dp, &dc, buf, bytes, &d);
+            if (sd == GF_OK) sd = gf_fem_discharge_step(&d, GF_R(1e-3));
+            GFT_CHECK(sd == GF_OK && gft_default_mallocs == before, "%s: discharge init+step %s, %ld mallocs",
+                      what, gf_status_name(sd), gft_default_mallocs - before);
+            free(buf);
+        }
+        gf_fem_discharge_destroy(&dref);
+    }
     if (st == GF_OK) {
         size_t bytes = 0;
         void *buf;
@@ -284,7 +333,7 @@ static void oom_static(const gf_fem_static_config *cfg, const char *what) {
     gf_fem_mesh_destroy(&mesh);
 }
 
-static void test_oom_fem_static(void) {
+static void test_oom_fem_static_and_discharge(void) {
     gf_fem_static_config cfg;
     memset(&cfg, 0, sizeof cfg);
     oom_static(&cfg, "static banded");
@@ -297,7 +346,7 @@ int main(void) {
     GFT_RUN(test_oom_rsf);
     GFT_RUN(test_oom_moc);
     GFT_RUN(test_oom_fem_linalg);
-    GFT_RUN(test_oom_fem_static);
+    GFT_RUN(test_oom_fem_static_and_discharge);
     (void)gft_rand;
     return gft_summary("test_oom");
 }

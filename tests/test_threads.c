@@ -1,7 +1,8 @@
 /* Reentrancy (issue 8): two threads solving different scenes at the same time give results
    bit-identical to serial runs (memcmp of every output array). Each thread runs its own radial
-   stress field, MOC march (mesh + velocity) and static silo (FEM, elastic-plastic with wall
-   friction), several times. tests/check_tsan.sh builds this file with -fsanitize=thread as well.
+   stress field, MOC march (mesh + velocity), static silo (FEM, elastic-plastic with wall
+   friction) and two discharge steps from it, several times. tests/check_tsan.sh builds this
+   file with -fsanitize=thread as well.
    gf-test-ldflags: -lpthread
    gf-test-float */
 #define GRANFLOW_IMPLEMENTATION
@@ -14,11 +15,11 @@
 #define REPEAT 3
 
 typedef struct result {
-    gf_status st_rsf, st_moc, st_fem;
+    gf_status st_rsf, st_moc, st_fem, st_dis;
     gf_real gamma0;
     size_t n_mesh, n_u, n_sigma;
     gf_moc_node *mesh;  /* malloc'd copies of the outputs */
-    gf_real *u, *sigma;
+    gf_real *u, *sigma, *v; /* v: discharge velocities, n_u entries */
 } result;
 
 typedef struct job {
@@ -33,6 +34,7 @@ static void free_result(result *r) {
     free(r->mesh);
     free(r->u);
     free(r->sigma);
+    free(r->v);
     memset(r, 0, sizeof *r);
 }
 
@@ -90,6 +92,16 @@ static void solve(int scene, result *r) {
             r->u = (gf_real *)dup_bytes(st.u, r->n_u * sizeof(gf_real));
             r->sigma = (gf_real *)dup_bytes(st.sigma, r->n_sigma * sizeof(gf_real));
         }
+        if (r->st_fem == GF_OK) { /* two discharge steps from the static state */
+            gf_fem_discharge_params dp = gf_fem_discharge_params_defaults();
+            gf_fem_discharge dis;
+            dp.settle_time = GF_R(0.001);
+            r->st_dis = gf_fem_discharge_create(&st, &dp, NULL, NULL, &dis);
+            if (r->st_dis == GF_OK) r->st_dis = gf_fem_discharge_step(&dis, GF_R(1e-3));
+            if (r->st_dis == GF_OK) r->st_dis = gf_fem_discharge_step(&dis, GF_R(1e-3));
+            if (r->st_dis == GF_OK) r->v = (gf_real *)dup_bytes(dis.v, r->n_u * sizeof(gf_real));
+            gf_fem_discharge_destroy(&dis);
+        }
         gf_fem_static_destroy(&st);
     }
     gf_fem_mesh_destroy(&mesh);
@@ -97,6 +109,7 @@ static void solve(int scene, result *r) {
 
 static int same(const result *a, const result *b) {
     return a->st_rsf == b->st_rsf && a->st_moc == b->st_moc && a->st_fem == b->st_fem &&
+           a->st_dis == b->st_dis && (!a->v || memcmp(a->v, b->v, a->n_u * sizeof(gf_real)) == 0) &&
            memcmp(&a->gamma0, &b->gamma0, sizeof a->gamma0) == 0 && a->n_mesh == b->n_mesh &&
            a->n_u == b->n_u && a->n_sigma == b->n_sigma &&
            (!a->mesh || memcmp(a->mesh, b->mesh, a->n_mesh * sizeof(gf_moc_node)) == 0) &&
@@ -122,9 +135,11 @@ static void test_two_threads_bit_identical(void) {
     int k, started[2] = {0, 0};
     for (k = 0; k < 2; k++) {
         solve(k, &serial[k]);
-        GFT_CHECK(serial[k].st_rsf == GF_OK && serial[k].st_moc == GF_OK && serial[k].st_fem == GF_OK,
-                  "scene %d serial: rsf %s moc %s fem %s", k, gf_status_name(serial[k].st_rsf),
-                  gf_status_name(serial[k].st_moc), gf_status_name(serial[k].st_fem));
+        GFT_CHECK(serial[k].st_rsf == GF_OK && serial[k].st_moc == GF_OK && serial[k].st_fem == GF_OK &&
+                  serial[k].st_dis == GF_OK,
+                  "scene %d serial: rsf %s moc %s fem %s discharge %s", k, gf_status_name(serial[k].st_rsf),
+                  gf_status_name(serial[k].st_moc), gf_status_name(serial[k].st_fem),
+                  gf_status_name(serial[k].st_dis));
     }
     GFT_CHECK(!same(&serial[0], &serial[1]), "the two scenes must differ (else the test is void)");
     for (k = 0; k < 2; k++) {
