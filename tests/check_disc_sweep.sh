@@ -1,0 +1,24 @@
+#!/bin/sh
+# Issue 4: nothing in the sweep thesis Table 4.1 (27 cases) x N in {20, 40, 80, 160} crashes,
+# stalls or writes a NaN: build/hopper_study --sweep runs every case with the discontinuity
+# tracker down to the outlet and prints "ok"/"not ok" per run (a run fails on any status other
+# than GF_OK or on a non-finite value in any output). Outside the sanitizer passes because the
+# N = 160 runs take ~0.2 s each; test_moc_disc.c covers N 20 and 40 under the sanitizers.
+cd "$(dirname "$0")/.." || exit 2
+B=build/tests/disc_sweep
+mkdir -p $B
+EXE=$B/hopper_study
+if ! ${CC:-cc} -O2 -I. examples/hopper_study.c -o $EXE -lm > $B/build.log 2>&1; then
+  echo "not ok - hopper_study builds"; cat $B/build.log; exit 0
+fi
+echo "ok - hopper_study builds"
+$EXE --sweep 20,40,80,160 > $B/sweep.out 2> $B/sweep.err
+rc=$?
+runs=$(grep -c '^ok - ' $B/sweep.out)
+bad=$(grep -c '^not ok - ' $B/sweep.out)
+if [ "$rc" -eq 0 ] && [ "$runs" -eq 108 ] && [ "$bad" -eq 0 ]; then
+  echo "ok - Table 4.1 x N 20/40/80/160: 108 of 108 runs track to the outlet, no NaN"
+else
+  echo "not ok - sweep: exit $rc, $runs ok, $bad failed"; grep '^not ok' $B/sweep.out | head -5
+fi
+if $EXE --sweep 20,x > /dev/null 2>&1; then echo "not ok - bad --sweep list accepted"; else echo "ok - bad --sweep list rejected"; fi
