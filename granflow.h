@@ -379,7 +379,8 @@ GFDEF gf_status gf_elastic_matrix(gf_real E, gf_real poisson, gf_real D[9]);
    the rotation mode has negative stiffness and H is indefinite (the theory's non-coaxial
    instability, not a bug): never factor a stiffness built from H blindly.
    Status: GF_OK; GF_ESINGULAR with H := D written when q is at the apex (q <= 64 eps |p| or
-   q = 0: psi undefined) or |1 - 2 G beta| < sqrt(eps) (Gn unbounded); GF_EINVAL for bad input
+   q = 0: psi undefined) or |q cos nu - G sin(phi - nu)| < sqrt(eps) (q cos nu + G sin(phi - nu))
+   (Gn unbounded); GF_ENONFINITE if an entry overflows; GF_EINVAL for bad input
    (H untouched). The state s need not be exactly on the yield surface (only q, psi enter). */
 GFDEF gf_status gf_ds_tangent(const gf_real s[3], gf_real E, gf_real poisson, gf_real phi,
                               gf_real nu, gf_real H[9]);
