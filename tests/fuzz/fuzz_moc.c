@@ -3,7 +3,7 @@
    scheme, output flag and Richardson, tiny N, a caller-supplied initial curve), run by
    gf_moc_create or by gf_moc_workspace_size + gf_moc_init on an exact-size misaligned buffer and
    a short one. Sizes capped so one input runs well under 5 s (n <= 48, regions <= 12, r_out >=
-   r_top/1e4, n^2/theta_w <= 80^2/0.2). Oracle: see gf_fuzz.h; on GF_OK every
+   r_top/1e4, n^2/theta_w <= 80^2/0.2, phi <= 1.45 rad unless >= pi/2). Oracle: see gf_fuzz.h; on GF_OK every
    output node and error figure is finite; on failure outputs are NULL or finite. */
 #define GRANFLOW_IMPLEMENTATION
 #include "granflow_moc.h"
@@ -78,6 +78,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
          at 80^2/0.2 (a -O0 sanitizer build then stays well under 5 s) */
         gf_real ne = (gf_real)(sc.n > 0 ? sc.n : 80), lo = ne * ne / GF_R(32000.0);
         if (sc.theta_w > GF_R(0.0) && sc.theta_w < lo) sc.theta_w = lo;
+        /* likewise regions ~ 1/(pi/2 - phi): phi = 89.5 deg is 1170 regions at n = 80, 89.95 deg
+           12176 (16 s natively); phi <= 83 deg keeps it near 140 */
+        if (sc.phi > GF_R(1.45) && sc.phi < GF_PI / GF_R(2.0)) sc.phi = GF_R(1.45);
     }
     if ((mode & 8u) && sc.n >= 0 && sc.n <= 48) { /* a caller-supplied initial curve */
         gf_real r0 = gff_real(&in, 0, 10), tw = sc.theta_w;
