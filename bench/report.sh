@@ -100,7 +100,8 @@ for csv in "$OUT"/*.csv; do
       for (r = 1; r <= nr; r++) {
         x = c[r, xi]; y = c[r, yi]
         if (!isnum(x) || !isnum(y) || x + 0 <= 0 || y + 0 <= 0) continue
-        s = ""; for (i = 1; i <= nf; i++) if (txt[i]) s = s (s == "" ? "" : " ") c[r, i]
+        s = ""; for (i = 1; i <= nf; i++) if (txt[i]) { v = c[r, i]; gsub(/"/, "", v); sub(/.*\//, "", v); s = s (s == "" ? "" : " ") v }
+        gsub(/&/, "\\&amp;", s); gsub(/</, "\\&lt;", s); gsub(/>/, "\\&gt;", s)
         if (s == "") s = "all"
         if (!(s in sid)) { sid[s] = ++ns; sname[ns] = s }
         k = sid[s]; cnt[k]++; px[k, cnt[k]] = lg(x); py[k, cnt[k]] = lg(y)
