@@ -42,6 +42,17 @@ static void usage(FILE *f) {
             "                       covers M region pairs, M the least with r_top lambda^M <= R\n"
             "  --out DIR            write nodes.csv, wall.csv, axis.csv, mesh.vtk, mesh.svg,\n"
             "                       stress.svg, velocity.svg, pressure.svg (implies --velocity)\n"
+            "  --switch DEG         stress discontinuity scene (thesis sec. 4.8, issue 4): the top\n"
+            "                       beta-line carries psi_bar_RSF + DEG (1 - theta/theta_w), psi = DEG\n"
+            "                       at the axis; -45 < DEG < 45; DEG < 0 is a fan (refused, exit 2);\n"
+            "                       prints its own header and data line (n, switch_deg,\n"
+            "                       discontinuity_nodes, corners, strips, plain_nodes, x_D_m, y_D_m,\n"
+            "                       p_ratio_D, max_rel_traction, disc_iterations_per_node, seconds);\n"
+            "                       with --out: discontinuity.csv (x_m,y_m,eta_rad,p_plus_Pa,\n"
+            "                       psi_plus_rad,p_minus_Pa,psi_minus_rad), wall.csv, axis.csv,\n"
+            "                       mesh.svg, stress.svg (Figs 4.25/4.26; no velocity)\n"
+            "  --scene radial|transition  transition = the bin-hopper switch: not implemented\n"
+            "                       (message, exit 2)\n"
             "  --help               this text\n"
             "Columns of the data line: n, nodes, regions, max_rel_err_p, max_abs_err_psi (rad),\n"
             "max_rel_err_v (empty without --velocity), seconds (processor time of the march),\n"
@@ -57,12 +68,15 @@ typedef struct options {
     double theta_w, phi_w, phi, r_top, r_out;
     int n, start, solver, velocity, scheme, richardson, exact;
     const char *out;
+    double switch_deg;         /* --switch DEG (issue 4) */
+    int have_switch, transition;
 } options;
 
 static int parse(int argc, char **argv, options *o) {
     static const char *const starts[] = {"top", "outlet", NULL};
     static const char *const solvers[] = {"newton", "fixed-point", NULL};
     static const char *const schemes[] = {"second", "thesis", NULL};
+    static const char *const scenes[] = {"radial", "transition", NULL};
     int i;
     for (i = 1; i < argc; i++) {
         int r = 0;
@@ -80,6 +94,8 @@ static int parse(int argc, char **argv, options *o) {
         if (!r) r = gfio_arg_double(argc, argv, &i, "--r-top", 0.0, 1, 1e6, 0, &o->r_top);
         if (!r) r = gfio_arg_double(argc, argv, &i, "--r-out", 0.0, 1, 1e6, 0, &o->r_out);
         if (!r) r = gfio_arg_string(argc, argv, &i, "--out", &o->out);
+        if (!r && (r = gfio_arg_double(argc, argv, &i, "--switch", -45.0, 1, 45.0, 1, &o->switch_deg)) == 1) o->have_switch = 1;
+        if (!r) r = gfio_arg_choice(argc, argv, &i, "--scene", scenes, &o->transition);
         if (r < 0) return -1;
         if (r == 0) {
             fprintf(stderr, "error: unknown flag '%s' (see --help)\n", argv[i]);
@@ -498,6 +514,168 @@ fail:
     return -1;
 }
 
+/* ---- scene with a stress discontinuity (issue 4; granflow_moc.h DISCONTINUITIES) ----------
+   --switch DEG: the top beta-line carries psi_bar_RSF + psi_A (1 - theta/theta_w), psi_A = DEG;
+   the tracker follows the discontinuity from A through its reflections down to r_out. Prints
+   its own header and ONE data line; --out writes discontinuity.csv (one row per discontinuity
+   node), wall.csv, axis.csv, mesh.svg (Fig. 4.25: the discontinuity thick), stress.svg (Fig.
+   4.26). The velocity field across discontinuities (Fig. 4.27, sec. 4.8.2) is not computed. */
+static void disc_cross(gfio_svg *s, const gf_moc_node *v, double phi, double len) {
+    /* principal directions: sigma_1 (algebraically greatest, the minor compression) at psi */
+    double c = cos((double)v->psi), sn = sin((double)v->psi), q = (double)v->p * sin(phi);
+    double a = len * ((double)v->p - q) / ((double)v->p + q), b = len;
+    gfio_svg_segment(s, (double)v->y - a * sn, (double)v->x - a * c, (double)v->y + a * sn, (double)v->x + a * c, "#d62728", 0.8);
+    gfio_svg_segment(s, (double)v->y - b * c, (double)v->x + b * sn, (double)v->y + b * c, (double)v->x - b * sn, "#1f77b4", 0.8);
+}
+
+static int run_switch(const options *o) {
+    gf_moc_disc_scene ds = gf_moc_disc_scene_defaults();
+    gf_moc_disc d;
+    gf_status st;
+    double t0, t1;
+    int i, rc = 0;
+    ds.base.theta_w = (gf_real)rad(o->theta_w);
+    ds.base.phi = (gf_real)rad(o->phi);
+    ds.base.phi_w = (gf_real)rad(o->phi_w);
+    ds.base.r_top = (gf_real)o->r_top;
+    ds.base.r_out = (gf_real)o->r_out;
+    ds.base.n = o->n;
+    ds.psi_a = (gf_real)rad(o->switch_deg);
+    ds.outputs = GF_MOC_DISC_OUT_MESH;
+    t0 = gfio_seconds();
+    st = gf_moc_disc_create(&ds, NULL, &d);
+    t1 = gfio_seconds();
+    if (st != GF_OK) {
+        fprintf(stderr, "error: %s: %s\n", gf_status_string(st), d.why);
+        gf_moc_disc_destroy(&d);
+        return st == GF_EINVAL || st == GF_ENOSOLUTION || st == GF_EUNSUPPORTED ? 2 : 1;
+    }
+    printf("n,switch_deg,discontinuity_nodes,corners,strips,plain_nodes,x_D_m,y_D_m,p_ratio_D,max_rel_traction,"
+           "disc_iterations_per_node,seconds\n");
+    printf("%d", d.n);
+    gfio_csv_num(stdout, o->switch_deg);
+    gfio_csv_int(stdout, d.n_disc);
+    gfio_csv_int(stdout, d.n_corners);
+    gfio_csv_int(stdout, d.n_strips);
+    gfio_csv_int(stdout, (long)d.plain_nodes);
+    gfio_csv_num(stdout, d.n_corners > 1 ? (double)d.corner[1].x : (double)NAN);
+    gfio_csv_num(stdout, d.n_corners > 1 ? (double)d.corner[1].y : (double)NAN);
+    gfio_csv_num(stdout, d.n_corners > 1 ? (double)(d.corner[1].p_minus / d.corner[1].p_plus) : (double)NAN);
+    gfio_csv_num(stdout, d.n_disc ? (double)d.max_rel_traction : (double)NAN);
+    gfio_csv_num(stdout, d.n_disc ? (double)d.disc_iterations / (double)d.n_disc : (double)NAN);
+    gfio_csv_num(stdout, t1 - t0);
+    printf("\n");
+    if (o->out) {
+        FILE *f = gfio_open(o->out, "discontinuity.csv");
+        gfio_svg s;
+        double xmax = 0, ymax = 0;
+        size_t q;
+        int k, pass;
+        if (!f) rc = 1;
+        if (f) {
+            fprintf(f, "x_m,y_m,eta_rad,p_plus_Pa,psi_plus_rad,p_minus_Pa,psi_minus_rad\n");
+            for (i = 0; i < d.n_disc; i++) {
+                double v[7];
+                v[0] = (double)d.disc[i].x; v[1] = (double)d.disc[i].y; v[2] = (double)d.disc[i].eta;
+                v[3] = (double)d.disc[i].p_plus; v[4] = (double)d.disc[i].psi_plus;
+                v[5] = (double)d.disc[i].p_minus; v[6] = (double)d.disc[i].psi_minus;
+                gfio_csv_row(f, 7, v);
+            }
+            if (gfio_close(f)) rc = 1;
+        }
+        for (pass = 0; pass < 2 && rc == 0; pass++) {
+            const gf_moc_node *v = pass ? d.axis : d.wall;
+            int nv = pass ? d.n_axis : d.n_wall;
+            f = gfio_open(o->out, pass ? "axis.csv" : "wall.csv");
+            if (!f) { rc = 1; break; }
+            fprintf(f, "x_m,y_m,p_Pa,psi_rad,sigma_nn_Pa\n");
+            for (i = 0; i < nv; i++) {
+                gf_real snn = 0;
+                double w[5];
+                gf_moc_disc_tractions(v[i].p, v[i].psi, ds.base.phi, pass ? GF_PI / 2 : ds.base.theta_w + GF_PI / 2, &snn, NULL);
+                w[0] = (double)v[i].x; w[1] = (double)v[i].y; w[2] = (double)v[i].p; w[3] = (double)v[i].psi;
+                w[4] = -(double)snn;
+                gfio_csv_row(f, 5, w);
+            }
+            if (gfio_close(f)) rc = 1;
+        }
+        for (i = 0; i <= d.n; i++) {
+            if ((double)d.top_x[i] > xmax) xmax = (double)d.top_x[i];
+            if ((double)d.top_y[i] > ymax) ymax = (double)d.top_y[i];
+        }
+        for (pass = 0; pass < 2 && rc == 0; pass++) { /* mesh.svg (Fig. 4.25), stress.svg (Fig. 4.26) */
+            double wx[2], wy[2], *px, *py;
+            int n = d.n, step = n / 20 > 1 ? n / 20 : 1;
+            f = gfio_open(o->out, pass ? "stress.svg" : "mesh.svg");
+            if (!f) { rc = 1; break; }
+            gfio_svg_begin(&s, f, 700.0, 800.0, 0.0, ymax * 1.08, 0.0, xmax * 1.04, 1,
+                           pass ? "principal stresses with discontinuities (Fig. 4.26)"
+                                : "characteristic mesh, discontinuities thick (Fig. 4.25)",
+                           "y (m)", "x (m), up the axis");
+            wx[0] = xmax * 1.04; wy[0] = wx[0] * tan((double)ds.base.theta_w); wx[1] = 0; wy[1] = 0;
+            gfio_svg_polyline(&s, 2, wy, wx, "#000000", 1.5, 0);
+            px = (double *)malloc(2 * (size_t)(n + 2) * sizeof(double));
+            py = px ? px + (n + 2) : NULL;
+            if (!px) { gfio_svg_close(&s); gfio_close(f); rc = 1; break; }
+            if (!pass) {
+                /* S0: rows of region ABC (plain numbering), then every strip's rows */
+                for (k = 0; k <= n; k += step) {
+                    int c = 0, j;
+                    for (j = 0; j <= n - k; j++) {
+                        const gf_moc_node *v = &d.mesh[(size_t)k * (size_t)(n + 1) - (size_t)k * (size_t)(k - 1) / 2 + (size_t)j];
+                        px[c] = (double)v->y; py[c++] = (double)v->x;
+                    }
+                    gfio_svg_polyline(&s, c, px, py, "#9e9e9e", 0.5, 0);
+                }
+                for (k = 0; k < d.n_strips; k++) {
+                    const gf_moc_disc_strip *sp = &d.strips[k];
+                    int r, rstep = sp->rows / 40 > 1 ? sp->rows / 40 : 1;
+                    for (r = 0; r < sp->rows; r += rstep) {
+                        int c;
+                        for (c = 0; c < sp->cols; c++) {
+                            const gf_moc_node *v = &d.strip_nodes[sp->first + (size_t)r * (size_t)sp->cols + (size_t)c];
+                            px[c] = (double)v->y; py[c] = (double)v->x;
+                        }
+                        gfio_svg_polyline(&s, sp->cols, px, py, k % 2 ? "#7fa7d0" : "#9ecf9e", 0.5, 0);
+                    }
+                }
+            } else {
+                for (q = 0; q < d.n_mesh; q += (size_t)step)
+                    disc_cross(&s, &d.mesh[q], (double)ds.base.phi, 0.003 * xmax);
+                for (k = 0; k < d.n_strips; k++) {
+                    const gf_moc_disc_strip *sp = &d.strips[k];
+                    int r, c, rstep = sp->rows / 25 > 1 ? sp->rows / 25 : 1;
+                    for (r = 0; r < sp->rows; r += rstep)
+                        for (c = 0; c < sp->cols; c += step)
+                            disc_cross(&s, &d.strip_nodes[sp->first + (size_t)r * (size_t)sp->cols + (size_t)c],
+                                       (double)ds.base.phi, 0.003 * xmax);
+                }
+            }
+            for (k = 0; k < d.n_strips; k++) { /* the discontinuities, thick */
+                const gf_moc_disc_strip *sp = &d.strips[k];
+                int c = 0;
+                double *qx = (double *)malloc(2 * (size_t)(sp->ndisc + 1) * sizeof(double)), *qy;
+                if (!qx) continue;
+                qy = qx + (sp->ndisc + 1);
+                for (i = 0; i < sp->ndisc; i++) {
+                    qx[c] = (double)d.disc[sp->disc0 + i].y;
+                    qy[c++] = (double)d.disc[sp->disc0 + i].x;
+                }
+                gfio_svg_polyline(&s, c, qx, qy, "#000000", 2.5, 0);
+                free(qx);
+            }
+            free(px);
+            gfio_svg_close(&s);
+            if (gfio_close(f)) rc = 1;
+        }
+        if (!rc)
+            fprintf(stderr, "wrote %s/discontinuity.csv, wall.csv, axis.csv, mesh.svg, stress.svg (no velocity.svg: "
+                            "the velocity across discontinuities is not computed)\n", o->out);
+    }
+    gf_moc_disc_destroy(&d);
+    return rc;
+}
+
 int main(int argc, char **argv) {
     options o;
     gf_moc_scene sc = gf_moc_scene_defaults();
@@ -520,6 +698,12 @@ int main(int argc, char **argv) {
         return 0;
     }
     if (rc < 0) return 2;
+    if (o.transition) {
+        fprintf(stderr, "error: --scene transition (the bin-hopper switch, active above / passive below) is not "
+                        "implemented: it needs a march from a non-characteristic line (see granflow_moc.h)\n");
+        return 2;
+    }
+    if (o.have_switch) return run_switch(&o);
     sc.theta_w = (gf_real)rad(o.theta_w);
     sc.phi = (gf_real)rad(o.phi);
     sc.phi_w = (gf_real)rad(o.phi_w);
