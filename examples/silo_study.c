@@ -6,7 +6,7 @@
 
    Default (no flags, for `make demo`, a few seconds): a coarse scene, the DESIGN sec. 6
    prototype silo (b = 1 m, 6 m bin, 30 deg hopper, outlet half-width 0.25 m) with 4 elements
-   across and 0.6 s of discharge. --full: the thesis silo of Fig. 5.8 (b = 2 m, 8 m bin,
+   across and 0.5 s of discharge. --full: the thesis silo of Fig. 5.8 (b = 2 m, 8 m bin,
    8 x 40 bin elements, hopper rows by the discharge rule) for 2 s (minutes).
    Prints a CSV header and one line per mu_w; --out DIR writes study.csv, probes_mu_*.csv,
    study_wall_pressure.svg (three panels) and study_probes.svg.
@@ -22,7 +22,7 @@ static void usage(FILE *f) {
             "usage: silo_study [--full] [options] [--out DIR]\n"
             "  Silo discharge for mu_w = 0.1, 0.25, 0.4 (thesis sec. 5.7, Figs 5.9-5.13).\n"
             "  --full          the thesis silo (b 2 m, bin 8 m, nx 8, ny 40, t-end 2 s); default\n"
-            "                  a coarse scene (b 1 m, bin 6 m, nx 4, ny 12, t-end 0.6 s)\n"
+            "                  a coarse scene (b 1 m, bin 6 m, nx 4, ny 12, t-end 0.5 s)\n"
             "  --nx N          elements across (bin rows 3 nx (coarse) or 5 nx (full))\n"
             "  --t-end S       discharge time after the opening s (> 0)\n"
             "  --dt S          time step s, (0, 1] (default 1e-3)\n"
@@ -97,7 +97,7 @@ int main(int argc, char **argv) {
     }
     silo_dis_defaults(&o);
     o.on = 1;
-    o.t_end = t_end > 0 ? t_end : full ? 2.0 : 0.6;
+    o.t_end = t_end > 0 ? t_end : full ? 2.0 : 0.5;
     o.cfg.dt = (gf_real)dt;
     o.par.ramp_time = (gf_real)ramp;
     o.snapshots = 8;

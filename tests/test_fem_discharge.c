@@ -549,6 +549,70 @@ static void test_robustness_sweep(void) {
     printf("#   robustness: %d of 16 runs completed, %d stopped with a status\n", ok, fail);
 }
 
+/* The regularised friction (sign(v_t) ~ v_t / sqrt(v_t^2 + eps^2)) in flow: it runs (also at
+   dt = 0.1 and mu_w = 0.6), stays finite and discharges; its difference from exact Coulomb is
+   reported without a threshold (eps = 1e-3 m/s at t = 0.1 s: mean wall pressure within ~1%,
+   but eps = 1e-4 differs by ~17%: the plastic flow is sensitive, so no bound is claimed). */
+static void test_smooth_friction_in_flow(void) {
+    double res[2][2];
+    int f, k;
+    for (f = 0; f < 2; f++) {
+        gf_fem_silo_geometry g = geo(4);
+        gf_fem_static_params p = gf_fem_static_params_defaults();
+        gf_fem_discharge_params dp = gf_fem_discharge_params_defaults();
+        gf_fem_discharge_config dc;
+        scene sc;
+        double sn = 0;
+        int w;
+        memset(&dc, 0, sizeof dc);
+        dp.settle_time = 0;
+        dp.ramp_time = 0.05;
+        dc.friction = f ? GF_FEM_FRICTION_SMOOTH : GF_FEM_FRICTION_EXACT;
+        if (!scene_make(&sc, &g, &p, &dp, &dc)) {
+            scene_free(&sc);
+            return;
+        }
+        GFT_CHECK(gf_fem_discharge_run(&sc.d, 0.1) == GF_OK, "friction %d: %s", f, sc.d.why);
+        GFT_CHECK(all_finite(&sc.d) && sc.d.outlet_flow > 0, "friction %d: Q %g", f,
+                  (double)sc.d.outlet_flow);
+        for (w = 0; w < sc.d.nwall; w++) sn += (double)sc.d.wall_sigma_n[w] / sc.d.nwall;
+        res[f][0] = (double)sc.d.outlet_flow;
+        res[f][1] = sn;
+        scene_free(&sc);
+    }
+    printf("#   t = 0.1 s: exact Q %.4f, mean wall pressure %.0f Pa; smooth (eps 1e-3) Q %.4f, "
+           "%.0f Pa (%.2f%%)\n", res[0][0], res[0][1], res[1][0], res[1][1],
+           100 * (res[1][1] / res[0][1] - 1));
+    for (k = 0; k < 4; k++) { /* harsh cases with the regularised model */
+        gf_fem_silo_geometry g = geo(4);
+        gf_fem_static_params p = gf_fem_static_params_defaults();
+        gf_fem_discharge_params dp = gf_fem_discharge_params_defaults();
+        gf_fem_discharge_config dc;
+        scene sc;
+        int j;
+        memset(&dc, 0, sizeof dc);
+        p.mu_w = k & 1 ? 0.6 : 0.25;
+        dp.settle_time = 0;
+        dp.ramp_time = 0;
+        dc.friction = GF_FEM_FRICTION_SMOOTH;
+        dc.dt = k & 2 ? 0.1 : 1e-3;
+        if (!scene_make(&sc, &g, &p, &dp, &dc)) {
+            scene_free(&sc);
+            return;
+        }
+        for (j = 0; j < 3; j++) {
+            gf_status st = gf_fem_discharge_step(&sc.d, dc.dt);
+            if (st != GF_OK) {
+                GFT_CHECK(sc.d.why[0] != '\0', "status without a reason");
+                break;
+            }
+        }
+        GFT_CHECK(all_finite(&sc.d), "smooth mu_w %g dt %g: non-finite", (double)p.mu_w,
+                  (double)dc.dt);
+        scene_free(&sc);
+    }
+}
+
 /* Bad input: NULL, an unsolved static solver, bad parameters, bad steps, a failing allocator. */
 static void test_bad_input(void) {
     gf_fem_silo_geometry g = geo(2);
@@ -616,6 +680,7 @@ int main(void) {
     GFT_RUN(test_wall_friction_ordering);
     GFT_RUN(test_moc_cross_check);
     GFT_RUN(test_robustness_sweep);
+    GFT_RUN(test_smooth_friction_in_flow);
     GFT_RUN(test_steady_flow_and_ramp);
     return gft_summary("test_fem_discharge");
 }
