@@ -1,0 +1,185 @@
+/* moc_disc_bench - work-precision of the stress-discontinuity tracker (issue 4, granflow_moc.h
+   DISCONTINUITIES): error of the wall point D (where the first discontinuity AD meets the wall)
+   against N and time, and the cost of tracking against plain marching of the same domain.
+
+     build/moc_disc_bench [--out-dir DIR (default bench/out)] [--repeats K (1..20, default 3)]
+                          [--max-n N (20..640, default 160)]
+
+   Scenes: thesis case 1 (theta_w 23, phi 30, phi_w 11.5 deg) and case 2 (57 / 30 / 14.5 deg
+   where it tracks; otherwise reported), psi_A = 5 deg, r_top 7 m, r_out 1 m. Reference: the
+   same scene at 2 x max-n. Time: median processor time of K runs (gfio_seconds). "plain" is the
+   continuous march of the same top curve with psi_A = 0 over the same domain (gf_moc); the split
+   of the tracker's own work (discontinuity nodes vs strip nodes) is measured with callgrind, not
+   here (time differences of this size are noise on a shared machine). Writes
+   moc_disc_bench.csv, moc_disc_bench.md, moc_disc_bench.svg. */
+#define GRANFLOW_IMPLEMENTATION
+#include "../granflow_moc.h"
+#include "../examples/gf_io.h"
+#include <math.h>
+
+typedef struct row {
+    const char *scene;
+    int n;
+    double err_D, t_track, t_plain, nodes_plain_run, plain_nodes_track, n_disc, ratio, iters;
+} row;
+
+static gf_moc_disc_scene mk(int c, int n, double psi_a) {
+    gf_moc_disc_scene s = gf_moc_disc_scene_defaults();
+    if (c == 2) {
+        s.base.theta_w = gf_rad(GF_R(57.0));
+        s.base.phi_w = gf_rad(GF_R(14.5));
+    }
+    s.base.n = n;
+    s.psi_a = gf_rad((gf_real)psi_a);
+    return s;
+}
+
+static gf_status timed(const gf_moc_disc_scene *s, int reps, double *med, gf_moc_disc *keep) {
+    double t[32];
+    int k;
+    gf_status st = GF_OK;
+    for (k = 0; k < reps; k++) {
+        gf_moc_disc d;
+        double t0 = gfio_seconds();
+        st = gf_moc_disc_create(s, NULL, &d);
+        t[k] = gfio_seconds() - t0;
+        if (k == reps - 1 && keep) *keep = d;
+        else gf_moc_disc_destroy(&d);
+        if (st != GF_OK) break;
+    }
+    *med = gfio_median(t, k < reps ? k + 1 : reps);
+    return st;
+}
+
+int main(int argc, char **argv) {
+    const char *out = "bench/out";
+    int reps = 3, maxn = 160, i, c, nrow = 0;
+    row rows[64];
+    FILE *csv, *md, *svgf;
+    for (i = 1; i < argc; i++) {
+        int r = gfio_arg_string(argc, argv, &i, "--out-dir", &out);
+        if (!r) r = gfio_arg_int(argc, argv, &i, "--repeats", 1, 20, &reps);
+        if (!r) r = gfio_arg_int(argc, argv, &i, "--max-n", 20, 640, &maxn);
+        if (r < 0) return 2;
+        if (r == 0) {
+            printf("usage: moc_disc_bench [--out-dir DIR] [--repeats K] [--max-n N]\n");
+            return gfio_is(argv[i], "--help") ? 0 : 2;
+        }
+    }
+    for (c = 1; c <= 2; c++) {
+        gf_moc_disc ref;
+        gf_moc_disc_scene s = mk(c, 2 * maxn, 5.0);
+        double tref, xr, yr;
+        static const int ns[9] = {10, 14, 20, 28, 40, 56, 80, 113, 160};
+        int n, q;
+        gf_status st = timed(&s, 1, &tref, &ref);
+        if (st != GF_OK || ref.n_corners < 2) {
+            printf("case %d: the tracker fails at N %d: %s (%s)\n", c, 2 * maxn, gf_status_name(st), ref.why);
+            gf_moc_disc_destroy(&ref);
+            continue;
+        }
+        xr = (double)ref.corner[1].x;
+        yr = (double)ref.corner[1].y;
+        gf_moc_disc_destroy(&ref);
+        for (q = 0; q < 9 && ns[q] <= maxn && nrow < 64; q++) {
+            gf_moc_disc d, p;
+            gf_moc_disc_scene sp;
+            n = ns[q];
+            sp = mk(c, n, 0.0);
+            row *w = &rows[nrow];
+            gf_status s1, s2;
+            s = mk(c, n, 5.0);
+            s1 = timed(&s, reps, &w->t_track, &d);
+            s2 = timed(&sp, reps, &w->t_plain, &p);
+            w->scene = c == 1 ? "case1_psiA5" : "case2_psiA5";
+            w->n = n;
+            if (s1 != GF_OK || s2 != GF_OK || d.n_corners < 2) {
+                printf("case %d N %d: %s %s / %s\n", c, n, gf_status_name(s1), d.why, gf_status_name(s2));
+                gf_moc_disc_destroy(&d);
+                gf_moc_disc_destroy(&p);
+                continue;
+            }
+            w->err_D = hypot((double)d.corner[1].x - xr, (double)d.corner[1].y - yr);
+            w->nodes_plain_run = (double)p.plain_nodes;
+            w->plain_nodes_track = (double)d.plain_nodes;
+            w->n_disc = d.n_disc;
+            w->iters = (double)d.disc_iterations / (double)d.n_disc;
+            w->ratio = w->t_track / w->t_plain;
+            nrow++;
+            gf_moc_disc_destroy(&d);
+            gf_moc_disc_destroy(&p);
+        }
+    }
+    csv = gfio_open(out, "moc_disc_bench.csv");
+    md = gfio_open(out, "moc_disc_bench.md");
+    svgf = gfio_open(out, "moc_disc_bench.svg");
+    if (!csv || !md || !svgf) return 1;
+    fprintf(csv, "scene,n,err_D_m,seconds_track,seconds_plain,plain_nodes_plain_run,plain_nodes_track,"
+                 "discontinuity_nodes,track_over_plain,newton_iterations_per_disc_node\n");
+    printf("scene        N    err_D (m)   t_track (s)  t_plain (s)  track/plain  disc nodes  strip nodes  Newton it/disc node\n");
+    for (i = 0; i < nrow; i++) {
+        row *w = &rows[i];
+        fprintf(csv, "%s,%d", w->scene, w->n);
+        gfio_csv_num(csv, w->err_D);
+        gfio_csv_num(csv, w->t_track);
+        gfio_csv_num(csv, w->t_plain);
+        gfio_csv_num(csv, w->nodes_plain_run);
+        gfio_csv_num(csv, w->plain_nodes_track);
+        gfio_csv_num(csv, w->n_disc);
+        gfio_csv_num(csv, w->ratio);
+        gfio_csv_num(csv, w->iters);
+        fputc('\n', csv);
+        printf("%-11s %4d  %10.3g  %11.4g  %11.4g  %11.2f  %10.0f  %11.0f  %6.2f\n", w->scene, w->n, w->err_D, w->t_track,
+               w->t_plain, w->ratio, w->n_disc, w->plain_nodes_track, w->iters);
+    }
+    fprintf(md, "## moc_disc_bench: discontinuity tracking (issue 4)\n\n"
+                "Error of the wall point D against the same scene at N = %d, median of %d runs "
+                "(processor time). `track_over_plain`: tracker time / continuous march of the same "
+                "domain.\n\n", 2 * maxn, reps);
+    for (c = 0; c < 2; c++) { /* least-squares slope of log err vs log N (the errors scatter between
+                                 non-nested N: the rows along a discontinuity are set by the P_I control) */
+        double sx = 0, sy = 0, sxx = 0, sxy = 0, m = 0, rt = 0;
+        const char *nm = c ? "case2_psiA5" : "case1_psiA5";
+        for (i = 0; i < nrow; i++)
+            if (!strcmp(rows[i].scene, nm) && rows[i].err_D > 0) {
+                double X = log((double)rows[i].n), Y = log(rows[i].err_D);
+                sx += X; sy += Y; sxx += X * X; sxy += X * Y; m += 1;
+                if (rows[i].ratio > rt) rt = rows[i].ratio;
+            }
+        if (m > 2)
+            fprintf(md, "- %s: observed order of D (least squares over N = 10..%d): %.2f; tracking costs up to "
+                        "%.1f x the plain march of the same domain\n", nm, maxn, -(m * sxy - sx * sy) / (m * sxx - sx * sx), rt);
+    }
+    {
+        gfio_svg s;
+        double lo = 1e300, hi = -1e300, tlo = 1e300, thi = -1e300, xs[64], ys[64];
+        int k, m;
+        for (i = 0; i < nrow; i++) {
+            if (rows[i].err_D > 0) {
+                if (log10(rows[i].err_D) < lo) lo = log10(rows[i].err_D);
+                if (log10(rows[i].err_D) > hi) hi = log10(rows[i].err_D);
+            }
+            if (log10(rows[i].t_track) < tlo) tlo = log10(rows[i].t_track);
+            if (log10(rows[i].t_track) > thi) thi = log10(rows[i].t_track);
+        }
+        gfio_svg_begin(&s, svgf, 720, 480, tlo - 0.2, thi + 0.2, lo - 0.3, hi + 0.3, 0,
+                       "discontinuity tracker: error of D vs time", "log10 processor seconds", "log10 |D - D_ref| (m)");
+        for (k = 0; k < 2; k++) {
+            m = 0;
+            for (i = 0; i < nrow; i++)
+                if (!strcmp(rows[i].scene, k ? "case2_psiA5" : "case1_psiA5") && rows[i].err_D > 0) {
+                    xs[m] = log10(rows[i].t_track);
+                    ys[m++] = log10(rows[i].err_D);
+                }
+            if (m) {
+                gfio_svg_polyline(&s, m, xs, ys, gfio_color(k), 1.8, 0);
+                gfio_svg_points(&s, m, xs, ys, 3, gfio_color(k));
+                gfio_svg_legend(&s, k ? "case 2, psi_A 5 deg" : "case 1, psi_A 5 deg", gfio_color(k), 0);
+            }
+        }
+        gfio_svg_close(&s);
+    }
+    if (gfio_close(csv) || gfio_close(md) || gfio_close(svgf)) return 1;
+    printf("wrote %s/moc_disc_bench.{csv,md,svg}\n", out);
+    return 0;
+}
