@@ -1,8 +1,8 @@
 /* solver_bench.c - granflow_fem.h linear solvers on silo-like FE matrices, beside LAPACK dgbtrf
    (reference and OpenBLAS) and SuiteSparse UMFPACK, on the same matrices in the same run.
 
-     build/solver_bench [--max-dofs N] [--min-dofs N] [--budget-gflop G] [--out FILE]
-                        [--out-dir DIR]
+     build/solver_bench [--max-dofs N] [--min-dofs N] [--budget-gflop G]
+                        [--ordering both|natural|rcm] [--out FILE] [--out-dir DIR]
 
    Matrices: the half-mesh of a silo bin, nx x 5nx square Q4 elements (height 5 x half-width),
    2 DOF/node, bottom row fixed; element matrix = plane-strain Q4 stiffness (E = 1, nu_P = 0.3) +
@@ -479,8 +479,8 @@ static void run_umfpack(const silo *s, const char *ord, const gf_fem_matrix *A0,
 #endif
 
 static void usage(void) {
-    printf("usage: solver_bench [--max-dofs N] [--min-dofs N] [--budget-gflop G] [--out FILE] "
-           "[--out-dir DIR]\n"
+    printf("usage: solver_bench [--max-dofs N] [--min-dofs N] [--budget-gflop G]\n"
+           "                    [--ordering both|natural|rcm] [--out FILE] [--out-dir DIR]\n"
            "  silo-like Q4 matrices ~1,000..200,000 DOF (default --max-dofs 200000), natural vs\n"
            "  RCM order; granflow dense/banded/skyline vs LAPACK dgbtrf (reference, OpenBLAS)\n"
            "  and UMFPACK. Writes DIR/solver.csv (default bench/out), solver.svg, solver.md.\n");
@@ -574,11 +574,12 @@ static void write_note(const char *path, int argc, char **argv) {
 }
 
 int main(int argc, char **argv) {
-    int max_dofs = 200000, min_dofs = 1000, i, si;
+    int max_dofs = 200000, min_dofs = 1000, i, si, ordering = 0;
+    const char *const ordering_choices[] = {"both", "natural", "rcm", NULL};
     double budget_gflop = 80.0;
     const char *out = NULL, *out_dir = "bench/out";
     char csv_path[1024], svg_path[1024], md_path[1024];
-    const int nx_list[] = {10, 14, 22, 32, 45, 71, 100, 141};
+    const int nx_list[] = {10, 14, 22, 32, 45, 71, 100, 140};
     peer peers[2];
     int npeers = 0;
     for (i = 1; i < argc; ++i) {
@@ -596,6 +597,10 @@ int main(int argc, char **argv) {
             continue;
         }
         if ((r = gfio_arg_double(argc, argv, &i, "--budget-gflop", 0.0, 1, 1e6, 0, &budget_gflop))) {
+            if (r < 0) return 2;
+            continue;
+        }
+        if ((r = gfio_arg_choice(argc, argv, &i, "--ordering", ordering_choices, &ordering))) {
             if (r < 0) return 2;
             continue;
         }
@@ -694,6 +699,7 @@ int main(int argc, char **argv) {
         }
         for (ord = 0; ord < 2; ++ord) {
             const char *oname = ord ? "rcm" : "natural";
+            if (ordering != 0 && ordering != ord + 1) continue;
             gf_fem_pattern p;
             gf_fem_matrix A0;
             gf_fem_matrix_desc d;
