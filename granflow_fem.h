@@ -671,13 +671,33 @@ GFDEF gf_status gf_fem_static_section_centroids(const gf_fem_static *s, int j, g
      (consistent nodal forces, so opening causes no force jump) are applied as external loads
      ramped linearly to zero over ramp_time (sec. 5.7), then the outlet is traction-free.
 
-   EXAMPLE (after the static example above: s solved)
+   MEASURED (tests/test_fem_discharge.c, bench/fem_discharge_bench.c; b = 1 m, 6 m bin, 30 deg
+   hopper, outlet half-width 0.25 m, Table 5.2, dt 1e-3):
+   - Mesh: the hopper needs rows about as tall as (at most ~2x) the outlet elements are wide.
+     With the generator's default hopper rows (aspect ~7 at the outlet) the discrete system
+     arches elastically over the outlet (the tall outlet elements carry the weight in shear)
+     and the flow stops after the ramp: a discretisation artefact, not physics.
+   - Closed outlet: the static state is kept exactly (v = 0, stresses unchanged) with exact
+     Coulomb; the regularised sign creeps (2.4e-3 m/s after 0.06 s at eps = 1e-3 m/s).
+   - Modified NR + Anderson: 20-35 iterations per step at dt 1e-3 in developed flow (plain
+     modified NR ~2x more); dt up to 0.1 s runs through cut-backs, no NaN for mu_w 0..0.6.
+   - Backward Euler's first order on an elastic-viscous transient (difference ratios 1.96-1.99);
+     on the plastic flow the dt error is noisy (stick/slip and loading switches), as DESIGN
+     sec. 6 warns; the plastic flow on coarse meshes (4-6 elements across) does not settle to
+     a steady state within 2 s (outflow drifting +-15% on a ~1 s period) and the axis node is
+     not the fastest at every step. Higher mu_w lowers the hopper wall pressure statically and
+     during and after the transient; the pressure below the transition rises 1.2-1.4x on
+     opening; near the outlet it drops to ~20-35% of static.
+   - Cost: the residual evaluation (stress update at 9 Gauss points) is 60-70% of the time, the
+     linear solver 8-12% (banded/skyline; dense 30-50%).
+
+   EXAMPLE (after the static example above, its mesh made with g.nh = 49 hopper rows -- see
+   "Mesh" above -- and s solved)
      gf_fem_discharge_params dp = gf_fem_discharge_params_defaults(); // mu 1000 Pa s, ramp 0.2
      gf_fem_discharge_config dc = {0};                                // dt 1e-3, Anderson 5
      gf_fem_discharge d;
      if (gf_fem_discharge_create(&s, &dp, &dc, NULL, &d) != GF_OK) { puts(d.why); return 1; }
-     while (d.t < 1.0)
-         if (gf_fem_discharge_step(&d, dc.dt > 0 ? dc.dt : 1e-3) != GF_OK) { puts(d.why); break; }
+     if (gf_fem_discharge_run(&d, 1.0) != GF_OK) puts(d.why);        // settle, open, 1 s flow
      printf("Q = %g m^2/s, p_transition = %g Pa\n", d.outlet_flow, d.probe_sigma_n[0]);
      gf_fem_discharge_destroy(&d);
 
