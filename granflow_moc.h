@@ -233,6 +233,27 @@
      (3.30),(3.31) gf__moc_vel_interior      second-order trapezoidal scheme (DESIGN sec. 5)
      (4.72)        gf__moc_h_line            composite Simpson from gap to gap (the rule of
                                              gf_rsf_velocity_h, O(N) instead of O(N^2))
+   Discontinuities (section DISCONTINUITIES, issue 4):
+     (4.54),(4.12) gf__disc_top_rhs          the incompatible top curve: r, p integrated (RK4)
+     (4.73),(4.74) gf_moc_disc_tractions     sigma_nn, sigma_nt from (p, psi) on the yield surface
+     (4.75)-(4.77) gf__disc_residual         jump conditions: (4.83) for p-, (4.84)/(4.88) as F1
+     (4.78),(4.81) gf__disc_residual         discontinuity chord, direction averaged over the step
+     (4.79),(4.80) gf__disc_residual         alpha type: arc-averaged chord and relation (first-
+                                             order (4.80) not used)
+     (4.82)-(4.87) gf__disc_residual         positions by intersecting direction vectors (regular
+                                             where tan is infinite)
+     (4.88)        gf__disc_residual         F1 divided by 2 sin(psi+ - psi-): trivial root removed
+     (4.89)-(4.93) gf__disc_residual         beta type, likewise
+     (4.94)        gf__disc_corner           closed form eta = (psi+ + psi-)/2 +- acos(sin phi
+                                             cos(psi+ - psi-))/2 (+ alpha, - beta type)
+     (4.95)-(4.100) (tests/test_moc_disc.c)  checked against finite differences: right with psi+
+                                             fixed, but they omit d psi+/d(eta, psi-) of the
+                                             moving "+" point: gf__disc_node uses a
+                                             finite-difference Jacobian of the full residual
+     (4.101)-(4.104) not needed              direction vectors are regular at psi- + eps = pi/2
+     (4.105),(4.106) gf__disc_locate, gf__disc_local  cell search (hint, window, all) and
+                                             bilinear isoparametric / linear interpolation
+     P_I (Fig. 4.14) gf__disc_pi             quadratic in arc length, sigma from the chord angle
 */
 #ifndef GRANFLOW_MOC_H
 #define GRANFLOW_MOC_H
@@ -404,7 +425,14 @@ GFDEF void gf_moc_velocity_xy(const gf_moc *moc, const gf_moc_node *nd, gf_real 
    (+ alpha type, - beta type).
 
    LIMITS: stress only (velocity across the discontinuity, sec. 4.8.2, is not computed: the
-   fields carry v = 0); passive state; top start only; the memory is O(strips rows n).
+   fields carry v = 0); passive state; top start only; the memory is O(strips rows n). The float
+   build compiles, but the finite-difference Newton is tuned for double (float runs may end in
+   GF_EDOMAIN / GF_ENOCONV; they never write NaN). Errors of D between non-nested N scatter (the
+   rows along a discontinuity come from the P_I control), so measure orders on N, 2N, 4N, ...
+   MEASURED (tests/test_moc_disc.c, bench/moc_disc_bench.c): traction mismatch (4.75) <= 3e-15
+   relative; D converges at order ~2.4-2.8 (N 20-40-80-160, case 1); ~2.9 Newton iterations per
+   discontinuity node, one costs ~130 plain nodes (callgrind, N 80), 90% in point location; the
+   tracker takes 2-7x the time of the plain march of the same domain.
 
    OUTPUTS: disc[0..n_disc-1] every discontinuity node in march order (corners included: A, D, E,
    ... are the first node of each discontinuity and the last of the previous one), with both
