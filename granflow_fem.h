@@ -819,9 +819,9 @@ typedef struct gf_fem_discharge {
     int *kind_, *eq_, *wall_of_node_, *slip_sign_, *state0_, *sign0_;
     unsigned char *closed_dof_;  /* 2 nnodes: constrained while the outlet is closed */
     gf_real *nrm_, *len_, *fext_, *geo_, *hmat_, *snode_, *sig_s_it_, *d_it_, *sig_it_;
-    gf_real *force_, *a_, *da_, *psi_, *hist_, *wall_fn0_, *vtmp_;
+    gf_real *force_, *a_, *da_, *psi_, *hist_, *wall_fn0_, *vtmp_, *reaction0_;
     gf_real fscale_, h_matrix_;
-    int matrix_ok_, matrix_open_, at_rest_;
+    int matrix_ok_, matrix_open_, at_rest_, released_;
     gf_fem_pattern pattern_;
     gf_fem_matrix a_mat_;
     void *mem_;
@@ -4157,6 +4157,7 @@ GF__PRIVATE gf_status gf__fem_dis_layout(gf_fem_discharge *d, unsigned char *bas
     GF__DIS_CARVE(geo_, gf_real, 117 * ne);
     GF__DIS_CARVE(plastic, unsigned char, 9 * ne);
     GF__DIS_CARVE(reaction, gf_real, 2 * nn);
+    GF__DIS_CARVE(reaction0_, gf_real, 2 * nn);
     GF__DIS_CARVE(f_outlet, gf_real, 2 * nn);
     GF__DIS_CARVE(fext_, gf_real, 2 * nn);
     GF__DIS_CARVE(force_, gf_real, 2 * nn);
@@ -5019,7 +5020,10 @@ GF__PRIVATE void gf__fem_dis_accept(gf_fem_discharge *d, gf_real h, int open_now
 /* Restore the step-start state after a failed attempt. */
 GF__PRIVATE void gf__fem_dis_restore(gf_fem_discharge *d) {
     int i;
-    for (i = 0; i < 2 * d->mesh->nnodes; i++) d->v[i] = d->vtmp_[i];
+    for (i = 0; i < 2 * d->mesh->nnodes; i++) {
+        d->v[i] = d->vtmp_[i];
+        d->reaction[i] = d->reaction0_[i]; /* of the last accepted step */
+    }
     for (i = 0; i < d->nwall; i++) {
         d->wall_state[i] = d->state0_[i];
         d->slip_sign_[i] = d->sign0_[i];
@@ -5034,7 +5038,8 @@ GF__PRIVATE gf_status gf__fem_dis_try(gf_fem_discharge *d, gf_real h, const gf_r
     int open_now = !d->dpar.keep_closed && t1 > GF_R(1e-9) * h, i, moving;
     int rest_skip = !(d->cfg.noskip & GF_FEM_NOSKIP_REST) && d->cfg.friction == GF_FEM_FRICTION_EXACT;
     gf_status st;
-    if (open_now && !d->opened) { /* the floor reactions of the settled state become loads */
+    if (open_now && !d->released_) { /* the floor reactions of the settled state: loads */
+        d->released_ = 1; /* once: a retried first open step must not re-read R */
         for (i = 0; i < m->nnodes; i++) {
             gf_real rx = d->reaction[2 * i], ry = d->reaction[2 * i + 1];
             d->f_outlet[2 * i] = d->f_outlet[2 * i + 1] = GF_R(0.0);
@@ -5052,7 +5057,10 @@ GF__PRIVATE gf_status gf__fem_dis_try(gf_fem_discharge *d, gf_real h, const gf_r
     if (open_now)
         ramp = d->dpar.ramp_time > GF_R(0.0) ? GF_R(1.0) - t1 / d->dpar.ramp_time : GF_R(0.0);
     if (ramp < GF_R(0.0)) ramp = GF_R(0.0);
-    for (i = 0; i < 2 * m->nnodes; i++) d->vtmp_[i] = d->v[i];
+    for (i = 0; i < 2 * m->nnodes; i++) {
+        d->vtmp_[i] = d->v[i];
+        d->reaction0_[i] = d->reaction[i];
+    }
     for (i = 0; i < d->nwall; i++) {
         d->state0_[i] = d->wall_state[i];
         d->sign0_[i] = d->slip_sign_[i];

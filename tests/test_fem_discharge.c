@@ -613,6 +613,38 @@ static void test_smooth_friction_in_flow(void) {
     }
 }
 
+/* A step that cannot converge (1 iteration allowed, an unreachable tolerance) is cut back down
+   to dt_min and then reported: GF_ENOCONV naming dt_min and the residual, the state of the last
+   accepted step kept (time, velocities, stresses unchanged and finite). */
+static void test_status_when_stuck(void) {
+    gf_fem_silo_geometry g = geo(2);
+    gf_fem_static_params p = gf_fem_static_params_defaults();
+    gf_fem_discharge_params dp = gf_fem_discharge_params_defaults();
+    gf_fem_discharge_config dc;
+    scene sc;
+    gf_status st;
+    double t0;
+    memset(&dc, 0, sizeof dc);
+    dp.settle_time = 0;
+    dp.ramp_time = 0;
+    dc.max_iter = 1;
+    dc.rtol = 1e-15;
+    dc.dt_min = 1e-4;
+    if (!scene_make(&sc, &g, &p, &dp, &dc)) {
+        scene_free(&sc);
+        return;
+    }
+    t0 = (double)sc.d.t;
+    st = gf_fem_discharge_step(&sc.d, 1e-3);
+    GFT_CHECK(st == GF_ENOCONV, "status %s", gf_status_name(st));
+    GFT_CHECK(strstr(sc.d.why, "dt_min") != NULL && strstr(sc.d.why, "residual") != NULL,
+              "why: %s", sc.d.why);
+    GFT_CHECK(sc.d.cutbacks >= 3, "cut-backs %d (1e-3 -> 1e-4 needs 4)", sc.d.cutbacks);
+    GFT_CHECK((double)sc.d.t == t0 && max_speed(&sc.d) == 0 && all_finite(&sc.d),
+              "state not kept: t %g, speed %g", (double)sc.d.t, max_speed(&sc.d));
+    scene_free(&sc);
+}
+
 /* Bad input: NULL, an unsolved static solver, bad parameters, bad steps, a failing allocator. */
 static void test_bad_input(void) {
     gf_fem_silo_geometry g = geo(2);
@@ -674,6 +706,7 @@ static void test_bad_input(void) {
 int main(void) {
     GFT_RUN(test_bad_input);
     GFT_RUN(test_closed_outlet_stays_static);
+    GFT_RUN(test_status_when_stuck);
     GFT_RUN(test_momentum_balance);
     GFT_RUN(test_dt_first_order);
     GFT_RUN(test_mesh_refinement);
