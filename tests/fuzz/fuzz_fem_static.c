@@ -4,7 +4,7 @@
    filling solver on decoded parameters and options (every storage, RCM, load steps, iteration
    limits), then the section checks and up to 4 discharge steps (decoded viscosity, ramp, dt,
    Anderson depth, friction model, skips; max_iter <= 60, dt_min >= 1e-5). Sizes capped so one input runs well under 5 s (nx <= 4,
-   ny <= 6, nh <= 3, max_iter <= 300, load_steps <= 4, max_passes <= 6). Oracle: gf_fuzz.h;
+   ny <= 6, nh <= 3, max_iter <= 100, load_steps <= 4, hopper rows <= 12, max_passes <= 6). Oracle: gf_fuzz.h;
    after GF_OK or GF_ENOCONV ("the fields hold the last iterate") every field is finite. */
 #define GRANFLOW_IMPLEMENTATION
 #include "granflow_fem.h"
@@ -164,18 +164,25 @@ static void fuzz_silo(gff_in *in) {
         par.mu_w = gff_real(in, 0, 1.5);
         par.top_pressure = gff_real(in, 0, 1e5);
     }
+    { /* nh = 0 makes the hopper rows as tall as the bin rows: a tiny hopper angle then means a
+         hopper (b - outlet)/tan(angle) high in thousands of rows (3.8e-6 rad: 150,000); bound
+         the mesh (run time), keeping nh = 0 where it gives <= 12 rows */
+        double hh = ((double)g.half_width - (double)g.outlet_half_width) / tan((double)g.hopper_angle);
+        double row = (double)g.bin_height / (g.ny > 0 ? g.ny : 1);
+        if (g.nh == 0 && g.hopper_angle > GF_R(0.0) && !(hh / row <= 12.0)) g.nh = 3;
+    }
     par.elastic = (int)(gff_u8(in) & 1u);
     if (sel & 4u) {
         cfg.storage = cap(in, 0, 3);
         cfg.rcm = (int)(gff_u8(in) & 1u);
         cfg.load_steps = cap(in, 0, 4);
-        cfg.max_iter = cap(in, 0, 300);
+        cfg.max_iter = cap(in, 0, 100);
         cfg.rtol = gff_real(in, 0, 1e-3);
         cfg.max_passes = cap(in, 0, 6);
         cfg.substeps = cap(in, 0, 8);
         cfg.yield_tol = gff_real(in, 0, 1e-3);
     } else {
-        cfg.max_iter = 300; /* the default 2000 x 10 load steps x 20 passes can exceed 5 s */
+        cfg.max_iter = 100; /* the default 2000 x 10 load steps x 20 passes can exceed 5 s */
         cfg.max_passes = 6;
     }
     GFF_T("silo nx %d ny %d nh %d b %a H %a ang %a out %a grade %a | rho %a g %a E %a nuP %a phi %a dil %a mu %a top %a el %d | st %d rcm %d ls %d it %d rtol %a pas %d sub %d ytol %a\n",
