@@ -458,6 +458,7 @@ GFDEF void gf_moc_velocity_xy(const gf_moc *moc, const gf_moc_node *nd, gf_real 
 #define GF_MOC_DISC_SWITCH 0
 #define GF_MOC_DISC_TRANSITION 1
 #define GF_MOC_DISC_OUT_MESH 1
+#define GF_MOC_DISC_OUT_VELOCITY 2 /* velocity, continuous across the discontinuities (sec. 4.8.2) */
 #define GF_MOC_DISC_ALPHA 1 /* type of a discontinuity: alpha (reached along alpha from "-") */
 #define GF_MOC_DISC_BETA 2
 
@@ -501,6 +502,7 @@ typedef struct gf_moc_disc {
     gf_moc_node *strip_nodes; /* every strip's nodes (always kept: each is the next one's "+" field) */
     size_t n_strip_nodes;
     gf_real *top_x, *top_y, *top_p, *top_psi; /* the top curve, n+1 points, axis first */
+    gf_real *top_va, *top_vb; /* its velocity (GF_MOC_DISC_OUT_VELOCITY), else NULL */
     /* statistics */
     size_t plain_nodes;     /* interior and boundary nodes of the plain solvers (S0 included) */
     long disc_iterations;   /* Newton iterations over all discontinuity nodes */
@@ -1967,6 +1969,7 @@ GFDEF void gf_moc_disc_tractions(gf_real p, gf_real psi, gf_real phi, gf_real et
    ------------------------------------------------------------------------------------------ */
 typedef struct gf__disc_field {
     const gf_moc_node *nd;
+    gf_real eps;  /* pi/4 + phi/2: Cartesian velocity of the nodes */
     int kind, n, rows;
     int hb, hc; /* hint: band and cell of the last hit */
 } gf__disc_field;
@@ -2047,7 +2050,8 @@ GF__PRIVATE gf_real gf__disc_local(const gf_moc_node *const v[4], gf_real x, gf_
 /* p, psi at (x, y): the hint cell's neighbourhood first, then every cell whose box (grown by a
    quarter of its size) holds the point; the least-outside cell wins (extrapolation up to 1/4 cell,
    for Newton iterates at the boundary). GF_EDOMAIN when none. */
-GF__PRIVATE gf_status gf__disc_locate(gf__disc_field *f, gf_real x, gf_real y, gf_real *p, gf_real *psi) {
+GF__PRIVATE gf_status gf__disc_locate(gf__disc_field *f, gf_real x, gf_real y, gf_real *p, gf_real *psi,
+                                      gf_real *vx, gf_real *vy) {
     const gf_moc_node *v[4], *bv[4] = {NULL, NULL, NULL, NULL};
     gf_real w[4], bw[4] = {0, 0, 0, 0}, best = GF_R(1e30);
     int pass, i, c, bi = -1, bc = -1;
@@ -2104,6 +2108,15 @@ GF__PRIVATE gf_status gf__disc_locate(gf__disc_field *f, gf_real x, gf_real y, g
     if (bv[3]) {
         *p += bw[3] * bv[3]->p;
         *psi += bw[3] * bv[3]->psi;
+    }
+    if (vx && vy) { /* the Cartesian velocity is what is continuous: interpolate it, (3.18)/(3.19) */
+        int q;
+        *vx = *vy = GF_R(0.0);
+        for (q = 0; q < (bv[3] ? 4 : 3); q++) {
+            gf_real ta = bv[q]->psi - f->eps, tb = bv[q]->psi + f->eps;
+            *vx += bw[q] * (bv[q]->v_alpha * GF_COS(ta) + bv[q]->v_beta * GF_COS(tb));
+            *vy += bw[q] * (bv[q]->v_alpha * GF_SIN(ta) + bv[q]->v_beta * GF_SIN(tb));
+        }
     }
     return GF_OK;
 }
@@ -2213,7 +2226,7 @@ GF__PRIVATE gf_status gf__disc_residual(gf__disc_ctx *c, gf__disc_state *s, gf_r
     s->y = c->yd + t * dzy;
     /* below the axis: the mirror image (p even, psi odd in y), a smooth extension for the
        finite differences and Newton iterates of a node that ends on the axis */
-    st = gf__disc_locate(c->plus, s->x, GF_FABS(s->y), &s->pp, &s->psip);
+    st = gf__disc_locate(c->plus, s->x, GF_FABS(s->y), &s->pp, &s->psip, NULL, NULL);
     if (st != GF_OK) return st;
     if (s->y < GF_R(0.0)) s->psip = -s->psip;
     /* (4.88) divided by 2 sin(psi+ - psi-): no trivial root */
@@ -2345,7 +2358,7 @@ typedef struct gf__disc_run {
     int cap_disc, cap_prof;
     gf_real target, ctol;
     gf_real *arc;          /* n+1 reals: arc lengths of a row */
-    int max_iter;
+    int max_iter, velocity;
 } gf__disc_run;
 
 GF__PRIVATE gf_moc_node gf__disc_mk(gf_real x, gf_real y, gf_real p, gf_real psi) {
@@ -2357,6 +2370,25 @@ GF__PRIVATE gf_moc_node gf__disc_mk(gf_real x, gf_real y, gf_real p, gf_real psi
 GF__PRIVATE void gf__disc_wn(const gf_moc_node *a, gf__moc_wn *w) {
     memset(w, 0, sizeof *w);
     w->x = a->x; w->y = a->y; w->p = a->p; w->psi = a->psi;
+    w->va = a->v_alpha; w->vb = a->v_beta;
+}
+
+/* (v_alpha, v_beta) of a Cartesian velocity at psi, (3.18)/(3.19) inverted (det sin 2eps = cos phi) */
+GF__PRIVATE void gf__disc_vab(const gf__moc_k *k, gf_real psi, gf_real vx, gf_real vy, gf_real *va, gf_real *vb) {
+    gf_real ta = psi - k->eps, tb = psi + k->eps;
+    *va = (vx * GF_SIN(tb) - vy * GF_COS(tb)) / k->s2e;
+    *vb = (vy * GF_COS(ta) - vx * GF_SIN(ta)) / k->s2e;
+}
+
+/* velocity of the "+" field at (x, y) (mirror below the axis), as components at psi */
+GF__PRIVATE gf_status gf__disc_vplus(const gf__moc_k *k, gf__disc_field *f, gf_real x, gf_real y, gf_real psi,
+                                     gf_real *va, gf_real *vb) {
+    gf_real p, ps, vx = GF_R(0.0), vy = GF_R(0.0);
+    gf_status st = gf__disc_locate(f, x, GF_FABS(y), &p, &ps, &vx, &vy);
+    if (st != GF_OK) return st;
+    if (y < GF_R(0.0)) vy = -vy;
+    gf__disc_vab(k, psi, vx, vy, va, vb);
+    return GF_ISFINITE(*va) && GF_ISFINITE(*vb) ? GF_OK : GF_ENONFINITE;
 }
 
 GF__PRIVATE gf_status gf__disc_fail(gf__disc_run *run, gf_status st, int strip, int row, const char *what) {
@@ -2459,6 +2491,8 @@ GF__PRIVATE void gf__disc_resample(gf_moc_node *row, int m, gf_moc_node *scr, gf
         row[c].y = w0 * scr[a].y + w1 * scr[a + 1].y + w2 * scr[a + 2].y;
         row[c].p = w0 * scr[a].p + w1 * scr[a + 1].p + w2 * scr[a + 2].p;
         row[c].psi = w0 * scr[a].psi + w1 * scr[a + 1].psi + w2 * scr[a + 2].psi;
+        row[c].v_alpha = w0 * scr[a].v_alpha + w1 * scr[a + 1].v_alpha + w2 * scr[a + 2].v_alpha;
+        row[c].v_beta = w0 * scr[a].v_beta + w1 * scr[a + 1].v_beta + w2 * scr[a + 2].v_beta;
     }
 }
 
@@ -2477,6 +2511,8 @@ GF__PRIVATE gf_status gf__disc_strip(gf__disc_run *run, int si, int type, const 
     /* the target step scales with the corner's distance from the apex (self-similar regions) */
     gf_real target = run->target * r_corner / d->scene.base.r_top;
     gf_real step_prev = GF_R(0.0), sigma_prev = GF_R(1.0);
+    gf__moc_k kv = *k; /* velocity: the thesis's first-order (4.59)-(4.65) in the strips */
+    kv.vscheme = GF_MOC_VEL_THESIS;
     gf_real xd = cs->x, yd = cs->y, etaprev = cs->eta, psimprev = cs->psim;
     gf_status st;
     memset(&rg, 0, sizeof rg);
@@ -2501,6 +2537,15 @@ GF__PRIVATE gf_status gf__disc_strip(gf__disc_run *run, int si, int type, const 
         nodes[m].psi = rg.psi_b;
         xd = x0;
         yd = y0;
+        if (run->velocity) { /* the corner's velocity, continuous across the discontinuity (sec. 4.8.2) */
+            gf_real va = GF_R(0.0), vb = GF_R(0.0);
+            st = gf__disc_vplus(k, plus, cs->x, cs->y, cs->psim, &va, &vb);
+            if (st != GF_OK) return gf__disc_fail(run, st, si, 0, "corner velocity");
+            for (c = 0; c <= m; c++) {
+                nodes[c].v_alpha = va;
+                nodes[c].v_beta = vb;
+            }
+        }
     }
     gf__disc_prof(run, rg.wall, -GF_R(1.0), &nodes[m]);
     memset(&cx, 0, sizeof cx);
@@ -2590,6 +2635,10 @@ GF__PRIVATE gf_status gf__disc_strip(gf__disc_run *run, int si, int type, const 
         st = gf__disc_add(run, &s, type, si, it);
         if (st != GF_OK) return gf__disc_fail(run, st, si, i + 1, "discontinuity output full");
         nx[0] = gf__disc_mk(s.x, s.y, s.pm, s.psim);
+        if (run->velocity) { /* continuous velocity: the "+" field's at the node, at psi- */
+            st = gf__disc_vplus(k, plus, s.x, s.y, s.psim, &nx[0].v_alpha, &nx[0].v_beta);
+            if (st != GF_OK) return gf__disc_fail(run, st, si, i + 1, "discontinuity velocity");
+        }
         /* the step control of P_I: aim at the target step along the discontinuity */
         {
             gf_real step = GF_SQRT((s.x - xd) * (s.x - xd) + (s.y - yd) * (s.y - yd));
@@ -2613,7 +2662,14 @@ GF__PRIVATE gf_status gf__disc_strip(gf__disc_run *run, int si, int type, const 
             else st = gf__moc_interior_node(k, &O, &F, &S, &R, &it);
             if (st == GF_OK && !gf__moc_inside(k, &R)) st = GF_EDOMAIN;
             if (st != GF_OK) return gf__disc_fail(run, st, si, i + 1, "interior node");
+            if (run->velocity) { /* (4.59)-(4.62) with the chords s_alpha = R.sf, s_beta = R.so */
+                st = type == GF_MOC_DISC_ALPHA ? gf__moc_vel_interior(&kv, &F, &O, &R, R.sf, R.so, 0, 0, 0, 0)
+                                               : gf__moc_vel_interior(&kv, &O, &F, &R, R.sf, R.so, 0, 0, 0, 0);
+                if (st != GF_OK) return gf__disc_fail(run, st, si, i + 1, "interior velocity");
+            }
             nx[c] = gf__disc_mk(R.x, R.y, R.p, R.psi);
+            nx[c].v_alpha = R.va;
+            nx[c].v_beta = R.vb;
             d->plain_nodes++;
         }
         {
@@ -2623,7 +2679,13 @@ GF__PRIVATE gf_status gf__disc_strip(gf__disc_run *run, int si, int type, const 
             st = gf__moc_boundary_node(k, &rg, &A, &R);
             if (st == GF_OK && !(R.p > GF_R(0.0))) st = GF_EDOMAIN;
             if (st != GF_OK) return gf__disc_fail(run, st, si, i + 1, "boundary node");
+            if (run->velocity) { /* (4.63)-(4.65) closed by the boundary relation, zero normal velocity */
+                st = gf__moc_vel_boundary(&kv, &rg, &A, &R, R.sf, 0, 0);
+                if (st != GF_OK) return gf__disc_fail(run, st, si, i + 1, "boundary velocity");
+            }
             nx[m] = gf__disc_mk(R.x, R.y, R.p, R.psi);
+            nx[m].v_alpha = R.va;
+            nx[m].v_beta = R.vb;
             d->plain_nodes++;
             gf__disc_prof(run, rg.wall, -GF_R(1.0), &nx[m]);
         }
@@ -2658,7 +2720,8 @@ typedef struct gf__disc_layout {
 
 /* the plain-march scene of region 0 on the top curve */
 GF__PRIVATE gf_moc_scene gf__disc_top_scene(const gf_moc_disc_scene *s, const gf_real *x, const gf_real *y,
-                                            const gf_real *p, const gf_real *psi, int regions) {
+                                            const gf_real *p, const gf_real *psi, const gf_real *va,
+                                            const gf_real *vb, int regions) {
     gf_moc_scene t = s->base;
     /* psi_A = 0: no discontinuity, the plain march over the whole domain (regions from r_out) */
     t.outputs = s->psi_a == GF_R(0.0) ? GF_MOC_OUT_WALL | GF_MOC_OUT_AXIS : GF_MOC_OUT_MESH | GF_MOC_OUT_WALL;
@@ -2667,6 +2730,11 @@ GF__PRIVATE gf_moc_scene gf__disc_top_scene(const gf_moc_disc_scene *s, const gf
     t.regions = s->psi_a == GF_R(0.0) ? regions : 1;
     t.init_x = x; t.init_y = y; t.init_p = p; t.init_psi = psi;
     t.init_va = t.init_vb = NULL;
+    if (s->outputs & GF_MOC_DISC_OUT_VELOCITY) { /* the curve's velocity follows the arrays */
+        t.outputs |= GF_MOC_OUT_VELOCITY | GF_MOC_OUT_MESH;
+        t.init_va = va;
+        t.init_vb = vb;
+    }
     return t;
 }
 
@@ -2687,7 +2755,7 @@ GF__PRIVATE gf_status gf__disc_plan(const gf_moc_disc_scene *s, gf__disc_layout 
         if (st != GF_OK) return st;
     }
     L->regions = regions;
-    t = gf__disc_top_scene(s, dummy, dummy, dummy, dummy, regions); /* only the presence is read */
+    t = gf__disc_top_scene(s, dummy, dummy, dummy, dummy, dummy, dummy, regions); /* only the presence is read */
     st = gf_moc_workspace_size(&t, &L->top_bytes);
     if (st != GF_OK) {
         gf__why(why, "the region-0 march: %s", gf_status_string(st));
@@ -2712,7 +2780,7 @@ GF__PRIVATE gf_status gf__disc_plan(const gf_moc_disc_scene *s, gf__disc_layout 
         if ((int)pr > L->cap_prof) L->cap_prof = (int)pr;
     }
     if (!gf__moc_add(&at, L->top_bytes, 1, &L->top)) goto overflow;
-    if (!gf__moc_add(&at, 4 * n1, sizeof(gf_real), &L->curve)) goto overflow;
+    if (!gf__moc_add(&at, 8 * n1, sizeof(gf_real), &L->curve)) goto overflow; /* x y p psi va vb th h */
     if (!gf__moc_add(&at, L->rsf_bytes, 1, &L->rsf)) goto overflow;
     if (!gf__moc_add(&at, L->pool_nodes, sizeof(gf_moc_node), &L->pool)) goto overflow;
     if (!gf__moc_add(&at, (size_t)L->cap_disc, sizeof(gf_moc_disc_node), &L->disc)) goto overflow;
@@ -2758,7 +2826,7 @@ GF__PRIVATE gf_status gf__disc_validate(const gf_moc_disc_scene *s, char *why) {
         gf__why(why, "n = %d must be in [2, 20000] for the tracker", s->base.n);
         return GF_EINVAL;
     }
-    if (s->outputs < 0 || s->outputs > 1 || s->max_rows < 4 || s->max_rows > 10000000 || s->max_strips < 1 ||
+    if (s->outputs < 0 || s->outputs > 3 || s->max_rows < 4 || s->max_rows > 10000000 || s->max_strips < 1 ||
         s->max_strips > 10000) {
         gf__why(why, "outputs %d, max_rows %d or max_strips %d out of range", s->outputs, s->max_rows, s->max_strips);
         return GF_EINVAL;
@@ -2828,7 +2896,7 @@ GFDEF gf_status gf_moc_disc_init(const gf_moc_disc_scene *scene, void *buf, size
     gf_rsf_params par;
     gf_moc_scene ts;
     unsigned char *base;
-    gf_real psi_w = GF_R(0.0), chord = GF_R(0.0);
+    gf_real psi_w = GF_R(0.0), chord = GF_R(0.0), cvx = GF_R(0.0), cvy = GF_R(0.0);
     gf__disc_field plus;
     gf__disc_state cs, hit;
     int si, i, type;
@@ -2872,6 +2940,7 @@ GFDEF gf_status gf_moc_disc_init(const gf_moc_disc_scene *scene, void *buf, size
     d->top_y = d->top_x + (s.base.n + 1);
     d->top_p = d->top_y + (s.base.n + 1);
     d->top_psi = d->top_p + (s.base.n + 1);
+    d->top_va = d->top_vb = NULL;
     st = gf__disc_top(&rsf, &k, &s, d->top_x, d->top_y, d->top_p, d->top_psi);
     if (st != GF_OK) {
         gf__why(d->why, "top curve: %s", gf_status_string(st));
@@ -2883,7 +2952,26 @@ GFDEF gf_status gf_moc_disc_init(const gf_moc_disc_scene *scene, void *buf, size
     /* S0: region 0 of the plain march on the top curve (the "+" field above AD) */
     {
         gf_moc top;
-        ts = gf__disc_top_scene(&s, d->top_x, d->top_y, d->top_p, d->top_psi, L.regions);
+        if (s.outputs & GF_MOC_DISC_OUT_VELOCITY) { /* the radial velocity (4.72) through the top curve */
+            gf_real *th = d->top_psi + 3 * (s.base.n + 1), *hh = d->top_psi + 4 * (s.base.n + 1);
+            d->top_va = d->top_psi + (s.base.n + 1);
+            d->top_vb = d->top_psi + 2 * (s.base.n + 1);
+            for (i = 0; i <= s.base.n; i++) {
+                th[i] = GF_ATAN2(d->top_y[i], d->top_x[i]);
+                if (th[i] < GF_R(0.0) || i == 0) th[i] = GF_R(0.0);
+                if (th[i] > s.base.theta_w || i == s.base.n) th[i] = s.base.theta_w;
+            }
+            st = gf_rsf_velocity_h(&rsf, s.base.n + 1, th, s.base.panels, hh);
+            if (st != GF_OK) {
+                gf__why(d->why, "radial velocity (4.72) on the top curve: %s", gf_status_string(st));
+                return st;
+            }
+            for (i = 0; i <= s.base.n; i++) {
+                gf_real r = GF_SQRT(d->top_x[i] * d->top_x[i] + d->top_y[i] * d->top_y[i]), vr = hh[i] / r;
+                gf__disc_vab(&k, d->top_psi[i], vr * GF_COS(th[i]), vr * GF_SIN(th[i]), &d->top_va[i], &d->top_vb[i]);
+            }
+        }
+        ts = gf__disc_top_scene(&s, d->top_x, d->top_y, d->top_p, d->top_psi, d->top_va, d->top_vb, L.regions);
         st = gf_moc_init(&ts, base + L.top, L.top_bytes, &top);
         if (st != GF_OK) {
             gf__why(d->why, "region ABC: %s", top.why);
@@ -2891,6 +2979,7 @@ GFDEF gf_status gf_moc_disc_init(const gf_moc_disc_scene *scene, void *buf, size
         }
         memset(&plus, 0, sizeof plus);
         plus.nd = top.mesh;
+        plus.eps = k.eps;
         plus.kind = 0;
         plus.n = s.base.n;
         plus.rows = s.base.n + 1;
@@ -2909,6 +2998,7 @@ GFDEF gf_status gf_moc_disc_init(const gf_moc_disc_scene *scene, void *buf, size
         run.ctol = s.disc_tol;
         run.max_iter = s.base.max_iter;
         run.arc = (gf_real *)(base + L.arc);
+        run.velocity = (s.outputs & GF_MOC_DISC_OUT_VELOCITY) != 0;
         d->disc = (gf_moc_disc_node *)(base + L.disc);
         d->corner = (gf_moc_disc_node *)(base + L.corner);
         d->wall = (gf_moc_node *)(base + L.wall);
@@ -2933,6 +3023,11 @@ GFDEF gf_status gf_moc_disc_init(const gf_moc_disc_scene *scene, void *buf, size
         st = gf__disc_corner(&k, type, d->top_x[0], GF_R(0.0), d->top_p[0], d->top_psi[0], GF_R(0.0), &cs, &zeta, &zoff, d->why);
         if (st != GF_OK) return st;
         a = gf__disc_mk(cs.x, cs.y, cs.pp, cs.psip);
+        if (run.velocity) { /* the corner's Cartesian velocity (continuous): its profile entries */
+            gf_real p_, ps_;
+            if (gf__disc_locate(&plus, cs.x, cs.y, &p_, &ps_, &cvx, &cvy) != GF_OK) cvx = cvy = GF_R(0.0);
+            gf__disc_vab(&k, a.psi, cvx, cvy, &a.v_alpha, &a.v_beta);
+        }
         gf__disc_prof(&run, 0, -GF_R(1.0), &a);
         for (si = 0; si < s.max_strips; si++) {
             gf_moc_disc_strip *sp = &d->strips[si];
@@ -2945,6 +3040,7 @@ GFDEF gf_status gf_moc_disc_init(const gf_moc_disc_scene *scene, void *buf, size
             st = gf__disc_add(&run, &cs, type, si, 0);
             if (st != GF_OK) return gf__disc_fail(&run, st, si, 0, "discontinuity output full");
             cm = gf__disc_mk(cs.x, cs.y, cs.pm, cs.psim);
+            if (run.velocity) gf__disc_vab(&k, cm.psi, cvx, cvy, &cm.v_alpha, &cm.v_beta);
             gf__disc_prof(&run, type == GF_MOC_DISC_BETA, -GF_R(1.0), &cm);
             sp->type = type;
             sp->cols = s.base.n + 1;
@@ -2964,11 +3060,17 @@ GFDEF gf_status gf_moc_disc_init(const gf_moc_disc_scene *scene, void *buf, size
             {
                 gf_moc_node hp = gf__disc_mk(hit.x, hit.y, hit.pp, wall_next ? psi_w : GF_R(0.0));
                 hp.psi = hit.psip;
+                if (run.velocity) {
+                    gf_real p_, ps_;
+                    if (gf__disc_locate(&plus, hit.x, GF_FABS(hit.y), &p_, &ps_, &cvx, &cvy) != GF_OK) cvx = cvy = GF_R(0.0);
+                    gf__disc_vab(&k, hp.psi, cvx, cvy, &hp.v_alpha, &hp.v_beta);
+                }
                 gf__disc_prof(&run, wall_next, x_cut, &hp);
             }
             rc = GF_SQRT(hit.x * hit.x + hit.y * hit.y);
             /* next strip: the "+" field is this strip; the corner's "+" state its "-" state */
             plus.nd = nodes;
+            plus.eps = k.eps;
             plus.kind = 1;
             plus.n = s.base.n;
             plus.rows = rows;
@@ -2979,6 +3081,7 @@ GFDEF gf_status gf_moc_disc_init(const gf_moc_disc_scene *scene, void *buf, size
             if (st != GF_OK) return st;
             if (rc < s.base.r_out || si + 1 == s.max_strips) { /* the last reflection: record and stop */
                 gf_moc_node m2 = gf__disc_mk(cs.x, cs.y, cs.pm, cs.psim);
+                if (run.velocity) gf__disc_vab(&k, m2.psi, cvx, cvy, &m2.v_alpha, &m2.v_beta);
                 gf_moc_disc_node *c2 = &d->corner[d->n_corners++];
                 c2->x = cs.x; c2->y = cs.y; c2->eta = cs.eta; c2->p_plus = cs.pp; c2->psi_plus = cs.psip;
                 c2->p_minus = cs.pm; c2->psi_minus = cs.psim; c2->type = type; c2->strip = si + 1; c2->iterations = 0;

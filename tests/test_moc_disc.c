@@ -381,6 +381,63 @@ static void test_printed_jacobians(void) {
     }
 }
 
+static void vxy(const gf_moc_disc *d, const gf_moc_node *o, double *vx, double *vy) {
+    double eps = GF_PI / 4 + 0.5 * (double)d->scene.base.phi;
+    *vx = (double)o->v_alpha * cos((double)o->psi - eps) + (double)o->v_beta * cos((double)o->psi + eps);
+    *vy = (double)o->v_alpha * sin((double)o->psi - eps) + (double)o->v_beta * sin((double)o->psi + eps);
+}
+
+static void test_velocity(void) {
+    /* sec. 4.8.2: velocity continuous across the discontinuities, strip by strip. (a) psi_A = 0:
+       the plain march's velocity (same top curve, (4.72) by two Simpson codes: 1e-8); (b) psi_A 5:
+       finite everywhere, material moves down (v_x < 0), zero normal velocity (4.57)/(4.58) at
+       every wall and axis node to 1e-12 (closed-form boundary solver), and the axis speed times
+       x stays within 20% of the radial field's 1 (v_r = -1/r on the axis, (4.72) with C = -1) */
+    gf_moc_disc_scene s = scene(23, 30, 11.5, 0, 20);
+    gf_moc_scene ps = gf_moc_scene_defaults();
+    gf_moc_disc d;
+    gf_moc moc;
+    size_t q;
+    int i, bad = 0;
+    double vn = 0, worst_axis = 0;
+    s.outputs = GF_MOC_DISC_OUT_VELOCITY;
+    ps.n = 20;
+    ps.outputs = GF_MOC_OUT_WALL | GF_MOC_OUT_AXIS | GF_MOC_OUT_VELOCITY;
+    GFT_CHECK(gf_moc_disc_create(&s, NULL, &d) == GF_OK, "psi_A 0: %s", d.why);
+    GFT_CHECK(gf_moc_create(&ps, NULL, &moc) == GF_OK, "plain: %s", moc.why);
+    for (i = 0; i < d.n_wall && i < moc.n_wall; i++) {
+        GFT_REL(d.wall[i].v_alpha, moc.wall[i].v_alpha, 1e-8, "wall v_alpha");
+        GFT_REL(d.wall[i].v_beta, moc.wall[i].v_beta, 1e-8, "wall v_beta");
+    }
+    gf_moc_destroy(&moc);
+    gf_moc_disc_destroy(&d);
+    s = scene(23, 30, 11.5, 5, 40);
+    s.outputs = GF_MOC_DISC_OUT_VELOCITY;
+    GFT_CHECK(gf_moc_disc_create(&s, NULL, &d) == GF_OK, "psi_A 5: %s", d.why);
+    for (q = 0; q < d.n_strip_nodes; q++) {
+        double vx, vy;
+        vxy(&d, &d.strip_nodes[q], &vx, &vy);
+        if (!(isfinite(vx) && isfinite(vy) && vx < 0)) bad++;
+    }
+    for (i = 0; i < d.n_wall; i++) {
+        double vx, vy, t = (double)d.scene.base.theta_w;
+        vxy(&d, &d.wall[i], &vx, &vy);
+        if (fabs(vy * cos(t) - vx * sin(t)) / hypot(vx, vy) > vn) vn = fabs(vy * cos(t) - vx * sin(t)) / hypot(vx, vy);
+    }
+    for (i = 0; i < d.n_axis; i++) {
+        double vx, vy;
+        vxy(&d, &d.axis[i], &vx, &vy);
+        if (fabs(vy) / hypot(vx, vy) > vn) vn = fabs(vy) / hypot(vx, vy);
+        if (fabs(-vx * (double)d.axis[i].x - 1) > worst_axis) worst_axis = fabs(-vx * (double)d.axis[i].x - 1);
+    }
+    printf("#   velocity: %lu strip nodes, %d not finite or not downward; max |v_n|/|v| on wall and axis %.2g; "
+           "axis |v_x| x deviates from 1 by <= %.3f\n", (unsigned long)d.n_strip_nodes, bad, vn, worst_axis);
+    GFT_CHECK(bad == 0, "%d bad velocities", bad);
+    GFT_CHECK(vn < 1e-12, "normal velocity %.3g", vn);
+    GFT_CHECK(worst_axis < 0.2, "axis speed %.3g", worst_axis);
+    gf_moc_disc_destroy(&d);
+}
+
 int main(void) {
     GFT_RUN(test_top_curve_radial);
     GFT_RUN(test_psi_a_zero_is_the_plain_march);
@@ -392,5 +449,6 @@ int main(void) {
     GFT_RUN(test_sweep_small);
     GFT_RUN(test_bad_input);
     GFT_RUN(test_printed_jacobians);
+    GFT_RUN(test_velocity);
     return gft_summary("test_moc_disc");
 }
