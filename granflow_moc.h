@@ -424,8 +424,15 @@ GFDEF void gf_moc_velocity_xy(const gf_moc *moc, const gf_moc_node *nd, gf_real 
    at a corner: (4.94) in closed form eta = (psi^+ + psi^-)/2 +- acos(sin phi cos(psi^+ - psi^-))/2
    (+ alpha type, - beta type).
 
-   LIMITS: stress only (velocity across the discontinuity, sec. 4.8.2, is not computed: the
-   fields carry v = 0); passive state; top start only; the memory is O(strips rows n). The float
+   VELOCITY (GF_MOC_DISC_OUT_VELOCITY, sec. 4.8.2): the top curve carries the radial velocity
+   (4.72) v_r = h(theta)/r decomposed on its (shifted) characteristics (initial data, not a
+   solution for psi_A != 0); S0 by the plain march's velocity scheme; in the strips the velocity
+   is CONTINUOUS across each discontinuity: a discontinuity node (and the corner row) takes the
+   Cartesian velocity interpolated in the "+" field, re-expressed on the "-" characteristics;
+   interior and boundary nodes use the thesis's first-order (4.59)-(4.65) (closed by the
+   boundary relation, zero normal velocity). First order in the strips; no velocity jump.
+   Without the flag the fields carry v = 0.
+   LIMITS: passive state; top start only; the memory is O(strips rows n). The float
    build compiles, but the finite-difference Newton is tuned for double (float runs may end in
    GF_EDOMAIN / GF_ENOCONV; they never write NaN). Errors of D between non-nested N scatter (the
    rows along a discontinuity come from the P_I control), so measure orders on N, 2N, 4N, ...
@@ -447,7 +454,7 @@ GFDEF void gf_moc_velocity_xy(const gf_moc *moc, const gf_moc_node *nd, gf_real 
      field        meaning                                                   default (zero)
      psi_a        psi at A (rad), |psi_a| < pi/4                            defaults(): 5 deg
      scene        GF_MOC_DISC_SWITCH / GF_MOC_DISC_TRANSITION (unsupported)  SWITCH
-     outputs      GF_MOC_DISC_OUT_MESH                                      0 (profiles only)
+     outputs      GF_MOC_DISC_OUT_MESH | GF_MOC_DISC_OUT_VELOCITY             0 (stress, profiles)
      max_rows     rows per strip before GF_ENOCONV ("stalled")              16 n + 64
      max_strips   strips before GF_ENOCONV                                   64
      step_ratio   target step along a discontinuity / mean top chord        1
