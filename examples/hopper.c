@@ -50,7 +50,7 @@ static void usage(FILE *f) {
             "                       p_ratio_D, max_rel_traction, disc_iterations_per_node, seconds);\n"
             "                       with --out: discontinuity.csv (x_m,y_m,eta_rad,p_plus_Pa,\n"
             "                       psi_plus_rad,p_minus_Pa,psi_minus_rad), wall.csv, axis.csv,\n"
-            "                       mesh.svg, stress.svg (Figs 4.25/4.26; no velocity)\n"
+            "                       mesh.svg, stress.svg, velocity.svg (Figs 4.25-4.27)\n"
             "  --scene radial|transition  transition = the bin-hopper switch: not implemented\n"
             "                       (message, exit 2)\n"
             "  --help               this text\n"
@@ -519,7 +519,7 @@ fail:
    the tracker follows the discontinuity from A through its reflections down to r_out. Prints
    its own header and ONE data line; --out writes discontinuity.csv (one row per discontinuity
    node), wall.csv, axis.csv, mesh.svg (Fig. 4.25: the discontinuity thick), stress.svg (Fig.
-   4.26). The velocity field across discontinuities (Fig. 4.27, sec. 4.8.2) is not computed. */
+   4.26), velocity.svg (Fig. 4.27: velocity continuous across the discontinuities, sec. 4.8.2). */
 static void disc_cross(gfio_svg *s, const gf_moc_node *v, double phi, double len) {
     /* principal directions: sigma_1 (algebraically greatest, the minor compression) at psi */
     double c = cos((double)v->psi), sn = sin((double)v->psi), q = (double)v->p * sin(phi);
@@ -541,7 +541,7 @@ static int run_switch(const options *o) {
     ds.base.r_out = (gf_real)o->r_out;
     ds.base.n = o->n;
     ds.psi_a = (gf_real)rad(o->switch_deg);
-    ds.outputs = GF_MOC_DISC_OUT_MESH;
+    ds.outputs = GF_MOC_DISC_OUT_MESH | (o->out ? GF_MOC_DISC_OUT_VELOCITY : 0);
     t0 = gfio_seconds();
     st = gf_moc_disc_create(&ds, NULL, &d);
     t1 = gfio_seconds();
@@ -668,9 +668,58 @@ static int run_switch(const options *o) {
             gfio_svg_close(&s);
             if (gfio_close(f)) rc = 1;
         }
+        if (!rc && (f = gfio_open(o->out, "velocity.svg")) != NULL) { /* Fig. 4.27 */
+            double eps = 0.25 * HOPPER_PI + 0.5 * (double)ds.base.phi, vmax = 0, L = 0.025 * xmax, wx[2], wy[2];
+            int n = d.n, step = n / 20 > 1 ? n / 20 : 1, r, c2;
+            gfio_svg_begin(&s, f, 700.0, 800.0, 0.0, ymax * 1.08, 0.0, xmax * 1.04, 1,
+                           "velocity across the discontinuities (Fig. 4.27), arrows ~ |v| r",
+                           "y (m)", "x (m), up the axis");
+            wx[0] = xmax * 1.04; wy[0] = wx[0] * tan((double)ds.base.theta_w); wx[1] = 0; wy[1] = 0;
+            gfio_svg_polyline(&s, 2, wy, wx, "#000000", 1.5, 0);
+            for (pass = 0; pass < 2; pass++) /* pass 0: scale, pass 1: draw (arrows of |v| r, flow speed x distance) */
+                for (k = -1; k < d.n_strips; k++) {
+                    int rows = k < 0 ? n + 1 : d.strips[k].rows;
+                    double lx = 1e300, ly = 1e300; /* rows at least 3% of the height apart */
+                    for (r = 0; r < rows; r += k < 0 ? step : 1) {
+                        if (k >= 0) {
+                            const gf_moc_node *h0 = &d.strip_nodes[d.strips[k].first + (size_t)r * (size_t)d.strips[k].cols];
+                            const gf_moc_node *h1 = h0 + (d.strips[k].cols - 1);
+                            if (hypot((double)h0->x - lx, (double)h0->y - ly) < 0.03 * xmax) continue;
+                            if (hypot((double)(h1->x - h0->x), (double)(h1->y - h0->y)) < 0.08 * xmax) continue;
+                            lx = (double)h0->x;
+                            ly = (double)h0->y;
+                        }
+                        for (c2 = 0; c2 < (k < 0 ? n + 1 - r : d.strips[k].cols); c2 += step) {
+                            const gf_moc_node *v = k < 0 ? &d.mesh[(size_t)r * (size_t)(n + 1) - (size_t)r * (size_t)(r - 1) / 2 + (size_t)c2]
+                                                         : &d.strip_nodes[d.strips[k].first + (size_t)r * (size_t)d.strips[k].cols + (size_t)c2];
+                            double vx = (double)v->v_alpha * cos((double)v->psi - eps) + (double)v->v_beta * cos((double)v->psi + eps);
+                            double vy = (double)v->v_alpha * sin((double)v->psi - eps) + (double)v->v_beta * sin((double)v->psi + eps);
+                            double rr = sqrt((double)v->x * (double)v->x + (double)v->y * (double)v->y), sp = sqrt(vx * vx + vy * vy) * rr;
+                            if (!pass) { if (sp > vmax) vmax = sp; continue; }
+                            if (vmax > 0 && sp > 0)
+                                gfio_svg_arrow(&s, (double)v->y, (double)v->x, L * vy / sqrt(vx * vx + vy * vy) * sp / vmax,
+                                               L * vx / sqrt(vx * vx + vy * vy) * sp / vmax, k % 2 ? "#1f77b4" : "#2ca02c", 0.8);
+                        }
+                    }
+                }
+            for (k = 0; k < d.n_strips; k++) {
+                const gf_moc_disc_strip *sp = &d.strips[k];
+                double *qx = (double *)malloc(2 * (size_t)(sp->ndisc + 1) * sizeof(double)), *qy;
+                if (!qx) continue;
+                qy = qx + (sp->ndisc + 1);
+                for (i = 0; i < sp->ndisc; i++) {
+                    qx[i] = (double)d.disc[sp->disc0 + i].y;
+                    qy[i] = (double)d.disc[sp->disc0 + i].x;
+                }
+                gfio_svg_polyline(&s, sp->ndisc, qx, qy, "#000000", 2.0, 0);
+                free(qx);
+            }
+            gfio_svg_close(&s);
+            if (gfio_close(f)) rc = 1;
+        } else if (!rc)
+            rc = 1;
         if (!rc)
-            fprintf(stderr, "wrote %s/discontinuity.csv, wall.csv, axis.csv, mesh.svg, stress.svg (no velocity.svg: "
-                            "the velocity across discontinuities is not computed)\n", o->out);
+            fprintf(stderr, "wrote %s/discontinuity.csv, wall.csv, axis.csv, mesh.svg, stress.svg, velocity.svg\n", o->out);
     }
     gf_moc_disc_destroy(&d);
     return rc;
