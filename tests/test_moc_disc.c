@@ -132,6 +132,18 @@ static void test_jump_conditions(void) {
             /* a real jump: not the trivial root psi- = psi+ */
             GFT_CHECK(fabs(q->psi_plus - q->psi_minus) > 1e-4, "node %d: trivial root", i);
         }
+        { /* the beta-type discontinuities pass psi- + eps = pi/2 (tan of (4.91)/(4.92) infinite, the
+             thesis's (4.101)-(4.104) branch): direction vectors take both sides without a switch */
+            int above = 0, below = 0;
+            double eps = GF_PI / 4 + 0.5 * (double)s.base.phi;
+            for (i = 0; i < d.n_disc; i++)
+                if (d.disc[i].type == GF_MOC_DISC_BETA) {
+                    if (d.disc[i].psi_minus + eps > GF_PI / 2) above++;
+                    else below++;
+                }
+            printf("#   beta-type nodes with psi- + eps above / below pi/2: %d / %d\n", above, below);
+            GFT_CHECK(above > 0 && below > 0, "the psi- + eps = pi/2 branch is crossed: %d / %d", above, below);
+        }
         printf("#   case %g/%g/%g: %d discontinuity nodes, %d corners, traction mismatch %.2g, yield %.2g\n",
                cases[c][0], cases[c][1], cases[c][2], d.n_disc, d.n_corners, worst_t, worst_f);
         GFT_CHECK(worst_t <= 1e-10, "traction mismatch %.3g", worst_t);
