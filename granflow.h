@@ -373,8 +373,8 @@ GFDEF gf_status gf_elastic_matrix(gf_real E, gf_real poisson, gf_real D[9]);
      b = (-S, S, C),      H = Kn u w^T + Gn b b^T.
    nu = 0 is sec. 3.3 (H = K u m^T + Gs b b^T, m = (1,1,0), Gs = G q/(q - G sin phi)); nu = phi is
    the associated Mohr-Coulomb tangent D - D a a^T D / (a^T D a).
-   WARNINGS: H is not symmetric (nu < phi); it has rank 2 (null vector (C, -C, 2S) ~ the plastic
-   deviatoric strain); it is singular at q cos nu = G sin(phi - nu) (q = G sin phi at nu = 0);
+   WARNINGS: H is not symmetric (nu < phi); it has rank 2 (null vector (C + t, -C + t, 2S), the
+   plastic strain rate; (C, -C, 2S) at nu = 0); it is singular at q cos nu = G sin(phi - nu) (q = G sin phi at nu = 0);
    for q cos nu < G sin(phi - nu) -- every realistic state (E = 50 MPa, p ~ 10 kPa) -- Gn < 0:
    the rotation mode has negative stiffness and H is indefinite (the theory's non-coaxial
    instability, not a bug): never factor a stiffness built from H blindly.
@@ -1012,6 +1012,11 @@ GFDEF gf_status gf_ds_char_residuals(const gf_ds_char_point *pt, gf_real phi, gf
     gf_ds_char_coef c;
     gf_real r28, r29;
     if (!pt || !r || gf_ds_char_coefficients(phi, nu, &c) != GF_OK) return GF_EINVAL;
+    if (!GF_ISFINITE(pt->v_alpha) || !GF_ISFINITE(pt->v_beta) || !GF_ISFINITE(pt->dva_dsa) ||
+        !GF_ISFINITE(pt->dva_dsb) || !GF_ISFINITE(pt->dvb_dsa) || !GF_ISFINITE(pt->dvb_dsb) ||
+        !GF_ISFINITE(pt->dpsi_dsa) || !GF_ISFINITE(pt->dpsi_dsb) || !GF_ISFINITE(pt->dpsi_dt) ||
+        !GF_ISFINITE(pt->dphi_dsa) || !GF_ISFINITE(pt->dphi_dsb))
+        return GF_EINVAL;
     r28 = pt->dvb_dsb * c.c_phi_nu - pt->dva_dsb * c.s_nu +
           pt->v_alpha * (pt->dpsi_dsb * c.c_nu + pt->dpsi_dsa * c.s_phi_nu) +
           pt->dpsi_dt * c.s_phi_nu -
@@ -1020,7 +1025,7 @@ GFDEF gf_status gf_ds_char_residuals(const gf_ds_char_point *pt, gf_real phi, gf
           pt->v_beta * (pt->dpsi_dsa * c.c_nu + pt->dpsi_dsb * c.s_phi_nu) -
           pt->dpsi_dt * c.s_phi_nu -
           GF_R(0.5) * (pt->v_alpha * c.s_phi_nu + pt->v_beta * c.c_nu) * pt->dphi_dsa; /* (3.29) */
-    if (!GF_ISFINITE(r28) || !GF_ISFINITE(r29)) return GF_EINVAL; /* non-finite input */
+    if (!GF_ISFINITE(r28) || !GF_ISFINITE(r29)) return GF_ENONFINITE; /* overflow */
     r[0] = r28;
     r[1] = r29;
     return GF_OK;
