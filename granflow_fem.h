@@ -439,7 +439,9 @@ GFDEF gf_status gf_fem_q4_jacobian(const gf_real xe[4], const gf_real ye[4], gf_
                                    gf_real dndy[4]);
 /* Strain-displacement matrix B (5.46), 3 x 8 row-major, from the global derivatives. */
 GFDEF void gf_fem_q4_b(const gf_real dndx[4], const gf_real dndy[4], gf_real b[24]);
-/* K_e = sum_gp B^T C B |J| w (5.53), 8 x 8 row-major, for any 3x3 row-major C (D or H). */
+/* K_e = sum_gp B^T C B |J| w (5.53), 8 x 8 row-major, for any 3x3 row-major C (D or H).
+   This and the next three return GF_ENONFINITE with the output zeroed when a result is not
+   finite (NaN/Inf in C, sigma, the body force or ue, or an overflow). */
 GFDEF gf_status gf_fem_q4_stiffness(const gf_real xe[4], const gf_real ye[4], const gf_real c[9],
                                     gf_real ke[64]);
 /* r_e = sum_gp B^T sigma_gp |J| w (5.54); sigma holds 9 Gauss points x (xx, yy, xy). */
@@ -2807,6 +2809,16 @@ GFDEF void gf_fem_q4_b(const gf_real dndx[4], const gf_real dndy[4], gf_real b[2
     }
 }
 
+/* An element result with a NaN/Inf (non-finite input, or overflow): zero it, GF_ENONFINITE. */
+GF__PRIVATE gf_status gf__fem_finite_or_zero(gf_real *v, int n) {
+    int i;
+    for (i = 0; i < n; i++)
+        if (!GF_ISFINITE(v[i])) break;
+    if (i == n) return GF_OK;
+    for (i = 0; i < n; i++) v[i] = GF_R(0.0);
+    return GF_ENONFINITE;
+}
+
 /* B, |J| w at Gauss point gp = 3 j + i. */
 GF__PRIVATE gf_status gf__fem_q4_gp(const gf_real xe[4], const gf_real ye[4], int gp,
                                     gf_real b[24], gf_real *djw, gf_real n[4]) {
@@ -2841,7 +2853,7 @@ GFDEF gf_status gf_fem_q4_stiffness(const gf_real xe[4], const gf_real ye[4], co
                 ke[r * 8 + col] += sum * djw;
             }
     }
-    return GF_OK;
+    return gf__fem_finite_or_zero(ke, 64); /* NaN/Inf in c, or overflow */
 }
 
 GFDEF gf_status gf_fem_q4_internal_force(const gf_real xe[4], const gf_real ye[4],
@@ -2855,7 +2867,7 @@ GFDEF gf_status gf_fem_q4_internal_force(const gf_real xe[4], const gf_real ye[4
         if (st != GF_OK) return st;
         for (r = 0; r < 8; r++) re[r] += (b[r] * s[0] + b[8 + r] * s[1] + b[16 + r] * s[2]) * djw;
     }
-    return GF_OK;
+    return gf__fem_finite_or_zero(re, 8);
 }
 
 GFDEF gf_status gf_fem_q4_body_force(const gf_real xe[4], const gf_real ye[4], gf_real bx,
@@ -2873,7 +2885,7 @@ GFDEF gf_status gf_fem_q4_body_force(const gf_real xe[4], const gf_real ye[4], g
         ar += djw;
     }
     if (area) *area = ar;
-    return GF_OK;
+    return gf__fem_finite_or_zero(fe, 8);
 }
 
 GFDEF gf_status gf_fem_q4_strains(const gf_real xe[4], const gf_real ye[4], const gf_real ue[8],
@@ -2889,7 +2901,7 @@ GFDEF gf_status gf_fem_q4_strains(const gf_real xe[4], const gf_real ye[4], cons
             eps[3 * gp + r] = sum;
         }
     }
-    return GF_OK;
+    return gf__fem_finite_or_zero(eps, 27);
 }
 
 GFDEF void gf_fem_edge_load(gf_real xj, gf_real yj, gf_real xk, gf_real yk, const gf_real f[4],

@@ -120,6 +120,49 @@ static void test_banded_column_pointer(void) {
     gf_fem_matrix_destroy(&m);
 }
 
+/* fuzz_fem_static: gf_fem_q4_stiffness returned GF_OK with ke = NaN for a NaN entry of C (and
+   likewise the internal force, body force and strains for NaN/Inf input or an overflow). They
+   must say GF_ENONFINITE and leave the output zero (finite). */
+static void test_q4_nonfinite_results(void) {
+    gf_real xe[4] = {0, 1, 1, 0}, ye[4] = {0, 0, 1, 1}, c[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    gf_real ke[64], sg[27], re[8], fe[8], ue[8], eps[27], area = 0, big;
+    int i, fin;
+    gf_status st;
+#ifdef GRANFLOW_REAL_FLOAT
+    big = GF_R(3e38);
+#else
+    big = 1.7e308;
+#endif
+    c[4] = (gf_real)NAN;
+    st = gf_fem_q4_stiffness(xe, ye, c, ke);
+    GFT_CHECK(st == GF_ENONFINITE, "stiffness NaN C: %s", gf_status_name(st));
+    for (fin = 1, i = 0; i < 64; i++) fin = fin && ke[i] == 0;
+    GFT_CHECK(fin, "ke zeroed");
+    { /* finite C whose product overflows: a 1000 x 0.001 element has dN/dy ~ 1e3, area 1 */
+        gf_real xs[4] = {0, 1000, 1000, 0}, ys[4] = {0, 0, GF_R(0.001), GF_R(0.001)};
+        c[4] = big;
+        st = gf_fem_q4_stiffness(xs, ys, c, ke);
+        GFT_CHECK(st == GF_ENONFINITE, "stiffness overflow: %s", gf_status_name(st));
+    }
+    c[4] = 1;
+    st = gf_fem_q4_stiffness(xe, ye, c, ke);
+    GFT_CHECK(st == GF_OK, "stiffness regular: %s", gf_status_name(st));
+    for (i = 0; i < 27; i++) sg[i] = 0;
+    sg[13] = (gf_real)INFINITY;
+    st = gf_fem_q4_internal_force(xe, ye, sg, re);
+    GFT_CHECK(st == GF_ENONFINITE, "internal force Inf sigma: %s", gf_status_name(st));
+    for (fin = 1, i = 0; i < 8; i++) fin = fin && re[i] == 0;
+    GFT_CHECK(fin, "re zeroed");
+    st = gf_fem_q4_body_force(xe, ye, 0, (gf_real)NAN, fe, &area);
+    GFT_CHECK(st == GF_ENONFINITE, "body force NaN: %s", gf_status_name(st));
+    for (i = 0; i < 8; i++) ue[i] = 0;
+    ue[3] = (gf_real)NAN;
+    st = gf_fem_q4_strains(xe, ye, ue, eps);
+    GFT_CHECK(st == GF_ENONFINITE, "strains NaN ue: %s", gf_status_name(st));
+    for (fin = 1, i = 0; i < 27; i++) fin = fin && GF_ISFINITE(eps[i]);
+    GFT_CHECK(fin, "eps finite");
+}
+
 int main(void) {
     (void)gft_rand; /* gf_test.h helpers this file does not need */
     (void)gft_fail_alloc;
@@ -128,5 +171,6 @@ int main(void) {
     GFT_RUN(test_elastic_matrix_overflowing_diagonal);
     GFT_RUN(test_mc_return_overflowing_state);
     GFT_RUN(test_banded_column_pointer);
+    GFT_RUN(test_q4_nonfinite_results);
     return gft_summary("test_hardening");
 }

@@ -183,9 +183,37 @@ static void fuzz_matrix(gff_in *in) {
     gf_fem_pattern_destroy(&pat);
 }
 
+/* Huge sizes, no allocation: the workspace sizes either fail (overflow named) or are at least
+   the bytes of the arrays they must hold (a wrapped size_t would be smaller). */
+static void fuzz_sizes(gff_in *in) {
+    gf_fem_matrix_desc d;
+    size_t bytes = 0;
+    double need;
+    gf_status st;
+    int n = gff_int(in, 0, 2147483647);
+    memset(&d, 0, sizeof d);
+    st = gf_fem_pattern_workspace_size(n, &bytes);
+    gff_status(st, "gf_fem_pattern_workspace_size");
+    if (st == GF_OK && n > 0 && (double)bytes < (double)n * (double)sizeof(int))
+        gff_fail("%s%s: %ld bytes for n = %g: wrapped", "gf_fem_pattern_workspace_size", "", (long)bytes, (double)n);
+    d.storage = gff_int_in(in, 1, 2);
+    d.n = n;
+    d.bandwidth = gff_int(in, 0, 2147483647);
+    bytes = 0;
+    st = gf_fem_matrix_workspace_size(&d, &bytes);
+    gff_status(st, "gf_fem_matrix_workspace_size");
+    need = d.storage == GF_FEM_DENSE ? (double)n * (double)n * (double)sizeof(gf_real)
+                                     : (double)n * (2.0 * d.bandwidth + d.bandwidth + 1.0) * (double)sizeof(gf_real);
+    if (d.bandwidth >= n) need = 0; /* a band wider than the matrix may be clipped */
+    if (st == GF_OK && n > 0 && (double)bytes < need)
+        gff_fail("%s%s: %ld bytes, %g needed: wrapped", "gf_fem_matrix_workspace_size", "", (long)bytes, need);
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     gff_in in = gff_begin(data, size);
-    if (gff_u8(&in) % 4 == 0) fuzz_rcm(&in);
+    unsigned op = gff_u8(&in) % 8;
+    if (op == 0 || op == 1) fuzz_rcm(&in);
+    else if (op == 2) fuzz_sizes(&in);
     else fuzz_matrix(&in);
     return 0;
 }

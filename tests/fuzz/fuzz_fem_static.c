@@ -177,6 +177,7 @@ static void fuzz_silo(gff_in *in) {
         cfg.rcm = (int)(gff_u8(in) & 1u);
         cfg.load_steps = cap(in, 0, 4);
         cfg.max_iter = cap(in, 0, 100);
+        if (cfg.max_iter == 0) cfg.max_iter = 100; /* the default 2000: > 5 s when it fails */
         cfg.rtol = gff_real(in, 0, 1e-3);
         cfg.max_passes = cap(in, 0, 6);
         cfg.substeps = cap(in, 0, 8);
@@ -238,9 +239,28 @@ static void fuzz_silo(gff_in *in) {
     gf_fem_mesh_destroy(&mesh);
 }
 
+/* Huge meshes, sizes only: an overflow status or at least the coordinate arrays' bytes. */
+static void fuzz_mesh_sizes(gff_in *in) {
+    gf_fem_silo_geometry g = gf_fem_silo_geometry_defaults();
+    size_t bytes = 0;
+    char why[128];
+    gf_status st;
+    g.nx = gff_int(in, 0, 2147483647);
+    g.ny = gff_int(in, 0, 2147483647);
+    g.nh = gff_int(in, 0, 2147483647);
+    why[0] = 0;
+    st = gf_fem_mesh_silo_workspace_size(&g, &bytes, why);
+    gff_status(st, "gf_fem_mesh_silo_workspace_size");
+    gff_why(why, "gf_fem_mesh_silo_workspace_size");
+    if (st == GF_OK && (double)bytes < ((double)g.nx + 1.0) * ((double)g.ny + 1.0) * 2.0 * (double)sizeof(gf_real))
+        gff_fail("%s%s: %ld bytes: wrapped (%g)", "gf_fem_mesh_silo_workspace_size", "", (long)bytes, 0.0);
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     gff_in in = gff_begin(data, size);
-    if (gff_u8(&in) % 3 == 0) fuzz_q4(&in);
+    unsigned op = gff_u8(&in) % 7;
+    if (op == 0 || op == 3) fuzz_q4(&in); /* (op 1 stays the silo: the saved inputs start so) */
+    else if (op == 6) fuzz_mesh_sizes(&in);
     else fuzz_silo(&in);
     return 0;
 }

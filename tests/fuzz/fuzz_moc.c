@@ -106,6 +106,18 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
           (double)sc.nu, (double)sc.r_top, (double)sc.r_out, sc.n, sc.start, sc.solver,
           sc.velocity_scheme, sc.outputs, sc.regions, sc.max_iter, (double)sc.tol, sc.panels,
           sc.richardson);
+    if ((mode & 0x30u) == 0x30u) { /* sizes only, huge n and regions: an overflow status or a size
+                                      that holds at least the front, (n+1) nodes */
+        size_t bytes = 0;
+        sc.n = gff_int(&in, 0, 2147483647);
+        sc.regions = gff_int(&in, 0, 2147483647);
+        sc.init_x = sc.init_y = sc.init_p = sc.init_psi = sc.init_va = sc.init_vb = NULL;
+        st = gf_moc_workspace_size(&sc, &bytes);
+        gff_status(st, "gf_moc_workspace_size (huge)");
+        if (st == GF_OK && (double)bytes < ((double)sc.n + 1.0) * (double)sizeof(gf_moc_node))
+            gff_fail("%s%s: %ld bytes for n = %g: wrapped", "gf_moc_workspace_size", "", (long)bytes, (double)sc.n);
+        return 0;
+    }
     if (mode & 1u) { /* ask, then fill */
         size_t bytes = 0;
         char *buf;

@@ -101,6 +101,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
           mode, (double)par.theta_w, (double)par.phi, (double)par.phi_w, cfg.method, cfg.steps,
           (double)cfg.rtol, (double)cfg.atol, (double)cfg.shoot_tol, cfg.max_shoot_iter, cfg.scan_points,
           (double)cfg.scan_gamma_min, (double)cfg.scan_gamma_max, (double)cfg.max_step);
+    if ((mode & 0x18u) == 0x18u) { /* sizes only, huge steps: overflow status or >= the knots */
+        size_t bytes = 0;
+        cfg.steps = gff_int(&in, 0, 2147483647);
+        st = gf_rsf_workspace_size(&par, &cfg, &bytes);
+        gff_status(st, "gf_rsf_workspace_size (huge)");
+        if (st == GF_OK && cfg.steps > 0 && (double)bytes < 5.0 * ((double)cfg.steps + 1.0) * (double)sizeof(gf_real))
+            gff_fail("%s%s: %ld bytes for steps = %g: wrapped", "gf_rsf_workspace_size", "", (long)bytes, (double)cfg.steps);
+        return 0;
+    }
     if (mode & 2u) { /* ask, then fill: exact size at a misaligned address; then one byte short */
         size_t bytes = 0;
         char *buf;
