@@ -53,7 +53,11 @@
      (wall constraints, friction) with gf_fem_pattern_add before sizing the matrix.
    - NaN/Inf entries: GF_ENONFINITE at factor; solve never returns NaN/Inf (x zeroed on overflow).
    - Memory: skyline 2 x profile reals (non-symmetric) or 1 x (symmetric); banded (3 bw + 1) n.
-   Speed (bench/solver_bench, silo matrices, RCM order): see the ratios in bench/out/solver.md.
+   Speed (bench/solver_bench: silo Q4 matrices, RCM order, CPU time, one thread; ratios in
+   bench/out/solver.md): the skyline LU factors 4-9x faster than reference LAPACK dgbtrf from
+   5,000 DOF up (it skips the band's empty envelope), on a par with OpenBLAS dgbtrf (0.8-1.4x)
+   and with UMFPACK up to ~50,000 DOF; beyond, UMFPACK's fill-reducing order wins (1.7-2x at
+   100,000-200,000 DOF): export the matrix (triplets/CSR) to a sparse direct solver there.
    LINEAR ALGEBRA (manual end)
 */
 #ifndef GRANFLOW_FEM_H
@@ -69,6 +73,15 @@ extern "C" {
 /* =============================================================================================
    BEGIN SECTION: LINEAR ALGEBRA declarations (dense, banded, skyline storage; RCM; export)
    ========================================================================================== */
+/* EQUATION INDEX (linear algebra)
+     sec. 5.6, (5.37), (5.62)-(5.63)  the linear systems K a = p (static) and A da = -Psi
+                     (discharge): factored once per step by gf_fem_matrix_factor, solved per
+                     modified-Newton iteration by gf_fem_matrix_solve (skyline by default).
+   The algorithms themselves are textbook, not thesis equations: dense LU with partial pivoting
+   (Golub & Van Loan alg. 3.4.1), LAPACK dgbtf2/dgbtrs (banded), Crout LU on a profile and the
+   active-column LDL^T of Bathe's COLSOL (skyline), reverse Cuthill-McKee with George & Liu's
+   pseudo-peripheral start (Computer Solution of Large Sparse PD Systems, 1981). */
+
 /* One interface over three storages. Equation numbers are 0-based ints; a negative equation
    number (a constrained DOF) is skipped everywhere. The sparsity pattern is always structurally
    symmetric (FE coupling), the values need not be (H, friction rows, §5.6). */

@@ -569,7 +569,9 @@ static void write_note(const char *path, int argc, char **argv) {
     }
     fprintf(f, "\nPeers: reference LAPACK over reference BLAS via dlmopen (%s, %s); OpenBLAS with "
                "1 thread; UMFPACK factor time = symbolic + numeric with its default ordering. "
-               "Process CPU-time medians (one thread each) on a shared 2-core machine.\n", REF_LAPACK, REF_BLAS);
+               "Process CPU-time medians (one thread each) on a shared 2-core machine. '-': "
+               "not run (over --budget-gflop; e.g. `build/solver_bench --min-dofs 190000 --ordering "
+               "rcm --budget-gflop 400` adds the dgbtrf rows at 197,400 DOF).\n", REF_LAPACK, REF_BLAS);
     fclose(f);
 }
 
