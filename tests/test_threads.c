@@ -109,12 +109,13 @@ static void solve(int scene, result *r) {
 
 static int same(const result *a, const result *b) {
     return a->st_rsf == b->st_rsf && a->st_moc == b->st_moc && a->st_fem == b->st_fem &&
-           a->st_dis == b->st_dis && (!a->v || memcmp(a->v, b->v, a->n_u * sizeof(gf_real)) == 0) &&
+           a->st_dis == b->st_dis &&
            memcmp(&a->gamma0, &b->gamma0, sizeof a->gamma0) == 0 && a->n_mesh == b->n_mesh &&
            a->n_u == b->n_u && a->n_sigma == b->n_sigma &&
            (!a->mesh || memcmp(a->mesh, b->mesh, a->n_mesh * sizeof(gf_moc_node)) == 0) &&
            (!a->u || memcmp(a->u, b->u, a->n_u * sizeof(gf_real)) == 0) &&
-           (!a->sigma || memcmp(a->sigma, b->sigma, a->n_sigma * sizeof(gf_real)) == 0);
+           (!a->sigma || memcmp(a->sigma, b->sigma, a->n_sigma * sizeof(gf_real)) == 0) &&
+           (!a->v || (b->v && memcmp(a->v, b->v, a->n_u * sizeof(gf_real)) == 0));
 }
 
 static void *run_job(void *arg) {
