@@ -109,8 +109,8 @@ typedef struct gf_fem_pattern {
     char why[128];    /* reason of the last failure */
 } gf_fem_pattern;
 
-/* Ask, then fill: bytes for n equations; init on a caller buffer (aligned for int). Every
-   equation starts coupled only to itself. */
+/* Ask, then fill: bytes for n equations; init on a caller buffer (8-byte aligned, e.g. from
+   malloc; else GF_EINVAL). Every equation starts coupled only to itself. */
 GFDEF gf_status gf_fem_pattern_workspace_size(int n, size_t *bytes);
 GFDEF gf_status gf_fem_pattern_init(int n, void *buf, size_t bytes, gf_fem_pattern *p);
 GFDEF gf_status gf_fem_pattern_create(int n, const gf_allocator *alloc, gf_fem_pattern *p);
@@ -277,6 +277,7 @@ typedef struct gf_fem_rcm_report {
     char why[128];
 } gf_fem_rcm_report;
 
+/* Ask, then fill: work of `bytes` (8-byte aligned) for gf_fem_rcm and gf_fem_rcm_profile. */
 GFDEF gf_status gf_fem_rcm_workspace_size(const gf_fem_rcm_desc *d, size_t *bytes);
 /* new_of_old[v] = the new number of vertex v (a permutation of 0..nverts-1). rep may be NULL. */
 GFDEF gf_status gf_fem_rcm(const gf_fem_rcm_desc *d, void *work, size_t bytes, int *new_of_old,
