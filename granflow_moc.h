@@ -538,6 +538,120 @@ GFDEF void gf_moc_disc_tractions(gf_real p, gf_real psi, gf_real phi, gf_real et
 
 /* END SECTION: DISCONTINUITIES declarations */
 
+/* BEGIN SECTION: TRANSITION SCENE declarations (issue 4 item 1(b); thesis sec. 4.8, DESIGN sec. 5)
+
+   THE BIN-HOPPER TRANSITION SCENE (gf_moc_trans_create). Hopper coordinates (x up the axis, apex
+   at the origin, wall y = x tan theta_w). The TRANSITION PLANE is x = x_t (x_t = base.r_top unless
+   set); the bin above it has half-width b = x_t tan theta_w and a fill of height h_bin above the
+   plane. ABOVE the plane ("+" side): the ACTIVE state (psi near pi/2: sigma_1, the algebraically
+   greatest = least compressive principal stress, horizontal on the axis, (2.27)). On the plane
+   the traction of the "+" state is Janssen's (slice equilibrium of the bin, tension positive):
+       sigma_xx(y) = -sigma_v,  sigma_v = rho g h_bin (1 - exp(-z))/z,  z = mu_w K h_bin / b
+       sigma_xy(y) = tau_w y / b,  tau_w = mu_w K sigma_v (JANSSEN, default),  mu_w = tan phi_wb
+   (sigma_xy > 0: the bin wall holds the descending material up; linear shear makes the slice
+   equilibrium exact). The "+" state at each plane point is the ACTIVE yield state carrying that
+   traction (the smaller root p+ below); sigma_yy is therefore K sigma_v on the axis only (K =
+   (1 - sin phi)/(1 + sin phi) there by yield; K is only used in sigma_v and tau_w).
+   JUMP (4.73)-(4.77) across the plane (normal +x, i.e. eta = 0 in the convention of
+   gf_moc_disc_tractions; the plane's own direction is pi/2): sigma_nn = sigma_xx and
+   sigma_nt = sigma_xy continuous, yield on both sides. With S = sigma_xx, T = sigma_xy the Mohr
+   circle (S + p)^2 + T^2 = p^2 sin^2 phi gives in closed form
+       p-/+ = [ |S| +/- sqrt(S^2 sin^2 phi - T^2 cos^2 phi) ] / cos^2 phi   (passive -, active +)
+       psi = atan2(T, S + p) / 2      (psi- in (-pi/4, pi/4), psi+ in (pi/4, pi/2], psi+ = pi/2 at T = 0)
+   On the axis (T = 0): p-/p+ = (1 + sin phi)/(1 - sin phi) exactly, psi- = 0. No root when
+   |T/S| > tan phi (GF_ENOSOLUTION naming the point). The plane is a Cauchy line for the march
+   down only where both characteristics cross it downward: |psi-| < pi/4 - phi/2 (else
+   GF_ENOSOLUTION).
+   BELOW: the CAUCHY MARCH from the N + 1 equally spaced plane points L_0 (axis) .. L_N (wall
+   corner). Node (a, b), -b <= a <= b <= N, is the crossing of the alpha-line a (from L_a, or
+   for a < 0 from the axis node (a, -a)) and the beta-line b (from L_b); (b, b) = L_b. Interior
+   (a, b) from (a, b-1) along alpha and (a+1, b) along beta (gf__moc_interior_node, the
+   parallelogram guess through (a+1, b-1)); axis node (-b, b) along beta from (-b+1, b)
+   (gf__moc_boundary_node, psi = 0). This is the triangle of determinacy 0 <= a <= b plus the
+   axis region a < 0; its last line, beta-line N from the corner L_N (a = N) to the axis (a = -N),
+   is a complete beta-characteristic with 2N + 1 nodes, handed to the plain march (gf_moc, caller
+   curve, n = 2N, `regions` regions, wall region first) for the hopper below.
+   THE WALL CORNER L_N. The plain march needs psi = psi_w (4.36) at L_N. With Janssen shear the
+   corner carries psi-(L_N) ~ 2 deg against psi_w ~ 40 deg (case 1). That corner is NOT a fan:
+   the beta-type discontinuity (4.94) it needs, eta = (psi+ + psi-)/2 - acos(sin phi cos(psi+ -
+   psi-))/2 with "+" = the Cauchy state and "-" = psi_w, runs from L_N between the plane and
+   beta-line N, i.e. INSIDE the Cauchy triangle; moreover for psi_w > pi/4 - phi/2 (every thesis
+   case with theta_w >= 23 deg) a wall state next to the corner has beta-lines that leave through
+   the plane. This is not tracked: when |psi-(L_N) - psi_w| > corner_tol the scene returns
+   GF_EUNSUPPORTED after filling the plane data (plane[], exact) and the corner figures
+   (corner_psi_minus, corner_eta), with n_cauchy = 0 and no march below (no wrong field). The
+   well-posed variant shear = GF_MOC_TRANS_COMPATIBLE keeps sigma_v and the linear profile but
+   takes tau_w from psi-(L_N) = psi_w, tau_w = -sigma_v sin phi sin 2psi_w/(sin phi cos 2psi_w - 1);
+   it needs psi_w < pi/4 - phi/2, and more: psi- grows from 0 on the axis to psi_w at the corner,
+   which makes the beta-lines from the plane converge; measured (n 20, regions 1..6): theta_w 5,
+   phi_w 0 deg runs 6 regions (phi 30 and 40 deg); theta_w 5, phi_w 2: 3 (phi 30); theta_w 10,
+   phi_w 0, phi 30: 1; theta_w >= 10 with phi_w >= 2, or theta_w 15: the beta-lines cross already
+   in the Cauchy march (GF_EMESH). Crossings are statuses (GF_EMESH: from the Cauchy march, or
+   from the plain march below, why names where), never a field. The tests use theta_w 5, phi 30,
+   phi_w = phi_wb = 0 deg.
+
+   THE SCENE STRUCT (gf_moc_trans_scene_defaults(): thesis case 1 via gf_moc_scene_defaults, n 40,
+   x_t = r_top = 7 m, h_bin = 10 m, K = (1 - sin phi)/(1 + sin phi), phi_wb = phi_w, JANSSEN):
+     field        meaning                                                   default (zero)
+     base         physics, base.n (plane intervals), tol, max_iter, solver    -
+     x_t          transition plane height (m), > 0                           base.r_top
+     h_bin        fill height above the plane (m), > 0 (zero means zero: EINVAL)  defaults(): 10
+     k_janssen    Janssen K, > 0                                           defaults(): K_active
+     phi_wb       bin wall friction angle (rad), [0, phi)                   defaults(): phi_w
+     shear        GF_MOC_TRANS_JANSSEN / GF_MOC_TRANS_COMPATIBLE             JANSSEN
+     regions      regions of the plain march below beta-line N (1..10000)   2
+     corner_tol   |psi-(L_N) - psi_w| accepted at the corner (rad)           1e-9
+   OUTPUTS: plane[0..n] (axis first; eta = 0, "+" active, "-" passive), cauchy[] ((n+1)^2
+   nodes, index gf_moc_trans_index(n, a, b) = b*b + a + b), axis[] the Cauchy axis nodes (-b, b),
+   b = 0..n, and `below` (a gf_moc: wall/axis profiles of the plain march, have_below = 1).
+   max_rel_traction: max |jump of (sigma_nn, sigma_nt)| / |sigma_nn|, max_yield: max |f|/p on
+   both sides from the Cartesian components. Memory: create/destroy only (allocator), about
+   (n+1)^2 x 150 bytes plus the plain march of 2n.                                             */
+
+#define GF_MOC_TRANS_JANSSEN 0
+#define GF_MOC_TRANS_COMPATIBLE 1
+
+typedef struct gf_moc_trans_scene {
+    gf_moc_scene base;
+    gf_real x_t, h_bin, k_janssen, phi_wb;
+    int shear, regions;
+    gf_real corner_tol;
+} gf_moc_trans_scene;
+
+GFDEF gf_moc_trans_scene gf_moc_trans_scene_defaults(void);
+
+typedef struct gf_moc_trans {
+    gf_moc_trans_scene scene; /* with defaults applied */
+    int n;
+    gf_real b, sigma_v, tau_w, psi_w;
+    gf_moc_disc_node *plane;  /* n + 1 plane points, axis first */
+    gf_moc_node *cauchy;      /* (n+1)^2 (0 when refused) */
+    size_t n_cauchy;
+    gf_moc_node *axis;        /* n + 1 Cauchy axis nodes, top first */
+    int n_axis;
+    gf_real corner_psi_minus, corner_eta; /* psi- at L_N; eta of the (untracked) corner disc. */
+    int corner_compatible;
+    gf_moc below;             /* the plain march from beta-line N (have_below) */
+    int have_below;
+    gf_real max_rel_traction, max_yield;
+    long iterations;
+    int fail_a, fail_b;
+    char why[128];
+    void *mem_;
+    gf_allocator alloc_;
+} gf_moc_trans;
+
+GFDEF size_t gf_moc_trans_index(int n, int a, int b);
+/* State on both sides of plane point y (0 <= y <= b) of the scene (defaults applied by caller
+   through gf_moc_trans_create; here the scene is used as given). */
+GFDEF gf_status gf_moc_trans_plane_point(const gf_moc_trans_scene *scene, gf_real y,
+                                         gf_moc_disc_node *out, char *why);
+GFDEF gf_status gf_moc_trans_create(const gf_moc_trans_scene *scene, const gf_allocator *alloc,
+                                    gf_moc_trans *t);
+GFDEF void gf_moc_trans_destroy(gf_moc_trans *t);
+
+/* END SECTION: TRANSITION SCENE declarations */
+
 #ifdef __cplusplus
 }
 #endif
@@ -3138,6 +3252,342 @@ GFDEF void gf_moc_disc_destroy(gf_moc_disc *d) {
 }
 
 /* END SECTION: DISCONTINUITIES implementation */
+
+/* BEGIN SECTION: TRANSITION SCENE implementation (manual in the declarations section) */
+
+GFDEF gf_moc_trans_scene gf_moc_trans_scene_defaults(void) {
+    gf_moc_trans_scene s;
+    memset(&s, 0, sizeof s);
+    s.base = gf_moc_scene_defaults();
+    s.base.n = 40;
+    s.x_t = s.base.r_top;
+    s.h_bin = GF_R(10.0);
+    s.k_janssen = (GF_R(1.0) - GF_SIN(s.base.phi)) / (GF_R(1.0) + GF_SIN(s.base.phi)); /* Rankine active */
+    s.phi_wb = s.base.phi_w;
+    s.shear = GF_MOC_TRANS_JANSSEN;
+    return s;
+}
+
+GFDEF size_t gf_moc_trans_index(int n, int a, int b) {
+    (void)n;
+    return (size_t)b * (size_t)b + (size_t)(a + b);
+}
+
+/* (4.36): psi_w = theta_w + (phi_w + asin(sin phi_w / sin phi)) / 2 */
+GF__PRIVATE gf_real gf__trans_psi_w(const gf_moc_scene *b) {
+    return b->theta_w + GF_R(0.5) * (b->phi_w + GF_ASIN(GF_SIN(b->phi_w) / GF_SIN(b->phi)));
+}
+
+/* Janssen's vertical stress at depth h_bin in a bin of half-width b (slice equilibrium):
+   sigma_v = rho g h (1 - e^-z)/z, z = mu K h / b (series below 1e-6: hydrostatic limit). */
+GF__PRIVATE gf_real gf__trans_sigma_v(const gf_moc_trans_scene *s, gf_real b) {
+    gf_real z = GF_TAN(s->phi_wb) * s->k_janssen * s->h_bin / b;
+    gf_real f = z < GF_R(1e-6) ? GF_R(1.0) - GF_R(0.5) * z : (GF_R(1.0) - GF_EXP(-z)) / z;
+    return s->base.rho * s->base.g * s->h_bin * f;
+}
+
+/* Wall shear tau_w (> 0) of the "+" traction. */
+GF__PRIVATE gf_real gf__trans_tau_w(const gf_moc_trans_scene *s, gf_real sv) {
+    if (s->shear == GF_MOC_TRANS_COMPATIBLE) { /* psi-(L_N) = psi_w: T/S of the passive state */
+        gf_real sp = GF_SIN(s->base.phi), pw = gf__trans_psi_w(&s->base);
+        return -sv * sp * GF_SIN(GF_R(2.0) * pw) / (sp * GF_COS(GF_R(2.0) * pw) - GF_R(1.0));
+    }
+    return GF_TAN(s->phi_wb) * s->k_janssen * sv;
+}
+
+/* The two yield states carrying traction (S, T) on a plane of normal +x: the Mohr circle
+   (S + p)^2 + T^2 = p^2 sin^2 phi; passive (larger p, "-") and active (smaller p, "+"). */
+GF__PRIVATE gf_status gf__trans_jump(gf_real S, gf_real T, gf_real phi, gf_moc_disc_node *o) {
+    gf_real sp = GF_SIN(phi), cp = GF_COS(phi), c2 = cp * cp;
+    gf_real disc = S * S * sp * sp - T * T * c2, r;
+    if (!(S < GF_R(0.0)) || !(disc >= GF_R(0.0))) return GF_ENOSOLUTION;
+    r = GF_SQRT(disc);
+    o->p_minus = (-S + r) / c2;
+    o->p_plus = (-S - r) / c2;
+    if (!(o->p_plus > GF_R(0.0))) return GF_ENOSOLUTION;
+    o->psi_minus = GF_R(0.5) * GF_ATAN2(T, S + o->p_minus);
+    o->psi_plus = GF_R(0.5) * GF_ATAN2(T, S + o->p_plus);
+    /* T = 0 on the axis: atan2(0, negative) = pi gives psi+ = pi/2 exactly; on the axis
+       p-/p+ = (1 + sin phi)/(1 - sin phi) because (|S| + |S| sin phi)/(|S| - |S| sin phi). */
+    o->eta = GF_R(0.0);
+    return GF_OK;
+}
+
+GFDEF gf_status gf_moc_trans_plane_point(const gf_moc_trans_scene *s, gf_real y,
+                                         gf_moc_disc_node *o, char *why) {
+    gf_real b, sv, tw, S, T;
+    gf_status st;
+    char w2[128];
+    if (!why) why = w2;
+    if (!s || !o) {
+        gf__why(why, "NULL argument");
+        return GF_EINVAL;
+    }
+    memset(o, 0, sizeof *o);
+    b = s->x_t * GF_TAN(s->base.theta_w);
+    if (!GF_ISFINITE(y) || y < GF_R(0.0) || y > b * (GF_R(1.0) + GF_R(1e-12))) {
+        gf__why(why, "y = %g outside the plane [0, b = %g]", (double)y, (double)b);
+        return GF_EINVAL;
+    }
+    sv = gf__trans_sigma_v(s, b);
+    tw = gf__trans_tau_w(s, sv);
+    S = -sv;
+    T = tw * y / b;
+    o->x = s->x_t;
+    o->y = y;
+    o->type = GF_MOC_DISC_BETA; /* not a characteristic discontinuity: a prescribed plane */
+    st = gf__trans_jump(S, T, s->base.phi, o);
+    if (st != GF_OK) {
+        gf__why(why, "plane point y = %g: |T/S| = %g > tan phi: no yield state carries the traction",
+                (double)y, (double)GF_FABS(T / S));
+        return st;
+    }
+    return GF_OK;
+}
+
+GF__PRIVATE gf_status gf__trans_validate(const gf_moc_trans_scene *s, char *why) {
+    gf_moc_scene b = s->base;
+    gf_status st;
+    b.init_x = b.init_y = b.init_p = b.init_psi = b.init_va = b.init_vb = NULL;
+    b.outputs = GF_MOC_OUT_WALL;
+    b.richardson = 0;
+    b.start = GF_MOC_START_TOP;
+    b.regions = 1;
+    st = gf__moc_validate(&b, why);
+    if (st != GF_OK) return st;
+    if (b.n > 20000) {
+        gf__why(why, "n = %d must be <= 20000 (the Cauchy mesh has (n+1)^2 nodes)", b.n);
+        return GF_EINVAL;
+    }
+    if (gf__moc_bad(s->x_t) || !(s->x_t > GF_R(0.0))) {
+        gf__why(why, "x_t = %g must be > 0", (double)s->x_t);
+        return GF_EINVAL;
+    }
+    if (gf__moc_bad(s->h_bin) || !(s->h_bin > GF_R(0.0))) {
+        gf__why(why, "h_bin = %g must be > 0", (double)s->h_bin);
+        return GF_EINVAL;
+    }
+    if (gf__moc_bad(s->k_janssen) || !(s->k_janssen > GF_R(0.0)) || s->k_janssen > GF_R(10.0)) {
+        gf__why(why, "k_janssen = %g must be in (0, 10]", (double)s->k_janssen);
+        return GF_EINVAL;
+    }
+    if (gf__moc_bad(s->phi_wb) || s->phi_wb < GF_R(0.0) || !(s->phi_wb < s->base.phi)) {
+        gf__why(why, "phi_wb = %g rad must be in [0, phi)", (double)s->phi_wb);
+        return GF_EINVAL;
+    }
+    if (s->shear != GF_MOC_TRANS_JANSSEN && s->shear != GF_MOC_TRANS_COMPATIBLE) {
+        gf__why(why, "shear = %d is not a GF_MOC_TRANS_* value", s->shear);
+        return GF_EINVAL;
+    }
+    if (s->regions < 1 || s->regions > 10000) {
+        gf__why(why, "regions = %d must be in [1, 10000]", s->regions);
+        return GF_EINVAL;
+    }
+    if (gf__moc_bad(s->corner_tol) || !(s->corner_tol > GF_R(0.0)) || s->corner_tol > GF_R(0.1)) {
+        gf__why(why, "corner_tol = %g must be in (0, 0.1]", (double)s->corner_tol);
+        return GF_EINVAL;
+    }
+    return GF_OK;
+}
+
+GF__PRIVATE void gf__trans_out(const gf__moc_wn *w, gf_moc_node *o) {
+    o->x = w->x;
+    o->y = w->y;
+    o->p = w->p;
+    o->psi = w->psi;
+    o->v_alpha = o->v_beta = GF_R(0.0);
+}
+
+/* Jump and yield checks from the Cartesian components of both sides (independent of the
+   closed form): traction (4.75) mismatch relative to |sigma_nn|, |f|/p (2.7). */
+GF__PRIVATE void gf__trans_check(const gf_moc_disc_node *o, gf_real phi, gf_real *trac, gf_real *yield) {
+    gf_real sp = GF_SIN(phi), ps[2], pp[2], sxx[2], syy[2], sxy[2], f;
+    int i;
+    ps[0] = o->psi_plus; pp[0] = o->p_plus;
+    ps[1] = o->psi_minus; pp[1] = o->p_minus;
+    for (i = 0; i < 2; i++) {
+        sxx[i] = -pp[i] + pp[i] * sp * GF_COS(GF_R(2.0) * ps[i]);
+        syy[i] = -pp[i] - pp[i] * sp * GF_COS(GF_R(2.0) * ps[i]);
+        sxy[i] = pp[i] * sp * GF_SIN(GF_R(2.0) * ps[i]);
+        f = GF_SQRT(GF_R(0.25) * (sxx[i] - syy[i]) * (sxx[i] - syy[i]) + sxy[i] * sxy[i])
+            + GF_R(0.5) * (sxx[i] + syy[i]) * sp; /* q - p sin phi */
+        f = GF_FABS(f) / pp[i];
+        if (f > *yield) *yield = f;
+    }
+    f = gf__moc_max(GF_FABS(sxx[0] - sxx[1]), GF_FABS(sxy[0] - sxy[1])) / GF_FABS(sxx[0]);
+    if (f > *trac) *trac = f;
+}
+
+GFDEF gf_status gf_moc_trans_create(const gf_moc_trans_scene *scene, const gf_allocator *alloc,
+                                    gf_moc_trans *t) {
+    gf_moc_trans_scene s;
+    gf__moc_k k;
+    gf__moc_region rg;
+    gf__moc_wn *w = NULL;
+    gf_real *cx, *cy, *cp, *cs, lim;
+    size_t n1, nn, bytes, at, i;
+    int n, a, b, it;
+    gf_status st;
+    if (!t) return GF_EINVAL;
+    memset(t, 0, sizeof *t);
+    t->fail_a = t->fail_b = -1;
+    t->max_rel_traction = t->max_yield = GF_R(0.0);
+    if (!scene) {
+        gf__why(t->why, "scene is NULL");
+        return GF_EINVAL;
+    }
+    s = *scene;
+    if (s.base.n == 0) s.base.n = 40;
+    if (s.x_t == GF_R(0.0)) s.x_t = s.base.r_top;
+    if (s.regions == 0) s.regions = 2;
+    if (s.corner_tol == GF_R(0.0)) s.corner_tol = GF_R(1e-9);
+    gf__moc_apply_defaults(&s.base);
+    t->scene = s;
+    st = gf__trans_validate(&s, t->why);
+    if (st != GF_OK) return st;
+    if (alloc) t->alloc_ = *alloc;
+    n = s.base.n;
+    t->n = n;
+    t->b = s.x_t * GF_TAN(s.base.theta_w);
+    t->sigma_v = gf__trans_sigma_v(&s, t->b);
+    t->tau_w = gf__trans_tau_w(&s, t->sigma_v);
+    t->psi_w = gf__trans_psi_w(&s.base);
+    n1 = (size_t)n + 1;
+    nn = n1 * n1;
+    /* plane (n1 disc nodes), working nodes (nn), output nodes (nn), axis (n1), curve 4 (2n+1) */
+    at = 0;
+    if (!gf_size_mul(n1, sizeof(gf_moc_disc_node), &bytes) || !gf_size_add(at, bytes, &at)) goto overflow;
+    if (!gf_size_mul(nn, sizeof(gf__moc_wn), &bytes) || !gf_size_add(at, bytes, &at)) goto overflow;
+    if (!gf_size_mul(nn, sizeof(gf_moc_node), &bytes) || !gf_size_add(at, bytes, &at)) goto overflow;
+    if (!gf_size_mul(n1, sizeof(gf_moc_node), &bytes) || !gf_size_add(at, bytes, &at)) goto overflow;
+    if (!gf_size_mul(8 * n1, sizeof(gf_real), &bytes) || !gf_size_add(at, bytes, &at)) goto overflow;
+    t->mem_ = gf_alloc(alloc, at);
+    if (!t->mem_) {
+        gf__why(t->why, "allocator failed for %lu bytes", (unsigned long)at);
+        return GF_ENOMEM;
+    }
+    {
+        unsigned char *m = (unsigned char *)t->mem_;
+        t->plane = (gf_moc_disc_node *)(void *)m; m += n1 * sizeof(gf_moc_disc_node);
+        w = (gf__moc_wn *)(void *)m; m += nn * sizeof(gf__moc_wn);
+        t->cauchy = (gf_moc_node *)(void *)m; m += nn * sizeof(gf_moc_node);
+        t->axis = (gf_moc_node *)(void *)m; m += n1 * sizeof(gf_moc_node);
+        cx = (gf_real *)(void *)m;
+        cy = cx + 2 * n1; cp = cy + 2 * n1; cs = cp + 2 * n1;
+    }
+    /* 1. the plane: Janssen "+" traction, closed-form jump (4.73)-(4.77) */
+    lim = GF_PI / GF_R(4.0) - s.base.phi / GF_R(2.0);
+    for (b = 0; b <= n; b++) {
+        gf_moc_disc_node *o = &t->plane[b];
+        st = gf_moc_trans_plane_point(&s, t->b * (gf_real)b / (gf_real)n, o, t->why);
+        if (st != GF_OK) { t->fail_b = b; return st; }
+        if (b == n) o->y = t->b; /* exactly on the wall */
+        gf__trans_check(o, s.base.phi, &t->max_rel_traction, &t->max_yield);
+        if (!(GF_FABS(o->psi_minus) < lim)) {
+            gf__why(t->why, "plane point %d: |psi-| = %g >= pi/4 - phi/2: not a Cauchy line for the march down",
+                    b, (double)o->psi_minus);
+            t->fail_b = b;
+            return GF_ENOSOLUTION;
+        }
+    }
+    /* 2. the wall corner L_N: the beta-type corner discontinuity (4.94) it would need */
+    {
+        gf_real pp = t->plane[n].psi_minus, pm = t->psi_w;
+        t->corner_psi_minus = pp;
+        t->corner_eta = GF_R(0.5) * (pp + pm) - GF_R(0.5) * GF_ACOS(GF_SIN(s.base.phi) * GF_COS(pp - pm));
+        t->corner_compatible = GF_FABS(pp - pm) <= s.corner_tol;
+        if (!t->corner_compatible) {
+            gf__why(t->why, "wall corner: psi- = %.4g deg vs psi_w = %.4g deg: a beta-type discontinuity "
+                    "(eta %.4g deg) leaves the corner, not tracked", (double)gf_deg(pp), (double)gf_deg(pm),
+                    (double)gf_deg(t->corner_eta));
+            t->fail_a = t->fail_b = n;
+            return GF_EUNSUPPORTED;
+        }
+    }
+    /* 3. the Cauchy march: triangle of determinacy plus the axis region, beta-line by beta-line */
+    gf__moc_setk(&k, &s.base, t->psi_w);
+    memset(&rg, 0, sizeof rg);
+    rg.wall = 0; rg.f_alpha = 0; rg.theta_b = GF_R(0.0); rg.psi_b = GF_R(0.0);
+    memset(w, 0, nn * sizeof *w);
+    for (b = 0; b <= n; b++) {
+        gf__moc_wn *L = &w[gf_moc_trans_index(n, b, b)];
+        L->x = s.x_t;
+        L->y = t->plane[b].y;
+        L->p = t->plane[b].p_minus;
+        L->psi = t->plane[b].psi_minus;
+        for (a = b - 1; a >= -b; a--) {
+            gf__moc_wn *R = &w[gf_moc_trans_index(n, a, b)];
+            if (a == -b) /* axis node along beta from (-b+1, b) */
+                st = gf__moc_boundary_node(&k, &rg, &w[gf_moc_trans_index(n, a + 1, b)], R);
+            else {
+                const gf__moc_wn *S = a + 1 <= b - 1 ? &w[gf_moc_trans_index(n, a + 1, b - 1)] : NULL;
+                st = gf__moc_interior_node(&k, &w[gf_moc_trans_index(n, a, b - 1)],
+                                           &w[gf_moc_trans_index(n, a + 1, b)], S, R, &it);
+                t->iterations += it;
+            }
+            if (st == GF_OK && a > -b && R->y < GF_R(-1e-12) * s.x_t) {
+                /* the node fell across the axis: two beta-lines of the plane data crossed */
+                gf__why(t->why, "Cauchy march: node (a %d, b %d) at y = %g < 0: beta-lines cross (a "
+                        "discontinuity forms below the plane, not tracked)", a, b, (double)R->y);
+                t->fail_a = a; t->fail_b = b;
+                return GF_EMESH;
+            }
+            if (st == GF_OK && (!(R->p > GF_R(0.0)) || R->x < GF_R(0.0) ||
+                                R->y > R->x * k.stw / k.ctw * (GF_R(1.0) + GF_R(1e-9)) || R->x > s.x_t))
+                st = GF_EDOMAIN;
+            if (st != GF_OK) {
+                gf__why(t->why, "Cauchy march: node (a %d, b %d) at (%g, %g), p %g: %s", a, b, (double)R->x,
+                        (double)R->y, (double)R->p, gf_status_name(st));
+                t->fail_a = a; t->fail_b = b;
+                return st;
+            }
+        }
+    }
+    for (i = 0; i < nn; i++) gf__trans_out(&w[i], &t->cauchy[i]);
+    t->n_cauchy = nn;
+    for (b = 0; b <= n; b++) t->axis[b] = t->cauchy[gf_moc_trans_index(n, -b, b)];
+    t->n_axis = n + 1;
+    /* 4. beta-line N (axis first, 2n+1 nodes) starts the plain march of the hopper below */
+    for (i = 0; i < 2 * n1 - 1; i++) {
+        const gf__moc_wn *c = &w[(size_t)n * (size_t)n + i]; /* (a = i - n, b = n) */
+        cx[i] = c->x; cy[i] = c->y; cp[i] = c->p; cs[i] = c->psi;
+    }
+    cs[2 * n1 - 2] = t->psi_w; /* within corner_tol of the jump value */
+    {
+        gf_moc_scene m = s.base;
+        m.n = 2 * n;
+        m.regions = s.regions;
+        m.outputs = GF_MOC_OUT_WALL | GF_MOC_OUT_AXIS;
+        m.richardson = 0;
+        m.start = GF_MOC_START_TOP;
+        m.init_x = cx; m.init_y = cy; m.init_p = cp; m.init_psi = cs;
+        m.init_va = m.init_vb = NULL;
+        st = gf_moc_create(&m, alloc, &t->below);
+        if (st != GF_OK) {
+            gf__why(t->why, "march below beta-line N: %s", t->below.why);
+            gf_moc_destroy(&t->below);
+            return st;
+        }
+        t->have_below = 1;
+    }
+    return GF_OK;
+overflow:
+    gf__why(t->why, "workspace size overflows (n = %d)", n);
+    return GF_EINVAL;
+}
+
+GFDEF void gf_moc_trans_destroy(gf_moc_trans *t) {
+    if (!t) return;
+    if (t->have_below) gf_moc_destroy(&t->below);
+    t->have_below = 0;
+    if (t->mem_) gf_free(t->alloc_.alloc_fn || t->alloc_.free_fn ? &t->alloc_ : NULL, t->mem_);
+    t->mem_ = NULL;
+    t->plane = NULL;
+    t->cauchy = t->axis = NULL;
+    t->n_cauchy = 0;
+}
+
+/* END SECTION: TRANSITION SCENE implementation */
 
 #ifdef __cplusplus
 }
