@@ -254,6 +254,13 @@
      (4.105),(4.106) gf__disc_locate, gf__disc_local  cell search (hint, window, all) and
                                              bilinear isoparametric / linear interpolation
      P_I (Fig. 4.14) gf__disc_pi             quadratic in arc length, sigma from the chord angle
+   Transition scene (section TRANSITION SCENE):
+     (4.73)-(4.77) gf__trans_jump            across the plane x = x_t (normal +x, eta = 0): Mohr
+                                             circle through (sigma_xx, sigma_xy), closed form,
+                                             passive root "-", active root "+"
+     (4.94)        gf_moc_trans_create       beta-type corner discontinuity at L_N (reported only)
+     (4.34),(4.35),(4.40)-(4.44) Cauchy march via gf__moc_boundary_node / gf__moc_interior_node
+     Janssen       gf__trans_sigma_v         sigma_v = rho g h (1 - e^-z)/z, z = mu_w K h / b
 */
 #ifndef GRANFLOW_MOC_H
 #define GRANFLOW_MOC_H
@@ -380,12 +387,11 @@ GFDEF void gf_moc_velocity_xy(const gf_moc *moc, const gf_moc_node *nd, gf_real 
    alpha-type discontinuity leaves A; psi_A < 0: the characteristics diverge at A (a fan, not
    a discontinuity): GF_EUNSUPPORTED, no field. A fan at a later reflection gives the same status.
 
-   THE SCENE GF_MOC_DISC_TRANSITION (bin-hopper switch, active above / passive below): NOT
-   IMPLEMENTED (GF_EUNSUPPORTED). Its definition: a horizontal transition plane x = x_t; above
-   it the active Janssen state; the jump conditions (4.75) across the plane turn that state into
-   passive Cauchy data below, from which the march would proceed as from a non-characteristic
-   initial line. That start needs a march from a non-characteristic line (both families cross
-   it), which the region march does not offer; it was not built in the time (issue 4 report).
+   THE SCENE GF_MOC_DISC_TRANSITION (bin-hopper switch, active above / passive below): run it
+   with gf_moc_trans_create (section TRANSITION SCENE below: its exact definition, the Cauchy
+   march from the transition plane, and why the thesis case stops at the wall corner); through
+   gf_moc_disc_create it returns GF_EUNSUPPORTED naming gf_moc_trans_create (the strip tracker's
+   outputs do not describe a Cauchy start).
 
    WHAT IS COMPUTED (the strip construction). Marching down from the top curve:
    S0 = region 0 (the wall region ABC) of the plain march (gf_moc with the top curve as caller
@@ -2928,7 +2934,7 @@ GF__PRIVATE gf_status gf__disc_validate(const gf_moc_disc_scene *s, char *why) {
     st = gf__moc_validate(&b, why);
     if (st != GF_OK) return st;
     if (s->scene == GF_MOC_DISC_TRANSITION) {
-        gf__why(why, "scene transition (bin-hopper switch) is not implemented: see the manual");
+        gf__why(why, "scene transition: run it with gf_moc_trans_create (TRANSITION SCENE)");
         return GF_EUNSUPPORTED;
     }
     if (s->scene != GF_MOC_DISC_SWITCH) {

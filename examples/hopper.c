@@ -51,8 +51,20 @@ static void usage(FILE *f) {
             "                       with --out: discontinuity.csv (x_m,y_m,eta_rad,p_plus_Pa,\n"
             "                       psi_plus_rad,p_minus_Pa,psi_minus_rad), wall.csv, axis.csv,\n"
             "                       mesh.svg, stress.svg, velocity.svg (Figs 4.25-4.27)\n"
-            "  --scene radial|transition  transition = the bin-hopper switch: not implemented\n"
-            "                       (message, exit 2)\n"
+            "  --scene radial|transition  transition = the bin-hopper transition plane x = r-top:\n"
+            "                       Janssen active state above (bin half-width r-top tan theta_w,\n"
+            "                       fill --h-bin M above the plane, default 10, K = (1-sin phi)/\n"
+            "                       (1+sin phi), bin wall friction = phi-w), the jump to the passive\n"
+            "                       state below, Cauchy march, plain march of --regions K (default 2);\n"
+            "                       --shear janssen|compatible (wall shear of the plane: Janssen's, or\n"
+            "                       the one the hopper wall state needs). Janssen shear leaves an\n"
+            "                       untracked discontinuity at the wall corner: refused, exit 2, after\n"
+            "                       writing discontinuity.csv (one row per plane node). Data line:\n"
+            "                       n, x_t_m, b_m, sigma_v_Pa, tau_w_Pa, p_ratio_axis,\n"
+            "                       corner_psi_minus_deg, psi_w_deg, corner_eta_deg, cauchy_nodes,\n"
+            "                       wall_nodes, axis_nodes, max_rel_traction, status, seconds; --out:\n"
+            "                       discontinuity.csv, wall.csv, axis.csv, mesh.svg, stress.svg\n");
+    fprintf(f,
             "  --help               this text\n"
             "Columns of the data line: n, nodes, regions, max_rel_err_p, max_abs_err_psi (rad),\n"
             "max_rel_err_v (empty without --velocity), seconds (processor time of the march),\n"
@@ -70,6 +82,8 @@ typedef struct options {
     const char *out;
     double switch_deg;         /* --switch DEG (issue 4) */
     int have_switch, transition;
+    int shear, trans_regions; /* --shear, --regions (transition scene) */
+    double h_bin;             /* --h-bin */
 } options;
 
 static int parse(int argc, char **argv, options *o) {
@@ -77,6 +91,7 @@ static int parse(int argc, char **argv, options *o) {
     static const char *const solvers[] = {"newton", "fixed-point", NULL};
     static const char *const schemes[] = {"second", "thesis", NULL};
     static const char *const scenes[] = {"radial", "transition", NULL};
+    static const char *const shears[] = {"janssen", "compatible", NULL};
     int i;
     for (i = 1; i < argc; i++) {
         int r = 0;
@@ -96,6 +111,9 @@ static int parse(int argc, char **argv, options *o) {
         if (!r) r = gfio_arg_string(argc, argv, &i, "--out", &o->out);
         if (!r && (r = gfio_arg_double(argc, argv, &i, "--switch", -45.0, 1, 45.0, 1, &o->switch_deg)) == 1) o->have_switch = 1;
         if (!r) r = gfio_arg_choice(argc, argv, &i, "--scene", scenes, &o->transition);
+        if (!r) r = gfio_arg_choice(argc, argv, &i, "--shear", shears, &o->shear);
+        if (!r) r = gfio_arg_double(argc, argv, &i, "--h-bin", 0.0, 1, 1e6, 0, &o->h_bin);
+        if (!r) r = gfio_arg_int(argc, argv, &i, "--regions", 1, 10000, &o->trans_regions);
         if (r < 0) return -1;
         if (r == 0) {
             fprintf(stderr, "error: unknown flag '%s' (see --help)\n", argv[i]);
@@ -725,6 +743,143 @@ static int run_switch(const options *o) {
     return rc;
 }
 
+/* --scene transition (issue 4 item 1(b)): the bin-hopper transition plane x = r_top, Janssen
+   active state above, the jump to the passive state below, the Cauchy march and the plain
+   march below (granflow_moc.h TRANSITION SCENE). The thesis case refuses at the wall corner
+   (exit 2) after writing the plane's discontinuity.csv. */
+static int run_transition(const options *o) {
+    gf_moc_trans_scene ts = gf_moc_trans_scene_defaults();
+    gf_moc_trans t;
+    gf_status st;
+    double t0, t1;
+    int i, rc = 0, pass;
+    ts.base.theta_w = (gf_real)rad(o->theta_w);
+    ts.base.phi = (gf_real)rad(o->phi);
+    ts.base.phi_w = (gf_real)rad(o->phi_w);
+    ts.base.r_top = (gf_real)o->r_top;
+    ts.base.n = o->n;
+    ts.x_t = (gf_real)o->r_top;
+    ts.phi_wb = ts.base.phi_w;
+    ts.k_janssen = (gf_real)((1 - sin(rad(o->phi))) / (1 + sin(rad(o->phi))));
+    ts.h_bin = (gf_real)o->h_bin;
+    ts.shear = o->shear;
+    ts.regions = o->trans_regions;
+    t0 = gfio_seconds();
+    st = gf_moc_trans_create(&ts, NULL, &t);
+    t1 = gfio_seconds();
+    if (t.plane) {
+        printf("n,x_t_m,b_m,sigma_v_Pa,tau_w_Pa,p_ratio_axis,corner_psi_minus_deg,psi_w_deg,corner_eta_deg,"
+               "cauchy_nodes,wall_nodes,axis_nodes,max_rel_traction,status,seconds\n");
+        printf("%d", t.n);
+        gfio_csv_num(stdout, (double)t.scene.x_t);
+        gfio_csv_num(stdout, (double)t.b);
+        gfio_csv_num(stdout, (double)t.sigma_v);
+        gfio_csv_num(stdout, (double)t.tau_w);
+        gfio_csv_num(stdout, (double)(t.plane[0].p_minus / t.plane[0].p_plus));
+        gfio_csv_num(stdout, (double)gf_deg(t.corner_psi_minus));
+        gfio_csv_num(stdout, (double)gf_deg(t.psi_w));
+        gfio_csv_num(stdout, (double)gf_deg(t.corner_eta));
+        gfio_csv_int(stdout, (long)t.n_cauchy);
+        gfio_csv_int(stdout, t.have_below ? t.below.n_wall : 0);
+        gfio_csv_int(stdout, t.n_axis + (t.have_below ? t.below.n_axis - 1 : 0));
+        gfio_csv_num(stdout, (double)t.max_rel_traction);
+        gfio_csv_str(stdout, gf_status_name(st));
+        gfio_csv_num(stdout, t1 - t0);
+        printf("\n");
+    }
+    if (o->out && t.plane) { /* the plane is the (prescribed) discontinuity: one row per plane node */
+        FILE *f = gfio_open(o->out, "discontinuity.csv");
+        if (!f) rc = 1;
+        else {
+            fprintf(f, "x_m,y_m,eta_rad,p_plus_Pa,psi_plus_rad,p_minus_Pa,psi_minus_rad\n");
+            for (i = 0; i <= t.n; i++) {
+                double v[7];
+                v[0] = (double)t.plane[i].x; v[1] = (double)t.plane[i].y; v[2] = (double)t.plane[i].eta;
+                v[3] = (double)t.plane[i].p_plus; v[4] = (double)t.plane[i].psi_plus;
+                v[5] = (double)t.plane[i].p_minus; v[6] = (double)t.plane[i].psi_minus;
+                gfio_csv_row(f, 7, v);
+            }
+            if (gfio_close(f)) rc = 1;
+        }
+    }
+    if (st != GF_OK) {
+        fprintf(stderr, "error: %s: %s%s\n", gf_status_string(st), t.why,
+                st == GF_EUNSUPPORTED ? " (try --shear compatible --theta-w 5 --phi-w 0)" : "");
+        gf_moc_trans_destroy(&t);
+        return st == GF_EINVAL || st == GF_ENOSOLUTION || st == GF_EUNSUPPORTED ? 2 : 1;
+    }
+    if (o->out && !rc) {
+        double xmax = (double)t.scene.x_t, ymax = (double)t.b;
+        gfio_svg s;
+        FILE *f;
+        for (pass = 0; pass < 2 && !rc; pass++) { /* wall.csv: corner + march; axis.csv: Cauchy + march */
+            int k, nb = pass ? t.below.n_axis : t.below.n_wall;
+            const gf_moc_node *v = pass ? t.below.axis : t.below.wall;
+            f = gfio_open(o->out, pass ? "axis.csv" : "wall.csv");
+            if (!f) { rc = 1; break; }
+            fprintf(f, "x_m,y_m,p_Pa,psi_rad,sigma_nn_Pa\n");
+            for (k = 0; k < (pass ? t.n_axis - 1 : 0) + nb; k++) { /* the march repeats the hand-over node */
+                const gf_moc_node *u = pass ? (k < t.n_axis - 1 ? &t.axis[k] : &v[k - (t.n_axis - 1)]) : &v[k];
+                gf_real snn = 0;
+                double w[5];
+                gf_moc_disc_tractions(u->p, u->psi, ts.base.phi, pass ? GF_PI / 2 : ts.base.theta_w + GF_PI / 2, &snn, NULL);
+                w[0] = (double)u->x; w[1] = (double)u->y; w[2] = (double)u->p; w[3] = (double)u->psi; w[4] = -(double)snn;
+                gfio_csv_row(f, 5, w);
+            }
+            if (gfio_close(f)) rc = 1;
+        }
+        for (pass = 0; pass < 2 && !rc; pass++) { /* mesh.svg: Cauchy characteristics; stress.svg */
+            double wx[2], wy[2], *px, *py;
+            int n = t.n, step = n / 20 > 1 ? n / 20 : 1, a, b, c;
+            f = gfio_open(o->out, pass ? "stress.svg" : "mesh.svg");
+            if (!f) { rc = 1; break; }
+            gfio_svg_begin(&s, f, 700.0, 800.0, 0.0, ymax * 1.08, 0.0, xmax * 1.04, 1,
+                           pass ? "principal stresses below the transition plane (passive)"
+                                : "transition plane (thick), Cauchy characteristics, wall and axis",
+                           "y (m)", "x (m), up the axis");
+            wx[0] = xmax * 1.04; wy[0] = wx[0] * tan((double)ts.base.theta_w); wx[1] = 0; wy[1] = 0;
+            gfio_svg_polyline(&s, 2, wy, wx, "#000000", 1.5, 0);
+            px = (double *)malloc(2 * (size_t)(2 * n + 2) * sizeof(double));
+            if (!px) { gfio_svg_close(&s); gfio_close(f); rc = 1; break; }
+            py = px + (2 * n + 2);
+            if (!pass) {
+                for (b = 0; b <= n; b += step) { /* beta-lines b */
+                    for (c = 0, a = b; a >= -b; a--, c++) {
+                        const gf_moc_node *v = &t.cauchy[gf_moc_trans_index(n, a, b)];
+                        px[c] = (double)v->y; py[c] = (double)v->x;
+                    }
+                    gfio_svg_polyline(&s, c, px, py, "#9ecf9e", 0.5, 0);
+                }
+                for (a = -n; a <= n; a += step) { /* alpha-lines a */
+                    for (c = 0, b = a < 0 ? -a : a; b <= n; b++, c++) {
+                        const gf_moc_node *v = &t.cauchy[gf_moc_trans_index(n, a, b)];
+                        px[c] = (double)v->y; py[c] = (double)v->x;
+                    }
+                    gfio_svg_polyline(&s, c, px, py, "#7fa7d0", 0.5, 0);
+                }
+                for (c = 0; c < t.below.n_wall && c < 2 * n + 2; c++) {
+                    px[c] = (double)t.below.wall[c].y; py[c] = (double)t.below.wall[c].x;
+                }
+                gfio_svg_polyline(&s, c, px, py, "#d62728", 1.5, 0);
+            } else {
+                size_t q;
+                for (q = 0; q < t.n_cauchy; q += (size_t)step)
+                    disc_cross(&s, &t.cauchy[q], (double)ts.base.phi, 0.003 * xmax);
+            }
+            for (i = 0; i <= n && i < 2 * n + 2; i++) {
+                px[i] = (double)t.plane[i].y; py[i] = (double)t.plane[i].x;
+            }
+            gfio_svg_polyline(&s, n + 1, px, py, "#000000", 2.5, 0);
+            free(px);
+            gfio_svg_close(&s);
+            if (gfio_close(f)) rc = 1;
+        }
+        if (!rc) fprintf(stderr, "wrote %s/discontinuity.csv, wall.csv, axis.csv, mesh.svg, stress.svg (no velocity)\n", o->out);
+    }
+    gf_moc_trans_destroy(&t);
+    return rc;
+}
+
 int main(int argc, char **argv) {
     options o;
     gf_moc_scene sc = gf_moc_scene_defaults();
@@ -741,17 +896,14 @@ int main(int argc, char **argv) {
     o.r_top = 7.0;
     o.r_out = 1.0;
     o.exact = 1;
+    o.h_bin = 10.0;
     rc = parse(argc, argv, &o);
     if (rc == 1) {
         usage(stdout);
         return 0;
     }
     if (rc < 0) return 2;
-    if (o.transition) {
-        fprintf(stderr, "error: --scene transition (the bin-hopper switch, active above / passive below) is not "
-                        "implemented: it needs a march from a non-characteristic line (see granflow_moc.h)\n");
-        return 2;
-    }
+    if (o.transition) return run_transition(&o);
     if (o.have_switch) return run_switch(&o);
     sc.theta_w = (gf_real)rad(o.theta_w);
     sc.phi = (gf_real)rad(o.phi);
