@@ -14,6 +14,7 @@
 
    CONVENTIONS: those of granflow.h; silo: x horizontal from the axis of symmetry, y vertical up,
    bin of half-width b above a symmetric hopper; the mesh covers the half x >= 0. SI units.
+
    LINEAR ALGEBRA (manual begin)
    --------------
    The linear systems of sec. 5.6 (static K a = p; discharge A da = r, A = M/dt + Mc + C + dt K,
@@ -784,6 +785,7 @@ typedef struct gf_fem_discharge_config {
     gf_real smooth_v;
     int convective;
     int mc_in_matrix;
+    int bbar;
     gf_real yield_tol;
     unsigned noskip;
     double (*clock)(void *user);
@@ -4569,7 +4571,8 @@ GF__PRIVATE int gf__fem_dis_element(gf_fem_discharge *d, int e, gf_real h, const
     const gf_fem_static_params *p = &d->par;
     const int *en = m->elem + 4 * e;
     gf_real ve[8], v0[8], fe[8], mu = d->dpar.viscosity, rho = p->rho;
-    int a, gp, c, returns = 0, conv = moving && d->cfg.convective >= 0;
+    int a, gp, c, returns = 0, conv = moving && d->cfg.convective >= 0, bbar = d->cfg.bbar >= 0;
+    gf_real dvbar = GF_R(0.0);
     for (a = 0; a < 4; a++) {
         ve[2 * a] = d->v[2 * en[a]];
         ve[2 * a + 1] = d->v[2 * en[a] + 1];
@@ -4577,6 +4580,15 @@ GF__PRIVATE int gf__fem_dis_element(gf_fem_discharge *d, int e, gf_real h, const
         v0[2 * a + 1] = d->vtmp_[2 * en[a] + 1];
     }
     for (a = 0; a < 8; a++) fe[a] = GF_R(0.0);
+    if (bbar) { /* element-mean dilatation rate (1/A) int div v dA (Hughes' B-bar, 1980) */
+        gf_real area = GF_R(0.0);
+        for (gp = 0; gp < 9; gp++) {
+            const gf_real *g = d->geo_ + 117 * e + 13 * gp;
+            for (a = 0; a < 4; a++) dvbar += (g[4 + a] * ve[2 * a] + g[8 + a] * ve[2 * a + 1]) * g[12];
+            area += g[12];
+        }
+        dvbar /= area;
+    }
     for (gp = 0; gp < 9; gp++) {
         const gf_real *g = d->geo_ + 117 * e + 13 * gp, *nn = g, *dx = g + 4, *dy = g + 8;
         int gi = 9 * e + gp;
@@ -4599,6 +4611,11 @@ GF__PRIVATE int gf__fem_dis_element(gf_fem_discharge *d, int e, gf_real h, const
         dd[0] = uxx; /* (5.46) */
         dd[1] = uyy;
         dd[2] = uxy + uyx;
+        if (bbar) { /* the point's dilatation replaced by the element mean, deviator kept */
+            gf_real cvol = GF_R(0.5) * (dvbar - uxx - uyy);
+            dd[0] += cvol;
+            dd[1] += cvol;
+        }
         wxy = GF_R(0.5) * (uxy - uyx); /* sec. 5.5.3 */
         for (c = 0; c < 3; c++) inc[c] = hh[3 * c] * dd[0] + hh[3 * c + 1] * dd[1] + hh[3 * c + 2] * dd[2];
         gf_stress_spin(s0, wxy, sw); /* sigma w - w sigma (5.2) */
@@ -4702,6 +4719,56 @@ GF__PRIVATE gf_real gf__fem_dis_residual(gf_fem_discharge *d, gf_real h, int ope
     return nrm;
 }
 
+/* int B^T cm Bbar over element e into ke (8 x 8, rows: test functions): the linearisation of
+   the residual's B^T sigma with the mean-dilatation strain rate Bbar v of gf__fem_dis_element. */
+GF__PRIVATE void gf__fem_dis_bbar_matrix(const gf_fem_discharge *d, int e, const gf_real cm[9],
+                                         gf_real ke[64]) {
+    gf_real bx[4], by[4], area = GF_R(0.0);
+    int gp, a, k, l, r, c;
+    for (a = 0; a < 4; a++) bx[a] = by[a] = GF_R(0.0);
+    for (gp = 0; gp < 9; gp++) {
+        const gf_real *g = d->geo_ + 117 * e + 13 * gp;
+        for (a = 0; a < 4; a++) {
+            bx[a] += g[4 + a] * g[12];
+            by[a] += g[8 + a] * g[12];
+        }
+        area += g[12];
+    }
+    for (a = 0; a < 4; a++) {
+        bx[a] /= area;
+        by[a] /= area;
+    }
+    for (r = 0; r < 64; r++) ke[r] = GF_R(0.0);
+    for (gp = 0; gp < 9; gp++) {
+        const gf_real *g = d->geo_ + 117 * e + 13 * gp, *dx = g + 4, *dy = g + 8;
+        gf_real bm[24], bb[24]; /* B and Bbar, 3 x 8 row-major */
+        for (a = 0; a < 4; a++) {
+            gf_real cx = GF_R(0.5) * (bx[a] - dx[a]), cy = GF_R(0.5) * (by[a] - dy[a]);
+            bm[2 * a] = dx[a];
+            bm[8 + 2 * a] = GF_R(0.0);
+            bm[16 + 2 * a] = dy[a];
+            bm[2 * a + 1] = GF_R(0.0);
+            bm[8 + 2 * a + 1] = dy[a];
+            bm[16 + 2 * a + 1] = dx[a];
+            bb[2 * a] = dx[a] + cx;
+            bb[8 + 2 * a] = cx;
+            bb[16 + 2 * a] = dy[a];
+            bb[2 * a + 1] = cy;
+            bb[8 + 2 * a + 1] = dy[a] + cy;
+            bb[16 + 2 * a + 1] = dx[a];
+        }
+        for (r = 0; r < 8; r++)
+            for (k = 0; k < 3; k++) {
+                gf_real bk = bm[8 * k + r] * g[12];
+                if (bk == GF_R(0.0)) continue;
+                for (l = 0; l < 3; l++) {
+                    gf_real w = bk * cm[3 * k + l];
+                    for (c = 0; c < 8; c++) ke[8 * r + c] += w * bb[8 * l + c];
+                }
+            }
+    }
+}
+
 /* Iteration matrix A = M/dt + Mc^n + C + dt K_D (5.37), (5.63) in the rotated frames, with the
    slip rows row_t - s mu_w row_n, identity rows at stuck and closed DOFs; factored. */
 GF__PRIVATE gf_status gf__fem_dis_matrix(gf_fem_discharge *d, gf_real h, int open_now, int moving,
@@ -4727,6 +4794,7 @@ GF__PRIVATE gf_status gf__fem_dis_matrix(gf_fem_discharge *d, gf_real h, int ope
             gf__why(d->why, "element %d: det J <= 0", e);
             return st;
         }
+        if (d->cfg.bbar >= 0) gf__fem_dis_bbar_matrix(d, e, cm, ke);
         for (gp = 0; gp < 9; gp++) { /* M/dt (5.51) and Mc^n (5.52) */
             const gf_real *g = d->geo_ + 117 * e + 13 * gp;
             gf_real vx = 0, vy = 0;
