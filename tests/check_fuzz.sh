@@ -45,13 +45,15 @@ else per=$(( ${GF_FUZZ_BUDGET:-48} / (2 * count) )); [ $per -lt 2 ] && per=2; fi
 OPT="-O0"; [ $LONG = 1 ] && OPT="-O1 -g"
 build_one() { # src real exe
   rflag=""; [ $2 = float ] && rflag="-DGRANFLOW_REAL_FLOAT"
-  if [ $have_fuzzer = 1 ]; then cmd="clang $STRICT $OPT $SAN -fsanitize=fuzzer $rflag -I. -Itests/fuzz $1 -o $3 -lm"
-  elif [ $have_san = 1 ]; then cmd="${CC:-cc} $STRICT $OPT $SAN -DGFF_STANDALONE $rflag -I. -Itests/fuzz $1 -o $3 -lm"
-  else cmd="${CC:-cc} $STRICT $OPT -DGFF_STANDALONE $rflag -I. -Itests/fuzz $1 -o $3 -lm"; fi
+  if [ $have_fuzzer = 1 ]; then cmd="clang $STRICT $OPT $SAN -fsanitize=fuzzer $rflag -I. -Itests/fuzz $1 -lm"
+  elif [ $have_san = 1 ]; then cmd="${CC:-cc} $STRICT $OPT $SAN -DGFF_STANDALONE $rflag -I. -Itests/fuzz $1 -lm"
+  else cmd="${CC:-cc} $STRICT $OPT -DGFF_STANDALONE $rflag -I. -Itests/fuzz $1 -lm"; fi
   if [ -x $3 ] && [ -f $3.cmd ] && [ "$(cat $3.cmd)" = "$cmd" ] &&
      [ -z "$(find $1 tests/fuzz/gf_fuzz.h granflow*.h -newer $3 2>/dev/null)" ]; then return 0; fi
-  rm -f $3 $3.cmd
-  if $cmd > $3.build 2>&1; then echo "$cmd" > $3.cmd; else rm -f $3; fi
+  # build to a private name, then rename (atomic): a concurrent run sharing build/ never sees
+  # a half-written or deleted binary
+  if $cmd -o $3.tmp$$ > $3.build$$ 2>&1; then mv -f $3.tmp$$ $3; echo "$cmd" > $3.cmd; mv -f $3.build$$ $3.build
+  else mv -f $3.build$$ $3.build; rm -f $3.tmp$$ $3 $3.cmd; fi
 }
 jobs=0
 for src in $harnesses; do
@@ -84,7 +86,7 @@ for src in $harnesses; do
     # 2. the fuzz run
     if [ $have_fuzzer = 0 ]; then echo "skipped: fuzz run $name ($real) (clang -fsanitize=fuzzer not available)"; continue; fi
     corpus=$B/corpus-$name.$real
-    [ $LONG = 0 ] && rm -rf $corpus
+    [ $LONG = 0 ] && corpus=$B/corpus-$name.$real.$$ # fresh and private to this run
     mkdir -p $corpus $B/artifacts-$name.$real tests/fuzz/corpus/$name
     seeds=tests/fuzz/corpus/$name
     [ -d tests/fuzz/regressions/$name ] && seeds="$seeds tests/fuzz/regressions/$name"
@@ -96,6 +98,7 @@ for src in $harnesses; do
       grep -E 'ERROR|oracle|runtime error|Test unit written|SUMMARY|timeout' $exe.log | head -20
       echo "not ok - fuzz $name ($real): failure, see $exe.log and $B/artifacts-$name.$real/"
     fi
+    [ $LONG = 0 ] && rm -rf $corpus
   done
 done
 exit 0
