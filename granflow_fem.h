@@ -670,6 +670,24 @@ GFDEF gf_status gf_fem_static_section_centroids(const gf_fem_static *s, int j, g
      names the viscous matrix G of (5.3) but does not print it; Table 5.2's mu = 0.001 s MPa
      = 1000 Pa s. The viscous part's own Jaumann/convective terms (the G(...) of tau) are
      dropped: they are O(mu |d| |w| dt), below 1e-3 of the stress at Table 5.2 rates.
+   - Mean-dilatation strain rate (Hughes' B-bar, a deviation from sec. 5.5's plain Q4, on by
+     default; cfg.bbar < 0 restores it): the stress update uses d = Bbar v, the Gauss point's
+     dilatation rate replaced by the element mean (deviator kept), and A uses int B^T cm Bbar;
+     the forces stay int B^T sigma (so the static state is still in equilibrium and opening
+     causes no force jump). Why: with 3x3 Gauss the bilinear quad cannot follow the isochoric
+     (nu = 0) plastic flow and LOCKS; the discrete flow then "unlocks" through Gauss points
+     driven to the stress-free apex (p <= 0 -> sigma_s = 0), where the material dilates freely
+     and only the viscous stress carries the weight. Measured with the full B (test scene
+     below, 240 Q4, ramp 0.2 s): 500-700 of 2160 Gauss points at the apex, in alternate
+     element columns from the outlet up to y ~ 1.7 m (the whole hopper core); their integrated
+     dilatation 0.04-0.08 m^2/s was ~90% of (outflow - top inflow) (top inflow 30-70% short, a
+     mass source of the fixed-density model), the outflow drifted 0.12-0.175 m^2/s, it was
+     ramp dependent (finer 424 Q4: 0.19 vs 0.17 m^2/s for ramp 0.1/0.2 s still at t = 2.5 s),
+     dt dependent (dt 5e-4: 0.18-0.20) and viscosity controlled (mu x 10: flow / 7.4). The
+     settle phase, the convective terms (convective < 0: same behaviour), the outlet release
+     and the wall states (every wall node slipping at every step, no stick/slip) were checked
+     and are not the cause. With Bbar: 0-15 apex points, outflow 0.305 m^2/s steady to 0.4%
+     between 0.1 s windows, ramp 0.1/0.2 s within 4.7% (424 Q4: 2%), top inflow 6-13% short.
    - tau (the spin and convective terms) is evaluated with the step-start stresses sigma_s^n
      (the nodal values for the gradient: area-weighted element means), which keeps the
      residual linear in a apart from the return to the cone; first order like backward Euler.
@@ -700,10 +718,15 @@ GFDEF gf_status gf_fem_static_section_centroids(const gf_fem_static *s, int j, g
      modified NR ~2x more); dt up to 0.1 s runs through cut-backs, no NaN for mu_w 0..0.6.
    - Backward Euler's first order on an elastic-viscous transient (difference ratios 1.96-1.99);
      on the plastic flow the dt error is noisy (stick/slip and loading switches), as DESIGN
-     sec. 6 warns; the plastic flow on coarse meshes (4-6 elements across) does not settle to
-     a steady state within 2 s (outflow drifting +-15% on a ~1 s period) and the axis node is
-     not the fastest at every step. Higher mu_w lowers the hopper wall pressure statically and
-     during and after the transient; the pressure below the transition rises 1.2-1.4x on
+     sec. 6 warns. Plastic flow with Bbar (6 x (16 + 24) Q4, mu_w 0.25, dt 1e-3): steady
+     (window means over [0.6, 0.7] / [0.7, 0.8] s 0.3183/0.3194 m^2/s at ramp 0.1 s,
+     0.3035/0.3047 at ramp 0.2 s), ramp-independent within 4.7%; the per-step velocity change
+     stays ~4e-3 (lightly damped elastic waves of the bin, averaging out over 0.1 s). NOT
+     reached: the axis node is not the fastest outlet node at every step (the node next to
+     it, x = 0.04-0.08 m, is up to 3.4% faster; 8 x (21 + 32) Q4: none at ramp 0.1 s, some at
+     0.2 s). The transition probe (the bin/hopper corner node) is ramp dependent (mean 4.4e5
+     vs 1.1e5 Pa in [0.7, 0.8] s). Higher mu_w lowers the hopper wall pressure statically and
+     during and after the transient; the pressure below the transition rises 1.1-1.4x on
      opening; near the outlet it drops to ~20-35% of static.
    - Cost: the residual evaluation (stress update at 9 Gauss points) is 60-70% of the time, the
      linear solver 8-12% (banded/skyline; dense 30-50%).
@@ -722,6 +745,8 @@ GFDEF gf_status gf_fem_static_section_centroids(const gf_fem_static *s, int j, g
      (5.2),(5.36) tau  Jaumann + convective stress terms: gf__fem_dis_element (gf_stress_spin,
                        nodal gradient of sigma_s^n, sec. 5.5.4)
      (5.3)             viscous stress Gv d, Gv = mu diag(2,2,1): gf__fem_dis_element
+     (5.46) + B-bar    mean-dilatation strain rate d = Bbar v (deviation, not in the thesis):
+                       gf__fem_dis_element, its matrix int B^T cm Bbar: gf__fem_dis_bbar_matrix
      (5.4),(5.10)      sigma_ring_s = H d (plastic, frozen per step) or D d: gf__fem_dis_element,
                        gf__fem_dis_accept (loading test gf_ds_loading, H from gf_ds_tangent)
      (5.6),(5.14)      Coulomb friction during flow, stick/slip/open: gf__fem_dis_contact;
@@ -769,6 +794,8 @@ GFDEF gf_fem_discharge_params gf_fem_discharge_params_defaults(void);
      smooth_v     1e-3 m/s (regularisation width of the SMOOTH model)
      convective   on (negative: drop Mc and v.grad sigma, e.g. for a linear test problem)
      mc_in_matrix on (negative: Mc^n not in A)
+     bbar         on (negative: the full 3x3-Gauss B in the stress update and A, which locks
+                  on the isochoric plastic flow: see THE MODEL'S LIMITS)
      yield_tol    1e-9 (float 1e-4): |f| <= yield_tol * 2p counts as on the cone
      noskip       0 (all skips on; GF_FEM_NOSKIP_* bits turn them off)
      clock        NULL: no timing; else a clock in seconds the solver calls to split its time
