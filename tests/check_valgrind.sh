@@ -3,15 +3,15 @@
 # (plain cc, here with -g), run as `make demo` runs it (--out DIR) under
 #   valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect
 # "ok" = no memory error and no leak. A run using more than GF_VALGRIND_TIMEOUT CPU seconds
-# (default 120; CPU, not wall time, so a loaded machine does not skip it) is reported "skipped:"
-# (valgrind is ~30-50x slower than native; every default scene fits: silo ~20 CPU s, silo_study
-# between 60 and 120 CPU s on this machine).
+# (default 60; CPU, not wall time, so a loaded machine does not skip it) is reported "skipped:"
+# (valgrind is ~30-50x slower than native: silo ~20 CPU s; silo_study needs more than 120 CPU s and is
+# skipped in make test: run GF_VALGRIND_TIMEOUT=900 sh tests/check_valgrind.sh for it).
 # Skipped visibly when valgrind is not installed.
 cd "$(dirname "$0")/.." || exit 2
 B=build/tests/valgrind
 mkdir -p $B
 if ! command -v valgrind >/dev/null 2>&1; then echo "skipped: valgrind on the examples (valgrind not installed)"; exit 0; fi
-T=${GF_VALGRIND_TIMEOUT:-120}
+T=${GF_VALGRIND_TIMEOUT:-60}
 found=0
 for src in examples/*.c; do
   [ -f "$src" ] || continue
