@@ -687,7 +687,8 @@ GFDEF gf_status gf_fem_static_section_centroids(const gf_fem_static *s, int j, g
      settle phase, the convective terms (convective < 0: same behaviour), the outlet release
      and the wall states (every wall node slipping at every step, no stick/slip) were checked
      and are not the cause. With Bbar: 0-15 apex points, outflow 0.305 m^2/s steady to 0.4%
-     between 0.1 s windows, ramp 0.1/0.2 s within 4.7% (424 Q4: 2%), top inflow 6-13% short.
+     between 0.1 s windows, ramp 0.1/0.2 s within 4.8% (424 Q4: 2%), top inflow within 3% of
+     the outflow over 0.1 s windows (the elastic waves make single steps differ by ~10%).
    - tau (the spin and convective terms) is evaluated with the step-start stresses sigma_s^n
      (the nodal values for the gradient: area-weighted element means), which keeps the
      residual linear in a apart from the return to the cone; first order like backward Euler.
@@ -727,7 +728,10 @@ GFDEF gf_status gf_fem_static_section_centroids(const gf_fem_static *s, int j, g
      0.2 s). The transition probe (the bin/hopper corner node) is ramp dependent (mean 4.4e5
      vs 1.1e5 Pa in [0.7, 0.8] s). Higher mu_w lowers the hopper wall pressure statically and
      during and after the transient; the pressure below the transition rises 1.1-1.4x on
-     opening; near the outlet it drops to ~20-35% of static.
+     opening in the test scene (not in build/silo --discharge's default b = 2 m, 8 m bin,
+     712 Q4 scene: max/static 1.000 over [0, 0.3] s); near the outlet it drops to 36-45% of
+     static there in [0.6, 2] s, with the outflow 0.262 -> 0.293 m^2/s over [0.4, 2] s (0.2 s
+     means; still rising ~1% per 0.1 s at 2 s) and the top inflow within 3% of it.
    - Cost: the residual evaluation (stress update at 9 Gauss points) is 60-70% of the time, the
      linear solver 8-12% (banded/skyline; dense 30-50%).
 
