@@ -611,8 +611,17 @@ GFDEF void gf_moc_disc_tractions(gf_real p, gf_real psi, gf_real phi, gf_real et
    nodes, index gf_moc_trans_index(n, a, b) = b*b + a + b), axis[] the Cauchy axis nodes (-b, b),
    b = 0..n, and `below` (a gf_moc: wall/axis profiles of the plain march, have_below = 1).
    max_rel_traction: max |jump of (sigma_nn, sigma_nt)| / |sigma_nn|, max_yield: max |f|/p on
-   both sides from the Cartesian components. Memory: create/destroy only (allocator), about
-   (n+1)^2 x 150 bytes plus the plain march of 2n.                                             */
+   both sides from the Cartesian components. Memory: create/destroy only (allocator; two
+   blocks: the Cauchy mesh, about (n+1)^2 x 150 bytes, and the plain march of 2n): there is no
+   ask-then-fill variant yet. No velocity.
+   MEASURED (tests/test_moc_transition.c): jump mismatch (4.75) <= 3.3e-16 relative, yield
+   <= 1.4e-16; p-/p+ on the axis = 3 to 3e-16 (phi 30 deg). Verification scene (theta_w 5,
+   phi 30, phi_w = phi_wb 0 deg, x_t 7 m, h_bin 10 m, regions 1), n 20-40-80-160 (nested
+   nodes): the last wall node's p 305574.536, .405, .373, .364 Pa and x, the middle wall node
+   and the axis end of beta-line N converge at order 2.0. Case 1 (Janssen): sigma_v 157878 Pa,
+   tau_w 10707 Pa, corner psi- 1.949 deg against psi_w 40.50 deg, corner eta -12.27 deg:
+   GF_EUNSUPPORTED. TO DO: track the corner discontinuity through the Cauchy mesh (a beta-type
+   strip with the Cauchy field as "+", like the strip after D of the switch scene).            */
 
 #define GF_MOC_TRANS_JANSSEN 0
 #define GF_MOC_TRANS_COMPATIBLE 1

@@ -833,7 +833,11 @@ static int run_transition(const options *o) {
             int n = t.n, step = n / 20 > 1 ? n / 20 : 1, a, b, c;
             f = gfio_open(o->out, pass ? "stress.svg" : "mesh.svg");
             if (!f) { rc = 1; break; }
-            gfio_svg_begin(&s, f, 700.0, 800.0, 0.0, ymax * 1.08, 0.0, xmax * 1.04, 1,
+            double xlo = (double)t.axis[n].x;
+            if (t.below.n_axis && (double)t.below.axis[t.below.n_axis - 1].x < xlo) xlo = (double)t.below.axis[t.below.n_axis - 1].x;
+            if (t.below.n_wall && (double)t.below.wall[t.below.n_wall - 1].x < xlo) xlo = (double)t.below.wall[t.below.n_wall - 1].x;
+            xlo -= 0.02 * (xmax - xlo);
+            gfio_svg_begin(&s, f, 700.0, 800.0, 0.0, ymax * 1.08, xlo, xmax + 0.04 * (xmax - xlo), 1,
                            pass ? "principal stresses below the transition plane (passive)"
                                 : "transition plane (thick), Cauchy characteristics, wall and axis",
                            "y (m)", "x (m), up the axis");
