@@ -610,6 +610,9 @@ GFDEF void gf_moc_disc_tractions(gf_real p, gf_real psi, gf_real phi, gf_real et
    OUTPUTS: plane[0..n] (axis first; eta = 0, "+" active, "-" passive), cauchy[] ((n+1)^2
    nodes, index gf_moc_trans_index(n, a, b) = b*b + a + b), axis[] the Cauchy axis nodes (-b, b),
    b = 0..n, and `below` (a gf_moc: wall/axis profiles of the plain march, have_below = 1).
+   When the plain march below fails, cauchy[]/axis[] are kept with its status (why: "march
+   below ..."). corner_tol > 0 larger than the default lets an incompatible corner through to
+   the plain march, which then meets the jump (case theta_w 5, phi_w 0, Janssen: GF_EMESH).
    max_rel_traction: max |jump of (sigma_nn, sigma_nt)| / |sigma_nn|, max_yield: max |f|/p on
    both sides from the Cartesian components. Memory: create/destroy only (allocator; two
    blocks: the Cauchy mesh, about (n+1)^2 x 150 bytes, and the plain march of 2n): there is no

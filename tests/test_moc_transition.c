@@ -115,6 +115,42 @@ static void test_verification_march(void) {
     gf_moc_trans_destroy(&t);
 }
 
+/* Exact solution of the Cauchy march: a smooth bin wall (phi_wb = 0) gives T = 0 on the plane,
+   psi- = 0 everywhere; then psi = 0, p = (sigma_v + rho g (x_t - x))/(1 - sin phi) solves the
+   equilibrium equations exactly (sigma_xx = -p (1 - sin phi), d sigma_xx/dx = rho g, sigma_xy = 0)
+   and is linear in x, so the second-order scheme must reproduce it to rounding (1e-12 rel).
+   The corner is then psi- = 0 against psi_w = theta_w = 5 deg: corner_tol 0.1 rad lets the
+   march run; the plain march below then meets the corner jump and stops (GF_EMESH). */
+static void test_cauchy_exact(void) {
+    gf_moc_trans t;
+    gf_moc_trans_scene s = verification(40);
+    gf_status st;
+    size_t i;
+    double sp = sin(gf_rad(30.0)), worst = 0;
+    s.shear = GF_MOC_TRANS_JANSSEN;
+    s.corner_tol = 0.1;
+    s.regions = 1;
+    st = gf_moc_trans_create(&s, NULL, &t);
+    /* the plain march below stops at the incompatible corner (a status, GF_EMESH); the Cauchy
+       field is kept */
+    GFT_CHECK(st == GF_EMESH && strstr(t.why, "below") && t.n_cauchy == (size_t)41 * 41, "%s: %s",
+              gf_status_name(st), t.why);
+    if (t.n_cauchy) {
+        GFT_REL(t.sigma_v, 1800 * 9.81 * 10, 1e-12, "hydrostatic sigma_v without wall friction");
+        for (i = 0; i < t.n_cauchy; i++) {
+            const gf_moc_node *v = &t.cauchy[i];
+            double pe = ((double)t.sigma_v + 1800 * 9.81 * (7 - (double)v->x)) / (1 - sp);
+            double e = fabs((double)v->p - pe) / pe;
+            if (e > worst) worst = e;
+            GFT_NEAR(v->psi, 0, 1e-12, "psi = 0");
+        }
+        printf("# Cauchy march, exact uniform-psi field: max rel error in p %.3g over %lu nodes\n", worst,
+               (unsigned long)t.n_cauchy);
+        GFT_CHECK(worst < 1e-12, "max rel error %g", worst);
+    }
+    gf_moc_trans_destroy(&t);
+}
+
 /* Refinement: nested nodes (node (j, k) of n and (2j, 2k) of 2n are the same point in the
    limit, DESIGN sec. 5): the last wall node of the first region below (its wall corner), the
    middle wall node, and the axis end of beta-line N, n = 20, 40, 80, 160. The scheme is
@@ -205,6 +241,7 @@ static void test_bad_input(void) {
 int main(void) {
     GFT_RUN(test_plane_jump_case1);
     GFT_RUN(test_verification_march);
+    GFT_RUN(test_cauchy_exact);
     GFT_RUN(test_refinement);
     GFT_RUN(test_bad_input);
     return gft_summary("test_moc_transition");
