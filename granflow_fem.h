@@ -4588,9 +4588,14 @@ GF__PRIVATE void gf__fem_dis_project(gf_fem_discharge *d) {
             d->snode_[4 * n + 3] += area;
         }
     }
-    for (n = 0; n < m->nnodes; n++)
+    for (n = 0; n < m->nnodes; n++) {
         if (d->snode_[4 * n + 3] > GF_R(0.0))
             for (c = 0; c < 3; c++) d->snode_[4 * n + c] /= d->snode_[4 * n + 3];
+        /* symmetry: s_xy is odd in x, so 0 on the axis; the one-sided mean of the elements
+           at x > 0 is not (measured: it slowed the axis outlet node 2-3% below its neighbour
+           and made the transition probe ramp dependent, 4.4e5 vs 1.1e5 Pa) */
+        if (m->tag[n] & GF_FEM_TAG_AXIS) d->snode_[4 * n + 2] = GF_R(0.0);
+    }
 }
 
 /* One element: stress update (5.36) at its 9 Gauss points from the iterate v, and its force
