@@ -688,7 +688,8 @@ GFDEF gf_status gf_fem_static_section_centroids(const gf_fem_static *s, int j, g
      and the wall states (every wall node slipping at every step, no stick/slip) were checked
      and are not the cause. With Bbar: 0-15 apex points, outflow 0.305 m^2/s steady to 0.4%
      between 0.1 s windows, ramp 0.1/0.2 s within 4.8% (424 Q4: 2%), top inflow within 3% of
-     the outflow over 0.1 s windows (the elastic waves make single steps differ by ~10%).
+     the outflow over 0.1 s windows (the elastic waves make single steps differ by ~10%);
+     with the axis symmetry of the projection (below) see MEASURED.
    - tau (the spin and convective terms) is evaluated with the step-start stresses sigma_s^n
      (the nodal values for the gradient: area-weighted element means), which keeps the
      residual linear in a apart from the return to the cone; first order like backward Euler.
@@ -719,14 +720,18 @@ GFDEF gf_status gf_fem_static_section_centroids(const gf_fem_static *s, int j, g
      modified NR ~2x more); dt up to 0.1 s runs through cut-backs, no NaN for mu_w 0..0.6.
    - Backward Euler's first order on an elastic-viscous transient (difference ratios 1.96-1.99);
      on the plastic flow the dt error is noisy (stick/slip and loading switches), as DESIGN
-     sec. 6 warns. Plastic flow with Bbar (6 x (16 + 24) Q4, mu_w 0.25, dt 1e-3): steady
-     (window means over [0.6, 0.7] / [0.7, 0.8] s 0.3183/0.3194 m^2/s at ramp 0.1 s,
-     0.3035/0.3047 at ramp 0.2 s), ramp-independent within 4.7%; the per-step velocity change
-     stays ~4e-3 (lightly damped elastic waves of the bin, averaging out over 0.1 s). NOT
-     reached: the axis node is not the fastest outlet node at every step (the node next to
-     it, x = 0.04-0.08 m, is up to 3.4% faster; 8 x (21 + 32) Q4: none at ramp 0.1 s, some at
-     0.2 s). The transition probe (the bin/hopper corner node) is ramp dependent (mean 4.4e5
-     vs 1.1e5 Pa in [0.7, 0.8] s). Higher mu_w lowers the hopper wall pressure statically and
+     sec. 6 warns. Plastic flow with Bbar and s_xy = 0 at the axis nodes of the convective
+     projection (6 x (16 + 24) Q4, mu_w 0.25, dt 1e-3): steady (window means over [0.6, 0.7]
+     / [0.7, 0.8] s 0.3175/0.3090 m^2/s at ramp 0.1 s, 0.3035/0.3025 at ramp 0.2 s),
+     ramp-independent within 2.2%, transition probe means 4.5e4 / 5.6e4 Pa; the per-step
+     velocity change stays ~4e-3..8e-3 (lightly damped elastic waves of the bin, averaging out
+     over 0.1 s). NOT reached: the axis node is not the fastest outlet node at every step (the
+     node at x = 0.042 m is up to 2.1% faster in 211 of 400 steps; without the convective
+     stress term v.grad sigma it is the fastest at every step, so the nodal projection of
+     sigma_s (area-weighted element means, one-sided at the outlet) is the suspect; forcing
+     s_yy = s_xy = 0 at the open outlet nodes made it worse). mu_w 0.25 and 0.4 hopper wall
+     pressure at t = 0.5 s differ by only 0.2% (55662 vs 55533 Pa): the ordering holds but
+     is marginal on this mesh. Higher mu_w lowers the hopper wall pressure statically and
      during and after the transient; the pressure below the transition rises 1.1-1.4x on
      opening in the test scene (not in build/silo --discharge's default b = 2 m, 8 m bin,
      712 Q4 scene: max/static 1.000 over [0, 0.3] s); near the outlet it drops to 36-45% of

@@ -426,7 +426,8 @@ static void test_steady_flow_and_ramp(void) {
            q[0][1], q[1][1], 100 * fabs(q[0][1] - q[1][1]) / q[1][1], ratio_min, x_worst,
            axis_bad);
     /* Measured, not reached on this mesh (6 elements across): the node next to the axis is up
-       to a few % faster than the axis node (printed above); kept visible, not loosened. */
+       to ~2% faster than the axis node (printed above); without the convective stress term it
+       is not (granflow_fem.h DISCHARGE manual); kept visible, not loosened. */
     if (axis_bad && !gft_case_checks_failed) /* a failed check above is not hidden */
         GFT_SKIP("NOT REACHED (known limit): axis fastest at every step: no (%d of 400 steps; "
                  "worst axis/fastest %.4f, fastest node x = %.3f m)",
