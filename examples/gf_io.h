@@ -353,8 +353,9 @@ GFIO_FN void gfio_svg_axes(gfio_svg *s, double left, double top, double w, doubl
                 (t < 0 ? -t : t) < 1e-12 * step ? 0.0 : t);
     }
     if (title) {
+        /* centred on the whole panel box: an equal-aspect plot may be much narrower than its title */
         fprintf(f, "<text x=\"%.2f\" y=\"%.2f\" font-size=\"14\" text-anchor=\"middle\">",
-                s->px + 0.5 * s->pw, top + 18.0);
+                left + 0.5 * w, top + 18.0);
         gfio_svg_puttext(f, title);
         fputs("</text>\n", f);
     }
