@@ -47,6 +47,14 @@ for cc in gcc clang; do
   check "$cc: libm overrides (GF_SIN ... GF_FLOOR) compile and link" $cc $STRICT -Wno-unused-function -I. $B/override.c -o $B/override -lm
 done
 
+# the test programs themselves are held to the same flags under clang (make test builds them with cc)
+if command -v clang >/dev/null 2>&1; then
+  for t in tests/test_*.c; do
+    [ -f "$t" ] || continue
+    check "clang: $(basename $t) compiles with the strict flags" clang $STRICT -I. -fsyntax-only $t
+  done
+fi
+
 cxx=""
 for c in g++ clang++; do command -v $c >/dev/null 2>&1 && { cxx=$c; break; }; done
 if [ -n "$cxx" ]; then

@@ -704,7 +704,7 @@ static void test_bad_input(void) {
     GFT_CHECK(gf_fem_discharge_workspace_size(&s, &dp, &dc, &bytes, why) == GF_EINVAL &&
                   strstr(why, "viscosity"), "negative viscosity: %s", why);
     dp = gf_fem_discharge_params_defaults();
-    dp.ramp_time = NAN;
+    dp.ramp_time = (gf_real)NAN;
     GFT_CHECK(gf_fem_discharge_workspace_size(&s, &dp, &dc, &bytes, why) == GF_EINVAL, "NaN ramp");
     dp = gf_fem_discharge_params_defaults();
     dc.dt = -1;
@@ -728,7 +728,7 @@ static void test_bad_input(void) {
     GFT_CHECK(fa.live == 0, "leak after a failed allocation (%ld live)", fa.live);
     GFT_CHECK(gf_fem_discharge_create(&s, &dp, &dc, NULL, &d) == GF_OK, "create");
     GFT_CHECK(gf_fem_discharge_step(&d, 0) == GF_EINVAL, "h = 0");
-    GFT_CHECK(gf_fem_discharge_step(&d, NAN) == GF_EINVAL, "h NaN");
+    GFT_CHECK(gf_fem_discharge_step(&d, (gf_real)NAN) == GF_EINVAL, "h NaN");
     GFT_CHECK(gf_fem_discharge_step(&d, 1e-3) == GF_OK, "a step: %s", d.why);
     gf_fem_discharge_destroy(&d);
     gf_fem_static_destroy(&s);

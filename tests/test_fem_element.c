@@ -102,7 +102,7 @@ static void test_gauss_and_shape(void) {
 
 /* Body force (5.55) sums to the weight; edge load (5.60) of a linear traction. */
 static void test_loads(void) {
-    gf_real xe[4] = {0, 2, 2.5f, 0.2f}, ye[4] = {0, 0.1f, 1.3f, 1};
+    gf_real xe[4] = {0, 2, (gf_real)2.5f, (gf_real)0.2f}, ye[4] = {0, (gf_real)0.1f, (gf_real)1.3f, 1};
     gf_real fe[8], area, f[4] = {0, -1, 0, -3}, out[4];
     double sx = 0, sy = 0;
     int a;
@@ -152,7 +152,7 @@ static void test_bad_mesh(void) {
     elem[6] = 5;
     elem[7] = 4;
     GFT_CHECK(gf_fem_mesh_check(&m, why) == GF_OK, "good mesh rejected: %s", why);
-    x[4] = 2.5f; /* node 4 beyond node 5: element 1 degenerates into a bowtie */
+    x[4] = (gf_real)2.5f; /* node 4 beyond node 5: element 1 degenerates into a bowtie */
     GFT_CHECK(gf_fem_mesh_check(&m, why) == GF_EMESH, "bowtie accepted");
     GFT_CHECK(strstr(why, "element") != NULL, "why: %s", why);
 }
@@ -197,7 +197,7 @@ static void test_silo_mesh(void) {
     GFT_CHECK(gf_fem_mesh_silo_create(&g, NULL, &m) == GF_EINVAL && strstr(m.why, "half_width"),
               "NaN: %s", m.why);
     g = gf_fem_silo_geometry_defaults();
-    g.grade_x = 0.3f;
+    g.grade_x = (gf_real)0.3f;
     GFT_CHECK(gf_fem_mesh_silo_create(&g, NULL, &m) == GF_OK, "graded");
     /* wall column / axis column width ratio 0.3 */
     GFT_REL((m.x[40 * 9 + 8] - m.x[40 * 9 + 7]) / (m.x[40 * 9 + 1] - m.x[40 * 9]), 0.3, 1e-5,
