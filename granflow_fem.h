@@ -2871,6 +2871,13 @@ GF__PRIVATE gf_status gf__fem_finite_or_zero(gf_real *v, int n) {
     return GF_ENONFINITE;
 }
 
+/* A failure part-way through the Gauss loop: leave no partial (possibly non-finite) sums. */
+GF__PRIVATE gf_status gf__fem_zero_fail(gf_real *v, int n, gf_status st) {
+    int i;
+    for (i = 0; i < n; i++) v[i] = GF_R(0.0);
+    return st;
+}
+
 /* B, |J| w at Gauss point gp = 3 j + i. */
 GF__PRIVATE gf_status gf__fem_q4_gp(const gf_real xe[4], const gf_real ye[4], int gp,
                                     gf_real b[24], gf_real *djw, gf_real n[4]) {
@@ -2893,7 +2900,7 @@ GFDEF gf_status gf_fem_q4_stiffness(const gf_real xe[4], const gf_real ye[4], co
     for (r = 0; r < 64; r++) ke[r] = GF_R(0.0);
     for (gp = 0; gp < 9; gp++) { /* (5.53) */
         gf_status st = gf__fem_q4_gp(xe, ye, gp, b, &djw, NULL);
-        if (st != GF_OK) return st;
+        if (st != GF_OK) return gf__fem_zero_fail(ke, 64, st);
         for (r = 0; r < 3; r++)
             for (col = 0; col < 8; col++)
                 cb[r * 8 + col] =
@@ -2916,7 +2923,7 @@ GFDEF gf_status gf_fem_q4_internal_force(const gf_real xe[4], const gf_real ye[4
     for (gp = 0; gp < 9; gp++) { /* (5.54) */
         const gf_real *s = sigma + 3 * gp;
         gf_status st = gf__fem_q4_gp(xe, ye, gp, b, &djw, NULL);
-        if (st != GF_OK) return st;
+        if (st != GF_OK) return gf__fem_zero_fail(re, 8, st);
         for (r = 0; r < 8; r++) re[r] += (b[r] * s[0] + b[8 + r] * s[1] + b[16 + r] * s[2]) * djw;
     }
     return gf__fem_finite_or_zero(re, 8);
@@ -2929,7 +2936,7 @@ GFDEF gf_status gf_fem_q4_body_force(const gf_real xe[4], const gf_real ye[4], g
     for (a = 0; a < 8; a++) fe[a] = GF_R(0.0);
     for (gp = 0; gp < 9; gp++) { /* (5.55) */
         gf_status st = gf__fem_q4_gp(xe, ye, gp, NULL, &djw, n);
-        if (st != GF_OK) return st;
+        if (st != GF_OK) return gf__fem_zero_fail(fe, 8, st);
         for (a = 0; a < 4; a++) {
             fe[2 * a] += n[a] * bx * djw;
             fe[2 * a + 1] += n[a] * by * djw;
@@ -2946,7 +2953,7 @@ GFDEF gf_status gf_fem_q4_strains(const gf_real xe[4], const gf_real ye[4], cons
     gf_real b[24], djw;
     for (gp = 0; gp < 9; gp++) {
         gf_status st = gf__fem_q4_gp(xe, ye, gp, b, &djw, NULL);
-        if (st != GF_OK) return st;
+        if (st != GF_OK) return gf__fem_zero_fail(eps, 27, st);
         for (r = 0; r < 3; r++) {
             gf_real sum = GF_R(0.0);
             for (c = 0; c < 8; c++) sum += b[r * 8 + c] * ue[c];
