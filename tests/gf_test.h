@@ -18,6 +18,19 @@
 #define GFT_UNUSED
 #endif
 
+/* A tolerance per check in both precisions: GFT_TOL(double_tol, float_tol). The float value is
+   derived at the check from GFT_EPS_FLOAT (FLT_EPSILON) times a stated condition/size factor, or
+   from the float default of the solver tolerance the value depends on; the double value is never
+   loosened for it. GFT_IS_FLOAT is 1 in the float build (tests/run.sh: -DGRANFLOW_REAL_FLOAT). */
+#define GFT_EPS_FLOAT 1.1920928955078125e-07
+#ifdef GRANFLOW_REAL_FLOAT
+#define GFT_IS_FLOAT 1
+#else
+#define GFT_IS_FLOAT 0
+#endif
+/* both operands are used (no unused-variable warning in either build), one is evaluated */
+#define GFT_TOL(double_tol, float_tol) (GFT_IS_FLOAT ? (double)(float_tol) : (double)(double_tol))
+
 static int gft_cases_passed, gft_cases_failed, gft_case_checks_failed, gft_case_skipped;
 static const char *gft_case_name = "";
 

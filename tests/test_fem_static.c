@@ -2,10 +2,22 @@
    (exact), vertical force balance on every horizontal section, deep bin -> Janssen's limit
    rho g b / mu_w, Coulomb slip tau = mu_w sigma_n, wall pressure ordering in mu_w, the three
    storages agree, elastic-plastic filling (double shearing) converges on the yield surface,
-   bad input statuses. */
+   bad input statuses.
+
+   gf-test-float: tests/run.sh also builds this file with GRANFLOW_REAL_FLOAT. Every check states
+   its tolerance per precision, GFT_TOL(double, float) (tests/gf_test.h); the double values are the
+   original ones. The float values are of two kinds:
+   (a) rounding: GFT_EPS_FLOAT (1.19e-7) times a stated condition/size factor;
+   (b) properties that hold "to the solver residual": the solver's float defaults replace the
+       double ones (granflow_fem.h, gf_fem_static_config: rtol 1e-3 instead of 1e-10, the rounding
+       floor of the nodal force sums; yield_tol 1e-4 instead of 1e-9), RTOL_F / YTOL_F below. */
 #define GRANFLOW_IMPLEMENTATION
 #include "granflow_fem.h"
 #include "gf_test.h"
+
+#define EPSF GFT_EPS_FLOAT
+#define RTOL_F 1e-3 /* gf_fem_static_config.rtol float default */
+#define YTOL_F 1e-4 /* gf_fem_static_config.yield_tol float default */
 
 static gf_fem_static_params elastic_params(double mu_w) {
     gf_fem_static_params p = gf_fem_static_params_defaults();
@@ -28,13 +40,19 @@ static gf_fem_silo_geometry bin(double b, double h, int nx, int ny) {
 /* Between frictionless walls on a frictionless floor the exact solution is u_x = 0 and a
    quadratic u_y(y); the Q4 solution is nodally exact (1D linear elements, consistent loads) and
    its centroid (Barlow point) stress is exact: sigma_yy = -rho g (H - y), sigma_xx = K0 sigma_yy
-   with K0 = nu_P/(1 - nu_P). Tolerance 1e-10 relative (issue); rounding is ~1e-13. */
+   with K0 = nu_P/(1 - nu_P). Tolerance 1e-10 relative (issue); rounding is ~1e-13.
+   Float: the rounding of the solve is absolute, on the scale rho g H of the largest stress (so
+   relative to the small stresses near the top it is large: 6e-5 measured there). Bound:
+   cond(K) * eps * rho g H with cond(K) ~ (2 ny / pi)^2 = 162 for the 20-row column (the 1D
+   Laplacian's condition number); measured 1.6e-6 rho g H = 14 eps. */
 static void test_gravity_column(void) {
     gf_fem_silo_geometry g = bin(1.0, 10.0, 3, 20);
     gf_fem_static_params p = elastic_params(0.0);
     gf_fem_static s;
     gf_fem_mesh m;
     double rg = (double)(p.rho * p.g), H = 10, K0 = 0.3 / 0.7, ry = 0, maxrel = 0;
+    double cond = (2.0 * 20 / 3.141592653589793) * (2.0 * 20 / 3.141592653589793);
+    double tabs = cond * EPSF * rg * H; /* float: absolute bound, see above */
     int e, n;
     GFT_CHECK(gf_fem_mesh_silo_create(&g, NULL, &m) == GF_OK, "mesh");
     GFT_CHECK(gf_fem_static_create(&m, &p, NULL, NULL, &s) == GF_OK, "create: %s", s.why);
@@ -43,22 +61,26 @@ static void test_gravity_column(void) {
               s.contact_passes);
     for (e = 0; e < m.nelems; e++) {
         const int *en = m.elem + 4 * e;
-        double yc = 0.25 * (m.y[en[0]] + m.y[en[1]] + m.y[en[2]] + m.y[en[3]]);
+        double yc = 0.25 * (double)(m.y[en[0]] + m.y[en[1]] + m.y[en[2]] + m.y[en[3]]);
         double syy = -rg * (H - yc);
         const gf_real *sc = s.sigma + 27 * e + 12; /* Gauss point 4 = centroid */
-        GFT_REL(sc[1], syy, 1e-10, "sigma_yy centroid");
-        GFT_REL(sc[0], K0 * syy, 1e-10, "sigma_xx centroid");
-        GFT_NEAR(sc[2], 0, 1e-10 * rg * H, "sigma_xy centroid");
+        GFT_NEAR(sc[1], syy, GFT_TOL(1e-10 * fabs(syy), tabs), "sigma_yy centroid");
+        GFT_NEAR(sc[0], K0 * syy, GFT_TOL(1e-10 * fabs(K0 * syy), tabs), "sigma_xx centroid");
+        GFT_NEAR(sc[2], 0, GFT_TOL(1e-10 * rg * H, tabs), "sigma_xy centroid");
         if (fabs((double)sc[1] - syy) / fabs(syy) > maxrel) maxrel = fabs((double)sc[1] - syy) / fabs(syy);
     }
     for (n = 0; n < m.nnodes; n++) ry += (double)s.reaction[2 * n + 1];
-    GFT_REL(ry, rg * 1.0 * H, 1e-10, "vertical reaction = weight");
+    /* float: the reactions sum f_int over all elements, whose total is zero in exact arithmetic:
+       n-term summation rounding, nnodes * eps relative */
+    GFT_REL(ry, rg * 1.0 * H, GFT_TOL(1e-10, m.nnodes * EPSF), "vertical reaction = weight");
     for (n = 1; n < m.nrows; n++) { /* mean of the centroid rows = exact for linear sigma_yy */
         gf_real f;
         GFT_CHECK(gf_fem_static_section_centroids(&s, n, &f, NULL) == GF_OK, "centroid section");
-        GFT_REL(f, rg * 1.0 * (H - (double)m.y[n * (m.nx + 1)]), 1e-10, "centroid section force");
+        GFT_NEAR(f, rg * 1.0 * (H - (double)m.y[n * (m.nx + 1)]),
+                 GFT_TOL(1e-10 * rg * 1.0 * (H - (double)m.y[n * (m.nx + 1)]), tabs * 1.0),
+                 "centroid section force"); /* float: the stress bound times the width 1 m */
     }
-    GFT_REL(s.weight, rg * 1.0 * H, 1e-12, "weight");
+    GFT_REL(s.weight, rg * 1.0 * H, GFT_TOL(1e-12, m.nelems * EPSF), "weight"); /* float: a sum of nelems areas */
     printf("# gravity column: max rel error of centroid sigma_yy %.2e\n", maxrel);
     gf_fem_static_destroy(&s);
     gf_fem_mesh_destroy(&m);
@@ -67,14 +89,15 @@ static void test_gravity_column(void) {
 /* Vertical force balance on every node line of a silo with wall friction: consistent section
    force + wall force above = load above (an identity of the discrete equilibrium up to the
    solver residual: 1e-8 relative is the issue's bound). Elastic and elastic-plastic, with a
-   hopper and with a surcharge. */
+   hopper and with a surcharge. Float: to the solver's float residual RTOL_F = 1e-3 (measured
+   1.5e-4: the rounding of f_int sums of ~3e5 N/m). */
 static double check_sections(gf_fem_static *s, const char *what) {
     int j;
     double worst = 0;
     for (j = 0; j < s->mesh->nrows; j++) {
         gf_real sec, wall, load;
         GFT_CHECK(gf_fem_static_section(s, j, &sec, &wall, &load) == GF_OK, "section %d", j);
-        GFT_REL((double)sec + (double)wall, load, 1e-8, what);
+        GFT_REL((double)sec + (double)wall, load, GFT_TOL(1e-8, RTOL_F), what);
         if (fabs((double)(sec + wall - load)) / (double)load > worst)
             worst = fabs((double)(sec + wall - load)) / (double)load;
     }
@@ -149,6 +172,10 @@ static void test_deep_bin_janssen(void) {
     gf_fem_mesh m;
     double rg, limit, sum = 0, K;
     int w, cnt = 0, nslip = 0;
+    /* float: the slip rows R_t = mu_w R_n are equations of the linear system, so they hold to
+       its residual: RTOL_F times the largest wall pressure (~rho g b / mu_w), not per node (a
+       norm-wise residual); measured 3.0e-5 of it */
+    double tslip = RTOL_F * (double)(p.rho * p.g) * 1.0 / 0.4;
     GFT_CHECK(gf_fem_mesh_silo_create(&g, NULL, &m) == GF_OK, "mesh");
     GFT_CHECK(gf_fem_static_create(&m, &p, NULL, NULL, &s) == GF_OK, "create: %s", s.why);
     GFT_CHECK(gf_fem_static_solve(&s) == GF_OK, "solve: %s", s.why);
@@ -163,7 +190,8 @@ static void test_deep_bin_janssen(void) {
         if (s.wall_state[w] == GF_FEM_WALL_SLIP && s.wall_sigma_n[w] > 0) {
             nslip++;
             /* exact by construction of the slip rows: R_t = mu_w R_n to rounding */
-            GFT_REL(s.wall_sigma_t[w], 0.4 * s.wall_sigma_n[w], 1e-10, "tau = mu_w sigma_n");
+            GFT_NEAR(s.wall_sigma_t[w], 0.4 * (double)s.wall_sigma_n[w],
+                     GFT_TOL(1e-10 * 0.4 * (double)s.wall_sigma_n[w], tslip), "tau = mu_w sigma_n");
         }
     }
     GFT_CHECK(cnt > 0 && nslip > s.nwall / 2, "slip nodes %d of %d", nslip, s.nwall);
@@ -194,7 +222,7 @@ static void test_mu_ordering(void) {
         GFT_CHECK(gf_fem_static_create(&m, &p, NULL, NULL, &s) == GF_OK, "create: %s", s.why);
         GFT_CHECK(gf_fem_static_solve(&s) == GF_OK, "solve: %s", s.why);
         for (w = 0; w < s.nwall; w++)
-            if (m.y[s.wall_node[w]] > 0.5 && m.y[s.wall_node[w]] < 6) {
+            if ((double)m.y[s.wall_node[w]] > 0.5 && (double)m.y[s.wall_node[w]] < 6) {
                 mean[k] += (double)s.wall_sigma_n[w];
                 cnt++;
             }
@@ -209,7 +237,10 @@ static void test_mu_ordering(void) {
 }
 
 /* dense, banded, skyline (with and without RCM) give the same static solution. Bound: the
-   conditioning of K (~1e6 here) times eps, 1e-9 relative. */
+   conditioning of K (~1e6 here) times eps, 1e-9 relative. Float: that bound would be 0.1 (says
+   nothing); the elimination orders differ by 28 eps (double) and 32 eps (float) measured, i.e. an
+   effective condition factor of ~30 in both precisions; float bound 1e3 eps = 1.2e-4 (30x
+   margin). */
 static void test_storages_agree(void) {
     gf_fem_silo_geometry g = gf_fem_silo_geometry_defaults();
     gf_fem_mesh m;
@@ -246,7 +277,7 @@ static void test_storages_agree(void) {
             if (fabs((double)ref.u[i]) > umax) umax = fabs((double)ref.u[i]);
             if (fabs((double)(ref.u[i] - s.u[i])) > dmax) dmax = fabs((double)(ref.u[i] - s.u[i]));
         }
-        GFT_CHECK(dmax <= 1e-9 * umax, "storage case %d: max |du| %g of %g", k, dmax, umax);
+        GFT_CHECK(dmax <= GFT_TOL(1e-9, 1e3 * EPSF) * umax, "storage case %d: max |du| %g of %g", k, dmax, umax);
         for (i = 0; i < s.nwall; i++)
             GFT_CHECK(s.wall_state[i] == ref.wall_state[i], "case %d wall state %d", k, i);
         gf_fem_static_destroy(&s);
@@ -256,38 +287,54 @@ static void test_storages_agree(void) {
 }
 
 /* The thesis scene (Table 5.2, 30 deg hopper) elastic-plastic: converges, some Gauss points
-   plastic, each of them on the Mohr-Coulomb cone (drift correction: |f| <= 1e-8 * 2p). */
+   plastic, each of them on the Mohr-Coulomb cone (drift correction: |f| <= 1e-8 * 2p).
+   Float: the solver's own float inside-the-cone test, f <= yield_tol (|sig0|_1 + |trial|_1)
+   (gf_fem_stress_update) with YTOL_F, |sig0|_1 + |trial|_1 ~ 2 |sigma|_1. */
 static void test_plastic_filling(void) {
     gf_fem_silo_geometry g = gf_fem_silo_geometry_defaults();
     gf_fem_static_params p = gf_fem_static_params_defaults();
     gf_fem_static s;
     gf_fem_mesh m;
+    gf_fem_static_config cs;
+    double worst = 0, pw = 0;
     int i, bad = 0;
     g.ny = 20;
     g.nx = 6;
+    memset(&cs, 0, sizeof(cs));
+    /* float: rtol 1e-4 for both runs (the Anderson-vs-plain check below needs it; 1e-5 stalls
+       at a residual of 5e-5 here: the float floor, measured); double: the default */
+    cs.rtol = (gf_real)GFT_TOL(0.0, 1e-4);
     GFT_CHECK(gf_fem_mesh_silo_create(&g, NULL, &m) == GF_OK, "mesh");
-    GFT_CHECK(gf_fem_static_create(&m, &p, NULL, NULL, &s) == GF_OK, "create: %s", s.why);
+    GFT_CHECK(gf_fem_static_create(&m, &p, &cs, NULL, &s) == GF_OK, "create: %s", s.why);
     GFT_CHECK(gf_fem_static_solve(&s) == GF_OK, "solve: %s", s.why);
     GFT_CHECK(s.plastic_points > 0, "no plastic point");
     for (i = 0; i < 9 * m.nelems; i++) {
         const gf_real *sg = s.sigma + 3 * i;
         double pm = -0.5 * (double)(sg[0] + sg[1]);
         double f = (double)gf_mc_yield(sg, p.phi);
-        if (s.plastic[i] && fabs(f) > 1e-8 * 2 * pm + 1e-9) bad++;
-        if (!s.plastic[i] && f > 1e-8 * 2 * pm + 1e-9) bad++;
+        double n1 = fabs((double)sg[0]) + fabs((double)sg[1]) + fabs((double)sg[2]);
+        double tol = GFT_TOL(1e-8 * 2 * pm + 1e-9, YTOL_F * 2 * n1);
+        if (s.plastic[i] && fabs(f) > tol) bad++;
+        if (!s.plastic[i] && f > tol) bad++;
+        if (pm > 0 && (s.plastic[i] ? fabs(f) : f) / (2 * pm) > worst) {
+            worst = (s.plastic[i] ? fabs(f) : f) / (2 * pm);
+            pw = s.plastic[i];
+        }
     }
-    GFT_CHECK(bad == 0, "%d Gauss points off/outside the cone", bad);
-    printf("# plastic filling (6x20+hopper): %d plastic points of %d, %d iterations, %d passes\n",
-           s.plastic_points, 9 * m.nelems, s.iterations, s.contact_passes);
+    GFT_CHECK(bad == 0, "%d Gauss points off/outside the cone (worst |f|/2p %.3g, plastic %g)", bad, worst, pw);
+    printf("# plastic filling (6x20+hopper): %d plastic points of %d, %d iterations, %d passes, "
+           "worst f/2p %.2e\n", s.plastic_points, 9 * m.nelems, s.iterations, s.contact_passes, worst);
     check_sections(&s, "plastic silo mu_w 0.25");
     { /* plain modified NR (no Anderson) reaches the same state: the acceleration changes the
          path, not the fixed point (bound: the residual tolerance 1e-10 times the condition of
-         the elastic K, ~1e4 here -> 1e-6 of the largest wall pressure) */
+         the elastic K, ~1e4 here -> 1e-6 of the largest wall pressure). Float: that bound, with
+         rtol 1e-4, would be 1 (says nothing); the two stopping points differ by 0.04 rtol
+         (double) and 0.016 rtol (float) measured: float bound 10 rtol = 1e-3 */
         gf_fem_static_config c;
         gf_fem_static q;
         double pmax = 0, dmax = 0;
         int w;
-        memset(&c, 0, sizeof(c));
+        c = cs;
         c.anderson = -1;
         GFT_CHECK(gf_fem_static_create(&m, &p, &c, NULL, &q) == GF_OK, "create plain");
         GFT_CHECK(gf_fem_static_solve(&q) == GF_OK, "solve plain: %s", q.why);
@@ -296,7 +343,7 @@ static void test_plastic_filling(void) {
             if (fabs((double)(s.wall_sigma_n[w] - q.wall_sigma_n[w])) > dmax)
                 dmax = fabs((double)(s.wall_sigma_n[w] - q.wall_sigma_n[w]));
         }
-        GFT_CHECK(dmax <= 1e-6 * pmax, "Anderson vs plain: %g of %g", dmax, pmax);
+        GFT_CHECK(dmax <= GFT_TOL(1e-6, 1e-3) * pmax, "Anderson vs plain: %g of %g", dmax, pmax);
         GFT_CHECK(q.plastic_points == s.plastic_points, "plastic points %d vs %d",
                   q.plastic_points, s.plastic_points);
         printf("# plain modified NR: %d iterations; Anderson(5): %d; max wall pressure "
@@ -317,21 +364,29 @@ static void test_adhesion_states(void) {
     gf_fem_static s;
     gf_fem_mesh m;
     int w, nstick = 0, nslip = 0;
+    double snmax = 0;
     GFT_CHECK(gf_fem_mesh_silo_create(&g, NULL, &m) == GF_OK, "mesh");
     GFT_CHECK(gf_fem_static_create(&m, &p, NULL, NULL, &s) == GF_OK, "create: %s", s.why);
     GFT_CHECK(gf_fem_static_solve(&s) == GF_OK, "solve: %s", s.why);
+    for (w = 0; w < s.nwall; w++)
+        if ((double)s.wall_sigma_n[w] > snmax) snmax = (double)s.wall_sigma_n[w];
     for (w = 0; w < s.nwall; w++) {
         double sn = (double)s.wall_sigma_n[w], st = (double)s.wall_sigma_t[w];
         if (s.wall_state[w] == GF_FEM_WALL_STICK) {
             nstick++;
-            /* tolerance: the state test's force tolerance, ~1e-9 of the nodal load */
+            /* tolerance: the state test's force tolerance, ~1e-9 of the nodal load (holds in
+               float with the same value) */
             GFT_CHECK(fabs(st) <= 2.0 * sn * (1 + 1e-9) && sn > 0, "adhesion node %d: %g %g", w,
                       st, sn);
         } else if (s.wall_state[w] == GF_FEM_WALL_SLIP) {
             nslip++;
-            GFT_REL(st, 2.0 * sn, 1e-10, "slip: tau = mu_w sigma_n");
+            /* float: a row of the linear system, so to its residual RTOL_F times the largest
+               wall pressure (as in the deep bin) */
+            GFT_NEAR(st, 2.0 * sn, GFT_TOL(1e-10 * 2.0 * sn, RTOL_F * snmax), "slip: tau = mu_w sigma_n");
         } else {
-            GFT_CHECK(sn <= 0 && fabs(st) <= 1e-9 * (double)s.weight, "tension node %d", w);
+            /* float: tau = 0 is a row of the system too: RTOL_F times the largest pressure */
+            GFT_CHECK(sn <= 0 && fabs(st) <= GFT_TOL(1e-9 * (double)s.weight, RTOL_F * snmax),
+                      "tension node %d: sn %g st %g", w, sn, st);
         }
     }
     GFT_CHECK(nstick >= 3 && nslip > 10, "states: %d adhesion, %d slip", nstick, nslip);
@@ -340,7 +395,8 @@ static void test_adhesion_states(void) {
            s.contact_passes);
     /* on rectangular element rows the mean of the centroid rows on both sides is an identity
        too (DESIGN sec. 6); on the trapezoids of a hopper it is not (~2% there) */
-    GFT_CHECK(check_sections(&s, "rough bin mu_w 2") <= 1e-8, "centroid-row balance");
+    /* float: to the solver's float residual RTOL_F (measured 3e-5) */
+    GFT_CHECK(check_sections(&s, "rough bin mu_w 2") <= GFT_TOL(1e-8, RTOL_F), "centroid-row balance");
     gf_fem_static_destroy(&s);
     gf_fem_mesh_destroy(&m);
 }
@@ -377,7 +433,8 @@ static void test_caller_mesh(void) {
     GFT_CHECK(gf_fem_static_create(&m, &p, NULL, NULL, &s) == GF_OK, "create: %s", s.why);
     GFT_CHECK(gf_fem_static_solve(&s) == GF_OK, "solve: %s", s.why);
     for (n = 0; n < 36; n++) ry += (double)s.reaction[2 * n + 1];
-    GFT_REL(ry, (double)(p.rho * p.g) * area, 1e-10, "reaction = weight (distorted mesh)");
+    /* float: the n-term summation bound, nnodes * eps (as in the gravity column) */
+    GFT_REL(ry, (double)(p.rho * p.g) * area, GFT_TOL(1e-10, 36 * EPSF), "reaction = weight (distorted mesh)");
     GFT_CHECK(gf_fem_static_section(&s, 1, &sec, &wall, &load) == GF_EUNSUPPORTED, "section");
     gf_fem_static_destroy(&s);
     /* an inverted element in a caller mesh: GF_EMESH naming it */
@@ -389,7 +446,11 @@ static void test_caller_mesh(void) {
 
 /* The Gauss-point stress update: an elastic increment is D deps exactly; a loading increment
    from a state on the cone ends on the cone (drift correction: |f| <= 1e-9 * 2p); an increment
-   from inside that crosses the cone ends on it. */
+   from inside that crosses the cone ends on it. Float: yield_tol YTOL_F (the solver's float
+   default); f = 2q - 2p sin(phi) is a difference of terms of size ~2p computed from three
+   rounded stresses, so the return ends on the cone to a few ulps of 2p: 16 eps * 2p (measured
+   1.4 eps). The elastic increment is a 3-term sum: 4 eps. */
+#define YTOL (GFT_TOL(1e-9, YTOL_F))
 static void test_stress_update(void) {
     gf_fem_static_params p = gf_fem_static_params_defaults();
     gf_real D[9], s0[3], de[3], s1[3];
@@ -398,19 +459,19 @@ static void test_stress_update(void) {
     GFT_CHECK(gf_elastic_matrix(p.E, p.poisson, D) == GF_OK, "D");
     s0[0] = -10000; s0[1] = -20000; s0[2] = 0; /* K0 = 0.5 > Ka = 1/3: inside the cone */
     de[0] = 1e-6; de[1] = -2e-6; de[2] = 0;
-    pl = gf_fem_stress_update(&p, D, 8, 1e-9, s0, de, s1);
+    pl = gf_fem_stress_update(&p, D, 8, (gf_real)YTOL, s0, de, s1);
     GFT_CHECK(pl == 0, "small increment should stay elastic");
-    GFT_REL(s1[1], s0[1] + D[3] * de[0] + D[4] * de[1], 1e-12, "elastic syy");
+    GFT_REL(s1[1], s0[1] + D[3] * de[0] + D[4] * de[1], GFT_TOL(1e-12, 4 * EPSF), "elastic syy");
     de[0] = 2e-4; de[1] = -2e-4; de[2] = 5e-5; /* strong shear: crosses the cone */
-    pl = gf_fem_stress_update(&p, D, 8, 1e-9, s0, de, s1);
+    pl = gf_fem_stress_update(&p, D, 8, (gf_real)YTOL, s0, de, s1);
     pm = -0.5 * (double)(s1[0] + s1[1]);
     GFT_CHECK(pl == 1 && pm > 0, "plastic %d p %g", pl, pm);
-    GFT_NEAR(gf_mc_yield(s1, p.phi), 0, 1e-9 * 2 * pm, "on the cone after crossing");
+    GFT_NEAR(gf_mc_yield(s1, p.phi), 0, GFT_TOL(1e-9, 16 * EPSF) * 2 * pm, "on the cone after crossing");
     s0[0] = s1[0]; s0[1] = s1[1]; s0[2] = s1[2];
-    pl = gf_fem_stress_update(&p, D, 8, 1e-9, s0, de, s1);
+    pl = gf_fem_stress_update(&p, D, 8, (gf_real)YTOL, s0, de, s1);
     pm = -0.5 * (double)(s1[0] + s1[1]);
     GFT_CHECK(pl == 1, "loading from the cone stays plastic");
-    GFT_NEAR(gf_mc_yield(s1, p.phi), 0, 1e-9 * 2 * pm + 1e-9, "on the cone after loading");
+    GFT_NEAR(gf_mc_yield(s1, p.phi), 0, GFT_TOL(1e-9 * 2 * pm + 1e-9, 16 * EPSF * 2 * pm), "on the cone after loading");
 }
 
 /* Rotated frames: T^T K T with T orthogonal preserves the eigenvalues, so the trace of K and
