@@ -691,6 +691,27 @@ GFDEF int gf_size_add(size_t a, size_t b, size_t *out) {
     return 1;
 }
 
+/* The one block behind every ..._create/..._destroy. Each solver object owns at most one block:
+   ..._create asks ..._workspace_size, takes the block from the caller's allocator with
+   gf__create_buffer, runs ..._init on it and keeps block and allocator (mem_, alloc_);
+   ..._destroy hands them to gf__release_buffer. Written once so that every module fails an
+   allocation the same way (GF_ENOMEM, why names the size, nothing allocated) and frees through
+   the allocator it was given; a zeroed alloc_ (no allocator given) means malloc/free, as in
+   gf_free, so no module needs a special case for it. */
+GF__PRIVATE gf_status gf__create_buffer(const gf_allocator *alloc, size_t bytes, char *why,
+                                        void **buf) {
+    *buf = gf_alloc(alloc, bytes);
+    if (*buf) return GF_OK;
+    gf__why(why, "allocation of %lu bytes failed", (unsigned long)bytes);
+    return GF_ENOMEM;
+}
+
+/* Frees a block from gf__create_buffer (NULL: nothing to do) and forgets it. */
+GF__PRIVATE void gf__release_buffer(const gf_allocator *alloc, void **buf) {
+    gf_free(alloc, *buf);
+    *buf = NULL;
+}
+
 GFDEF gf_real gf_deg(gf_real radians) { return radians * (GF_R(180.0) / GF_PI); }
 GFDEF gf_real gf_rad(gf_real degrees) { return degrees * (GF_PI / GF_R(180.0)); }
 
@@ -1840,17 +1861,12 @@ GFDEF gf_status gf_rsf_create(const gf_rsf_params *par, const gf_rsf_config *cfg
         gf__why(rsf->why, "cfg.steps = %d: workspace size overflows", nm.steps);
         return GF_EINVAL;
     }
-    mem = gf_alloc(alloc, bytes);
-    if (!mem) {
-        gf__why(rsf->why, "allocating %lu bytes of knot arrays failed", (unsigned long)bytes);
-        return GF_ENOMEM;
-    }
-    if (alloc) rsf->alloc_ = *alloc;
-    rsf->mem_ = NULL;
+    st = gf__create_buffer(alloc, bytes, rsf->why, &mem);
+    if (st != GF_OK) return st;
+    if (alloc) rsf->alloc_ = *alloc; /* gf__rsf_solve keeps alloc_ and mem_ (NULL) */
     st = gf__rsf_solve(par, cfg, mem, bytes, rsf);
     if (st != GF_OK) {
-        gf_free(alloc, mem);
-        rsf->mem_ = NULL;
+        gf__release_buffer(alloc, &mem);
         return st;
     }
     rsf->mem_ = mem;
@@ -1858,10 +1874,8 @@ GFDEF gf_status gf_rsf_create(const gf_rsf_params *par, const gf_rsf_config *cfg
 }
 
 GFDEF void gf_rsf_destroy(gf_rsf *rsf) {
-    gf_allocator a;
     if (!rsf) return;
-    a = rsf->alloc_;
-    if (rsf->mem_) gf_free(&a, rsf->mem_);
+    gf__release_buffer(&rsf->alloc_, &rsf->mem_);
     memset(rsf, 0, sizeof *rsf);
 }
 

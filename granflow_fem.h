@@ -989,14 +989,10 @@ GFDEF gf_status gf_fem_pattern_create(int n, const gf_allocator *alloc, gf_fem_p
         gf__why(p->why, "n = %d: need at least one equation", n);
         return GF_EINVAL;
     }
-    buf = gf_alloc(alloc, bytes);
-    if (!buf) {
-        gf__why(p->why, "allocation of %lu bytes failed", (unsigned long)bytes);
-        return GF_ENOMEM;
-    }
-    st = gf_fem_pattern_init(n, buf, bytes, p);
+    st = gf__create_buffer(alloc, bytes, p->why, &buf);
+    if (st == GF_OK) st = gf_fem_pattern_init(n, buf, bytes, p);
     if (st != GF_OK) {
-        gf_free(alloc, buf);
+        gf__release_buffer(alloc, &buf);
         return st;
     }
     p->mem_ = buf;
@@ -1006,7 +1002,7 @@ GFDEF gf_status gf_fem_pattern_create(int n, const gf_allocator *alloc, gf_fem_p
 
 GFDEF void gf_fem_pattern_destroy(gf_fem_pattern *p) {
     if (!p) return;
-    if (p->mem_) gf_free(&p->alloc_, p->mem_);
+    gf__release_buffer(&p->alloc_, &p->mem_);
     memset(p, 0, sizeof *p);
 }
 
@@ -1220,14 +1216,10 @@ GFDEF gf_status gf_fem_matrix_create(const gf_fem_matrix_desc *desc, const gf_al
     memset(m, 0, sizeof *m);
     st = gf__la_shape_of(desc, &s, &bytes, m->why);
     if (st != GF_OK) return st;
-    buf = gf_alloc(alloc, bytes);
-    if (!buf) {
-        gf__why(m->why, "allocation of %lu bytes failed", (unsigned long)bytes);
-        return GF_ENOMEM;
-    }
-    st = gf_fem_matrix_init(desc, buf, bytes, m);
+    st = gf__create_buffer(alloc, bytes, m->why, &buf);
+    if (st == GF_OK) st = gf_fem_matrix_init(desc, buf, bytes, m);
     if (st != GF_OK) {
-        gf_free(alloc, buf);
+        gf__release_buffer(alloc, &buf);
         return st;
     }
     m->mem_ = buf;
@@ -1237,7 +1229,7 @@ GFDEF gf_status gf_fem_matrix_create(const gf_fem_matrix_desc *desc, const gf_al
 
 GFDEF void gf_fem_matrix_destroy(gf_fem_matrix *m) {
     if (!m) return;
-    if (m->mem_) gf_free(&m->alloc_, m->mem_);
+    gf__release_buffer(&m->alloc_, &m->mem_);
     memset(m, 0, sizeof *m);
 }
 
@@ -2751,11 +2743,8 @@ GFDEF gf_status gf_fem_mesh_silo_create(const gf_fem_silo_geometry *g, const gf_
     memset(m, 0, sizeof(*m));
     st = gf_fem_mesh_silo_workspace_size(g, &bytes, m->why);
     if (st != GF_OK) return st;
-    buf = gf_alloc(alloc, bytes);
-    if (!buf) {
-        gf__why(m->why, "allocation of %lu bytes failed", (unsigned long)bytes);
-        return GF_ENOMEM;
-    }
+    st = gf__create_buffer(alloc, bytes, m->why, &buf);
+    if (st != GF_OK) return st;
     st = gf_fem_mesh_silo_init(g, buf, bytes, m);
     m->mem_ = buf;
     if (alloc) m->alloc_ = *alloc;
@@ -2769,10 +2758,8 @@ GFDEF gf_status gf_fem_mesh_silo_create(const gf_fem_silo_geometry *g, const gf_
 }
 
 GFDEF void gf_fem_mesh_destroy(gf_fem_mesh *m) {
-    gf_allocator a;
     if (!m) return;
-    a = m->alloc_;
-    if (m->mem_) gf_free(&a, m->mem_);
+    gf__release_buffer(&m->alloc_, &m->mem_);
     memset(m, 0, sizeof(*m));
 }
 
@@ -3491,7 +3478,7 @@ GFDEF gf_status gf_fem_static_create(const gf_fem_mesh *m, const gf_fem_static_p
                                      gf_fem_static *s) {
     gf_fem_static_config c;
     size_t bytes, ob = 0, total;
-    unsigned char *buf;
+    void *buf;
     int *order = NULL;
     gf_status st;
     if (!s) return GF_EINVAL;
@@ -3535,16 +3522,15 @@ GFDEF gf_status gf_fem_static_create(const gf_fem_mesh *m, const gf_fem_static_p
         if (order) gf_free(alloc, order);
         return GF_ENOMEM;
     }
-    buf = (unsigned char *)gf_alloc(alloc, total);
-    if (!buf) {
-        if (order) gf_free(alloc, order);
-        gf__why(s->why, "allocation of %lu bytes failed", (unsigned long)total);
-        return GF_ENOMEM;
+    st = gf__create_buffer(alloc, total, s->why, &buf);
+    if (st != GF_OK) {
+        gf_free(alloc, order);
+        return st;
     }
     if (order) { /* keep the order inside the one block */
-        memcpy(buf + bytes, order, (size_t)m->nnodes * sizeof(int));
+        memcpy((unsigned char *)buf + bytes, order, (size_t)m->nnodes * sizeof(int));
         gf_free(alloc, order);
-        c.node_order = (const int *)(void *)(buf + bytes);
+        c.node_order = (const int *)(void *)((unsigned char *)buf + bytes);
     }
     st = gf_fem_static_init(m, par, &c, buf, bytes, s);
     s->mem_ = buf;
@@ -3559,10 +3545,8 @@ GFDEF gf_status gf_fem_static_create(const gf_fem_mesh *m, const gf_fem_static_p
 }
 
 GFDEF void gf_fem_static_destroy(gf_fem_static *s) {
-    gf_allocator a;
     if (!s) return;
-    a = s->alloc_;
-    if (s->mem_) gf_free(&a, s->mem_);
+    gf__release_buffer(&s->alloc_, &s->mem_);
     memset(s, 0, sizeof(*s));
 }
 

@@ -2030,21 +2030,17 @@ GFDEF gf_status gf_moc_create(const gf_moc_scene *scene, const gf_allocator *all
     memset(moc, 0, sizeof *moc);
     st = gf_moc_workspace_size(scene, &bytes);
     if (st != GF_OK) return gf_moc_init(scene, NULL, 0, moc); /* fills why */
-    mem = gf_alloc(alloc, bytes);
-    if (!mem) {
-        gf__why(moc->why, "allocation of %lu bytes failed", (unsigned long)bytes);
-        return GF_ENOMEM;
-    }
+    st = gf__create_buffer(alloc, bytes, moc->why, &mem);
+    if (st != GF_OK) return st;
     st = gf_moc_init(scene, mem, bytes, moc);
-    moc->mem_ = mem;
+    moc->mem_ = mem; /* kept on failure too: gf_moc_destroy releases it (documented) */
     if (alloc) moc->alloc_ = *alloc;
     return st;
 }
 
 GFDEF void gf_moc_destroy(gf_moc *moc) {
     if (!moc || !moc->mem_) return;
-    gf_free(moc->alloc_.alloc_fn || moc->alloc_.free_fn ? &moc->alloc_ : NULL, moc->mem_);
-    moc->mem_ = NULL;
+    gf__release_buffer(&moc->alloc_, &moc->mem_);
     moc->wall = moc->axis = moc->mesh = moc->wall_richardson = moc->axis_richardson = NULL;
 }
 
@@ -3249,21 +3245,17 @@ GFDEF gf_status gf_moc_disc_create(const gf_moc_disc_scene *scene, const gf_allo
     memset(d, 0, sizeof *d);
     st = gf_moc_disc_workspace_size(scene, &bytes);
     if (st != GF_OK) return gf_moc_disc_init(scene, NULL, 0, d);
-    mem = gf_alloc(alloc, bytes);
-    if (!mem) {
-        gf__why(d->why, "allocation of %lu bytes failed", (unsigned long)bytes);
-        return GF_ENOMEM;
-    }
+    st = gf__create_buffer(alloc, bytes, d->why, &mem);
+    if (st != GF_OK) return st;
     st = gf_moc_disc_init(scene, mem, bytes, d);
-    d->mem_ = mem;
+    d->mem_ = mem; /* kept on failure too: gf_moc_disc_destroy releases it */
     if (alloc) d->alloc_ = *alloc;
     return st;
 }
 
 GFDEF void gf_moc_disc_destroy(gf_moc_disc *d) {
     if (!d || !d->mem_) return;
-    gf_free(d->alloc_.alloc_fn || d->alloc_.free_fn ? &d->alloc_ : NULL, d->mem_);
-    d->mem_ = NULL;
+    gf__release_buffer(&d->alloc_, &d->mem_);
     d->disc = d->corner = NULL;
     d->wall = d->axis = d->mesh = NULL;
     d->strips = NULL;

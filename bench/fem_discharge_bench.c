@@ -17,6 +17,7 @@
       closed outlet at rest, plastic tangents only at plastic points, no friction iteration on
       a frictionless wall, no history/VTK without --out (the CLI driver), Anderson on/off.
    Writes DIR/fem_discharge_bench.csv, .md and .svg (log error vs log seconds). */
+#define _POSIX_C_SOURCE 199309L /* clock_gettime for gfio_cpu_seconds */
 #define GRANFLOW_IMPLEMENTATION
 #include "granflow_fem.h"
 #include "examples/gf_io.h"
@@ -25,7 +26,7 @@
 
 static double bench_clock(void *user) {
     (void)user;
-    return gfio_seconds();
+    return gfio_cpu_seconds();
 }
 
 typedef struct scene {
@@ -82,13 +83,13 @@ static double timed(int nx, const gf_fem_static_params *p, int storage,
         unmake(&sc);
         return -1;
     }
-    t0 = gfio_seconds();
+    t0 = gfio_cpu_seconds();
     if (gf_fem_discharge_run(&sc.d, (gf_real)t_end) != GF_OK) {
         fprintf(stderr, "run: %s\n", sc.d.why);
         unmake(&sc);
         return -1;
     }
-    t = gfio_seconds() - t0;
+    t = gfio_cpu_seconds() - t0;
     if (keep)
         *keep = sc;
     else
@@ -108,20 +109,10 @@ int main(int argc, char **argv) {
     double ex[2][8], ey[2][8], px[2][8], py[2][8];
     int ne[2] = {0, 0}, np2[2] = {0, 0};
     for (i = 1; i < argc; i++) {
-        if (gfio_is(argv[i], "--quick")) {
-            quick = 1;
-            continue;
-        }
-        if ((r = gfio_arg_string(argc, argv, &i, "--out-dir", &dir)) != 0) {
-            if (r < 0) return 2;
-            continue;
-        }
-        if (gfio_is(argv[i], "--help")) {
-            printf("usage: fem_discharge_bench --out-dir DIR [--quick]\n");
-            return 0;
-        }
-        fprintf(stderr, "error: unknown argument '%s'\n", argv[i]);
-        return 2;
+        r = gfio_arg_string(argc, argv, &i, "--out-dir", &dir);
+        if (!r) r = gfio_arg_flag(argv, i, "--quick", &quick);
+        if (r < 0) return 2;
+        if (r == 0) return gfio_arg_other(argv[i], "usage: fem_discharge_bench --out-dir DIR [--quick]\n");
     }
     if (!dir) {
         fprintf(stderr, "error: --out-dir DIR is required\n");
@@ -188,7 +179,7 @@ int main(int argc, char **argv) {
             }
             tm[j] = timed(4, &pk, GF_FEM_BANDED, &dk, &dc, T, &sc);
             if (tm[j] < 0) {
-                pr[j][0] = pr[j][1] = NAN;
+                pr[j][0] = pr[j][1] = (double)NAN;
                 continue;
             }
             pr[j][0] = (double)sc.d.probe_sigma_n[0];
@@ -274,11 +265,11 @@ int main(int argc, char **argv) {
             o.t_end = 0.1;
             o.par.settle_time = 0;
             snprintf(sub, sizeof sub, "%s/fem_discharge_bench_out", dir);
-            t0 = gfio_seconds();
+            t0 = gfio_cpu_seconds();
             if (silo_dis_run(&g, &p, &c, &o, 0, NULL, &ra) == 0) {
-                t1 = gfio_seconds();
+                t1 = gfio_cpu_seconds();
                 if (silo_dis_run(&g, &p, &c, &o, 1, sub, &rb) == 0) {
-                    t2 = gfio_seconds();
+                    t2 = gfio_cpu_seconds();
                     fprintf(md, "| no history/VTK unless asked (CLI driver, nx 4, 0.1 s) | %.3f | "
                                 "%.3f | %.2fx | %d probe rows, %d snapshots written |\n",
                             t1 - t0, t2 - t1, (t2 - t1) / (t1 - t0 > 0 ? t1 - t0 : 1), rb.nrow,

@@ -14,6 +14,7 @@
                every mesh, DESIGN sec. 6), so it saturates.
    Time = median processor time of repeated create + solve. Writes DIR/fem_static_bench.csv,
    DIR/fem_static_bench.svg (log10 error vs log10 seconds) and DIR/fem_static_bench.md. */
+#define _POSIX_C_SOURCE 199309L /* clock_gettime for gfio_cpu_seconds */
 #define GRANFLOW_IMPLEMENTATION
 #include "granflow_fem.h"
 #include "examples/gf_io.h"
@@ -85,30 +86,37 @@ static double err_deep(const gf_fem_static *s, double limit) {
     return fabs(sum / cnt / limit - 1);
 }
 
+/* one timed call: create + solve + destroy */
+typedef struct static_call {
+    const gf_fem_mesh *m;
+    const gf_fem_static_params *p;
+    const gf_fem_static_config *c;
+} static_call;
+static int static_once(void *user) {
+    const static_call *a = (const static_call *)user;
+    gf_fem_static s;
+    if (solve_once(a->m, a->p, a->c, &s)) return -1;
+    gf_fem_static_destroy(&s);
+    return 0;
+}
+
 static int measure(const gf_fem_mesh *m, const gf_fem_static_params *p, int storage, int rcm,
                    const refc *ref, double limit, run *out) {
     gf_fem_static_config c;
-    double t[5];
-    int k, reps = 0;
     gf_fem_static s;
+    static_call call;
+    gfio_reps tr;
     memset(&c, 0, sizeof(c));
     c.storage = storage;
     c.rcm = rcm;
-    for (k = 0; k < 5; k++) { /* 5 samples (3 when one takes > 0.3 s), median */
-        double t0 = gfio_seconds(), t1;
-        int inner = 0;
-        for (;;) { /* repeat tiny problems so one sample lasts >= 20 ms (clock() resolution) */
-            if (solve_once(m, p, &c, &s)) return -1;
-            inner++;
-            t1 = gfio_seconds();
-            if (t1 - t0 >= 0.02 || inner >= 1000) break;
-            gf_fem_static_destroy(&s);
-        }
-        t[reps++] = (t1 - t0) / inner;
-        if (k == 4 || (reps >= 3 && t[0] > 0.3)) break;
-        gf_fem_static_destroy(&s);
-    }
-    out->seconds = gfio_median(t, reps);
+    call.m = m;
+    call.p = p;
+    call.c = &c;
+    /* 3 to 5 samples (no more once 1 s is spent), tiny problems repeated so that one sample
+       lasts >= 20 ms (clock resolution); median */
+    gfio_reps_init(&tr, 3, 5, 1.0);
+    out->seconds = gfio_time_calls(static_once, &call, 0.02, &tr);
+    if (out->seconds < 0 || solve_once(m, p, &c, &s)) return -1;
     out->elements = m->nelems;
     out->dofs = s.ndof;
     out->iterations = s.iterations;
@@ -133,20 +141,12 @@ int main(int argc, char **argv) {
     FILE *f, *md;
     for (i = 1; i < argc; i++) {
         int r = gfio_arg_string(argc, argv, &i, "--out-dir", &dir);
+        if (!r) r = gfio_arg_flag(argv, i, "--quick", &quick);
         if (r < 0) return 2;
-        if (r) continue;
-        if (gfio_is(argv[i], "--quick")) {
-            quick = 1;
-            continue;
-        }
-        if (gfio_is(argv[i], "--help")) {
-            printf("usage: fem_static_bench --out-dir DIR [--quick]\n"
-                   "  static silo work-precision: dense/banded/skyline(+RCM) on a mesh sequence;\n"
-                   "  writes DIR/fem_static_bench.csv, .svg, .md\n");
-            return 0;
-        }
-        fprintf(stderr, "error: unknown argument '%s'\n", argv[i]);
-        return 2;
+        if (r == 0)
+            return gfio_arg_other(argv[i], "usage: fem_static_bench --out-dir DIR [--quick]\n"
+                                           "  static silo work-precision: dense/banded/skyline(+RCM) on a mesh sequence;\n"
+                                           "  writes DIR/fem_static_bench.csv, .svg, .md\n");
     }
     if (!dir) {
         fprintf(stderr, "error: --out-dir DIR is required\n");
@@ -201,7 +201,7 @@ int main(int argc, char **argv) {
                 g.outlet_half_width = 0.25;
                 g.nx = nxs[i];
                 g.ny = 24 * nxs[i];
-                pp.mu_w = 0.4f;
+                pp.mu_w = GF_R(0.4);
                 limit = (double)(pp.rho * pp.g) * 1.0 / 0.4;
             }
             if (gf_fem_mesh_silo_create(&g, NULL, &m) != GF_OK) return 1;

@@ -26,6 +26,7 @@
 
      build/moc_bench [--out-dir DIR] [--quick] [--no-callgrind]
      build/moc_bench --only CASE:N:CONFIG   one run, no files (for valgrind --tool=callgrind) */
+#define _POSIX_C_SOURCE 199309L /* clock_gettime for gfio_cpu_seconds */
 #define GRANFLOW_IMPLEMENTATION
 #include "granflow_moc.h"
 #include "../examples/gf_io.h"
@@ -163,18 +164,15 @@ int main(int argc, char **argv) {
     row rows[2 * NCONF * NNS];
     FILE *csv, *md;
     for (i = 1; i < argc; i++) {
-        if (gfio_is(argv[i], "--quick")) quick = 1;
-        else if (gfio_is(argv[i], "--no-callgrind")) use_cg = 0;
-        else if (gfio_is(argv[i], "--out-dir") && i + 1 < argc) dir = argv[++i];
-        else if (gfio_is(argv[i], "--only") && i + 1 < argc) return only(argv[++i]);
-        else if (gfio_is(argv[i], "--help")) {
-            printf("usage: moc_bench [--out-dir DIR] [--quick] [--no-callgrind] | --only CASE:N:CONFIG\n"
-                   "  work-precision of granflow_moc.h for the two thesis cases (see the source header)\n");
-            return 0;
-        } else {
-            fprintf(stderr, "error: unknown argument '%s' (see --help)\n", argv[i]);
-            return 2;
-        }
+        const char *spec = NULL;
+        int nocg = 0, r = gfio_arg_string(argc, argv, &i, "--out-dir", &dir);
+        if (!r) r = gfio_arg_flag(argv, i, "--quick", &quick);
+        if (!r && (r = gfio_arg_flag(argv, i, "--no-callgrind", &nocg)) > 0) use_cg = 0;
+        if (!r && (r = gfio_arg_string(argc, argv, &i, "--only", &spec)) > 0) return only(spec);
+        if (r < 0) return 2;
+        if (!r)
+            return gfio_arg_other(argv[i], "usage: moc_bench [--out-dir DIR] [--quick] [--no-callgrind] | --only CASE:N:CONFIG\n"
+                                           "  work-precision of granflow_moc.h for the two thesis cases (see the source header)\n");
     }
     if (quick) nns = 5;
     if (gfio_mkdir(dir) != 0) {
@@ -192,8 +190,8 @@ int main(int argc, char **argv) {
             for (k = 0; k < nns; k++) {
                 row *r = &rows[nr];
                 gf_moc m;
-                double t[64], total = 0.0;
-                int reps = 0, n = ns_all[k];
+                gfio_reps tr;
+                int n = ns_all[k];
                 memset(r, 0, sizeof *r);
                 r->cas = cas;
                 r->conf = c;
@@ -213,15 +211,15 @@ int main(int argc, char **argv) {
                 r->err_v = (c == 2 || c == 3) ? (double)m.max_rel_err_v : (double)NAN;
                 r->ipn = m.interior_nodes ? (double)m.iterations / (double)m.interior_nodes : 0.0;
                 gf_moc_destroy(&m);
-                while (reps < 64 && (reps < 3 || (total < 0.3 && reps < 64))) {
-                    double t0 = gfio_seconds(), t1;
+                gfio_reps_init(&tr, 3, 64, 0.3); /* >= 3 runs, more until 0.3 s are spent */
+                while (gfio_reps_more(&tr)) {
+                    double t0 = gfio_cpu_seconds(), t1;
                     if (run_once(cas, c, n, 0, &m)) return 1;
-                    t1 = gfio_seconds();
+                    t1 = gfio_cpu_seconds();
                     gf_moc_destroy(&m);
-                    t[reps++] = t1 - t0;
-                    total += t1 - t0;
+                    gfio_reps_add(&tr, t1 - t0);
                 }
-                r->seconds = gfio_median(t, reps);
+                r->seconds = gfio_reps_median(&tr);
                 if (r->seconds <= 0) r->seconds = 1e-6; /* below the clock's resolution */
                 r->nps = r->nodes / r->seconds;
                 r->instr = (double)NAN;

@@ -12,6 +12,7 @@
    of the tracker's own work (discontinuity nodes vs strip nodes) is measured with callgrind, not
    here (time differences of this size are noise on a shared machine). Writes
    moc_disc_bench.csv, moc_disc_bench.md, moc_disc_bench.svg. */
+#define _POSIX_C_SOURCE 199309L /* clock_gettime for gfio_cpu_seconds */
 #define GRANFLOW_IMPLEMENTATION
 #include "../granflow_moc.h"
 #include "../examples/gf_io.h"
@@ -34,20 +35,25 @@ static gf_moc_disc_scene mk(int c, int n, double psi_a) {
     return s;
 }
 
+/* Median processor time of `reps` runs. The last run (or the failed one, with its why) goes
+   to *keep when keep is given: the caller destroys it. */
 static gf_status timed(const gf_moc_disc_scene *s, int reps, double *med, gf_moc_disc *keep) {
-    double t[32];
-    int k;
+    gfio_reps tr;
     gf_status st = GF_OK;
-    for (k = 0; k < reps; k++) {
+    gfio_reps_init(&tr, reps, reps, 0.0);
+    while (gfio_reps_more(&tr)) {
         gf_moc_disc d;
-        double t0 = gfio_seconds();
+        double t0 = gfio_cpu_seconds();
         st = gf_moc_disc_create(s, NULL, &d);
-        t[k] = gfio_seconds() - t0;
-        if (k == reps - 1 && keep) *keep = d;
-        else gf_moc_disc_destroy(&d);
+        gfio_reps_add(&tr, gfio_cpu_seconds() - t0);
+        if (keep && (st != GF_OK || !gfio_reps_more(&tr))) {
+            *keep = d;
+            break;
+        }
+        gf_moc_disc_destroy(&d);
         if (st != GF_OK) break;
     }
-    *med = gfio_median(t, k < reps ? k + 1 : reps);
+    *med = gfio_reps_median(&tr);
     return st;
 }
 
@@ -61,10 +67,7 @@ int main(int argc, char **argv) {
         if (!r) r = gfio_arg_int(argc, argv, &i, "--repeats", 1, 20, &reps);
         if (!r) r = gfio_arg_int(argc, argv, &i, "--max-n", 20, 640, &maxn);
         if (r < 0) return 2;
-        if (r == 0) {
-            printf("usage: moc_disc_bench [--out-dir DIR] [--repeats K] [--max-n N]\n");
-            return gfio_is(argv[i], "--help") ? 0 : 2;
-        }
+        if (r == 0) return gfio_arg_other(argv[i], "usage: moc_disc_bench [--out-dir DIR] [--repeats K] [--max-n N]\n");
     }
     for (c = 1; c <= 2; c++) {
         gf_moc_disc ref;

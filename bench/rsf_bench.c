@@ -17,6 +17,7 @@
 
    --only runs one setting once per repeat without the table, e.g. for
      valgrind --tool=callgrind build/rsf_bench --only dopri5:1e-12 --repeats 1 --case 1 */
+#define _POSIX_C_SOURCE 199309L /* clock_gettime for gfio_cpu_seconds */
 #define GRANFLOW_IMPLEMENTATION
 #include "granflow.h"
 #include "../examples/gf_io.h"
@@ -109,14 +110,26 @@ typedef struct result {
 
 static double maxd(double a, double b) { return a > b ? a : b; }
 
+/* one timed call: gf_rsf_create + gf_rsf_destroy */
+typedef struct rsf_call {
+    const gf_rsf_params *par;
+    const gf_rsf_config *cfg;
+} rsf_call;
+static int rsf_once(void *user) {
+    const rsf_call *c = (const rsf_call *)user;
+    gf_rsf rsf;
+    if (gf_rsf_create(c->par, c->cfg, NULL, &rsf) != GF_OK) return -1;
+    gf_rsf_destroy(&rsf);
+    return 0;
+}
+
 static result run_setting(const bcase *c, const reference *ref, int method, int steps, double rtol,
                           int repeats) {
     gf_rsf_params par;
     gf_rsf_config cfg;
     gf_rsf rsf;
     result res;
-    double times[64];
-    int b, k, batch = 1, nb;
+    int nb;
     memset(&res, 0, sizeof res);
     par.theta_w = gf_rad((gf_real)c->tw);
     par.phi_w = gf_rad((gf_real)c->pw);
@@ -148,27 +161,16 @@ static result run_setting(const bcase *c, const reference *ref, int method, int 
         res.integrations = rsf.integrations;
     }
     gf_rsf_destroy(&rsf);
-    /* batch size so that one batch takes >= ~20 ms (clock() resolution and noise) */
-    for (;;) {
-        double t0 = gfio_seconds(), dt;
-        for (k = 0; k < batch; k++) {
-            gf_rsf_create(&par, &cfg, NULL, &rsf);
-            gf_rsf_destroy(&rsf);
-        }
-        dt = gfio_seconds() - t0;
-        if (dt >= 0.02 || batch >= 1 << 20) break;
-        batch *= 2;
+    {
+        rsf_call call;
+        gfio_reps tr;
+        call.par = &par;
+        call.cfg = &cfg;
+        gfio_reps_init(&tr, repeats, repeats, 0.0);
+        /* batches of >= 20 ms (clock resolution and noise), `repeats` of them */
+        res.seconds = gfio_time_calls(rsf_once, &call, 0.02, &tr);
+        nb = tr.n;
     }
-    nb = repeats < 64 ? repeats : 64;
-    for (b = 0; b < nb; b++) {
-        double t0 = gfio_seconds();
-        for (k = 0; k < batch; k++) {
-            gf_rsf_create(&par, &cfg, NULL, &rsf);
-            gf_rsf_destroy(&rsf);
-        }
-        times[b] = (gfio_seconds() - t0) / batch;
-    }
-    res.seconds = gfio_median(times, nb);
     res.repeats = nb;
     return res;
 }
@@ -181,29 +183,19 @@ int main(int argc, char **argv) {
                                    1e-11, 1e-12, 1e-13, 1e-14};
     enum { NRK = 10, NDP = 11, NS = NRK + NDP };
     result all[2][NS];
-    reference *ref = (reference *)malloc(2 * sizeof(reference));
+    reference *ref;
     FILE *csv, *md, *svgf;
     for (i = 1; i < argc; i++) {
         int r = gfio_arg_string(argc, argv, &i, "--out-dir", &out);
         if (!r) r = gfio_arg_int(argc, argv, &i, "--repeats", 1, 64, &repeats);
         if (!r) r = gfio_arg_string(argc, argv, &i, "--only", &only);
         if (!r) r = gfio_arg_int(argc, argv, &i, "--case", 1, 2, &only_case);
-        if (!r && (gfio_is(argv[i], "--help") || gfio_is(argv[i], "-h"))) {
-            printf("usage: rsf_bench [--out-dir DIR (default bench/out)] [--repeats N (1..64, "
-                   "default 5)]\n                 [--only rk4:STEPS|dopri5:RTOL] [--case 1|2]\n");
-            free(ref);
-            return 0;
-        }
-        if (r < 0) {
-            free(ref);
-            return 2;
-        }
-        if (r == 0) {
-            fprintf(stderr, "error: unknown flag '%s' (see --help)\n", argv[i]);
-            free(ref);
-            return 2;
-        }
+        if (r < 0) return 2;
+        if (r == 0)
+            return gfio_arg_other(argv[i], "usage: rsf_bench [--out-dir DIR (default bench/out)] [--repeats N (1..64, "
+                                           "default 5)]\n                 [--only rk4:STEPS|dopri5:RTOL] [--case 1|2]\n");
     }
+    ref = (reference *)malloc(2 * sizeof(reference));
     if (!ref) return 1;
     if (only) { /* one setting, for callgrind: no reference, no files */
         const bcase *c = &cases[only_case ? only_case - 1 : 0];

@@ -583,4 +583,101 @@ GFIO_FN void gfio_vtk_cell_scalars(gfio_vtk *v, const char *name, const double *
 
 /* ---- additions by other examples go below this line (append only) ---- */
 
+/* ---------------------------------------------------------------------------------------------
+   Benchmarks (bench/<name>.c): a finer processor clock, repeat-until-stable medians, flags
+   ------------------------------------------------------------------------------------------ */
+
+/* Processor time of this process (s). clock_gettime(CLOCK_PROCESS_CPUTIME_ID) (ns resolution,
+   monotonic for this process) where <time.h> declares it, i.e. when the program defines
+   _POSIX_C_SOURCE >= 199309L or _GNU_SOURCE before its first include; clock() otherwise (as
+   gfio_seconds). Processor time, not wall time: the benches are single-threaded and the machine
+   may be shared. */
+GFIO_FN double gfio_cpu_seconds(void) {
+#if defined(CLOCK_PROCESS_CPUTIME_ID)
+    struct timespec ts;
+    if (clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts) == 0)
+        return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+#endif
+    return gfio_seconds();
+}
+
+/* Repetitions of one measurement: take samples while gfio_reps_more (at least min_reps, at most
+   max_reps <= GFIO_REPS_MAX, and no new one once budget_s seconds are spent), then the median. */
+#define GFIO_REPS_MAX 64
+typedef struct gfio_reps {
+    double t[GFIO_REPS_MAX]; /* seconds per call of each sample */
+    int n, min_reps, max_reps;
+    double budget, spent;    /* seconds: the budget and what the samples took in all */
+} gfio_reps;
+
+GFIO_FN void gfio_reps_init(gfio_reps *r, int min_reps, int max_reps, double budget_s) {
+    memset(r, 0, sizeof *r);
+    r->max_reps = max_reps < 1 ? 1 : max_reps > GFIO_REPS_MAX ? GFIO_REPS_MAX : max_reps;
+    r->min_reps = min_reps < 1 ? 1 : min_reps > r->max_reps ? r->max_reps : min_reps;
+    r->budget = budget_s;
+}
+
+GFIO_FN int gfio_reps_more(const gfio_reps *r) {
+    return r->n < r->min_reps || (r->n < r->max_reps && r->spent < r->budget);
+}
+
+/* One sample: total seconds of `calls` calls (the sample stores the time per call). */
+GFIO_FN void gfio_reps_add_n(gfio_reps *r, double total_s, long calls) {
+    if (r->n >= GFIO_REPS_MAX) return;
+    r->t[r->n++] = total_s / (double)(calls > 0 ? calls : 1);
+    r->spent += total_s;
+}
+GFIO_FN void gfio_reps_add(gfio_reps *r, double seconds) { gfio_reps_add_n(r, seconds, 1); }
+
+/* Median seconds per call of the samples so far (0 when none); the samples keep their order. */
+GFIO_FN double gfio_reps_median(const gfio_reps *r) {
+    double v[GFIO_REPS_MAX];
+    if (r->n <= 0) return 0.0;
+    memcpy(v, r->t, sizeof(double) * (size_t)r->n);
+    return gfio_median(v, r->n);
+}
+
+/* Median processor seconds per call of fn(user) (fn returns 0 on success; -1 here when a call
+   fails). Calls are batched so that one sample lasts >= min_sample_s (clock resolution and
+   noise of tiny runs): the batch doubles from 1 until it does; that calibration counts as the
+   first sample only when one call already lasts long enough. */
+GFIO_FN double gfio_time_calls(int (*fn)(void *user), void *user, double min_sample_s,
+                               gfio_reps *r) {
+    long batch = 1, k;
+    for (;;) {
+        double t0 = gfio_cpu_seconds(), dt;
+        for (k = 0; k < batch; k++)
+            if (fn(user)) return -1.0;
+        dt = gfio_cpu_seconds() - t0;
+        if (dt >= min_sample_s && batch == 1) gfio_reps_add(r, dt);
+        if (dt >= min_sample_s || batch >= (1L << 20)) break;
+        batch *= 2;
+    }
+    while (gfio_reps_more(r)) {
+        double t0 = gfio_cpu_seconds();
+        for (k = 0; k < batch; k++)
+            if (fn(user)) return -1.0;
+        gfio_reps_add_n(r, gfio_cpu_seconds() - t0, batch);
+    }
+    return gfio_reps_median(r);
+}
+
+/* --flag without a value (a switch): 1 and *out = 1 when argv[i] is it, else 0. */
+GFIO_FN int gfio_arg_flag(char **argv, int i, const char *flag, int *out) {
+    if (!gfio_is(argv[i], flag)) return 0;
+    *out = 1;
+    return 1;
+}
+
+/* The end of an argument loop when no flag matched argv[i]: --help/-h prints `usage` to stdout
+   and gives exit status 0; anything else is an error on stderr, exit status 2. */
+GFIO_FN int gfio_arg_other(const char *arg, const char *usage) {
+    if (gfio_is(arg, "--help") || gfio_is(arg, "-h")) {
+        fputs(usage, stdout);
+        return 0;
+    }
+    fprintf(stderr, "error: unknown argument '%s' (see --help)\n", arg);
+    return 2;
+}
+
 #endif /* GF_IO_H */
