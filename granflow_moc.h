@@ -634,7 +634,13 @@ typedef struct gf_moc_trans_scene {
     gf_real x_t, h_bin, k_janssen, phi_wb;
     int shear, regions;
     gf_real corner_tol;
+    /* the tracked corner discontinuity (as gf_moc_disc_scene; zero = default) */
+    int outputs;            /* GF_MOC_TRANS_OUT_VELOCITY */
+    int max_rows, max_strips;
+    gf_real step_ratio, corner_size, disc_tol;
 } gf_moc_trans_scene;
+
+#define GF_MOC_TRANS_OUT_VELOCITY 2 /* velocity, continuous across the discontinuities (sec. 4.8.2) */
 
 GFDEF gf_moc_trans_scene gf_moc_trans_scene_defaults(void);
 
@@ -649,8 +655,10 @@ typedef struct gf_moc_trans {
     int n_axis;
     gf_real corner_psi_minus, corner_eta; /* psi- at L_N; eta of the (untracked) corner disc. */
     int corner_compatible;
-    gf_moc below;             /* the plain march from beta-line N (have_below) */
+    gf_moc below;             /* the plain march from beta-line N (have_below: compatible corner) */
     int have_below;
+    gf_moc_disc track;        /* the corner discontinuity and its reflections (have_track) */
+    int have_track;
     gf_real max_rel_traction, max_yield;
     long iterations;
     int fail_a, fail_b;
@@ -664,8 +672,13 @@ GFDEF size_t gf_moc_trans_index(int n, int a, int b);
    through gf_moc_trans_create; here the scene is used as given). */
 GFDEF gf_status gf_moc_trans_plane_point(const gf_moc_trans_scene *scene, gf_real y,
                                          gf_moc_disc_node *out, char *why);
+GFDEF gf_status gf_moc_trans_workspace_size(const gf_moc_trans_scene *scene, size_t *bytes);
+GFDEF gf_status gf_moc_trans_init(const gf_moc_trans_scene *scene, void *buf, size_t bytes, gf_moc_trans *t);
 GFDEF gf_status gf_moc_trans_create(const gf_moc_trans_scene *scene, const gf_allocator *alloc,
                                     gf_moc_trans *t);
+/* 1 when (x, y) lies on the "+" (plane) side of the corner discontinuity L_N..E, where the Cauchy
+   field cauchy[] is the solution (always 1 without a tracked corner). */
+GFDEF int gf_moc_trans_above_corner(const gf_moc_trans *t, gf_real x, gf_real y);
 GFDEF void gf_moc_trans_destroy(gf_moc_trans *t);
 
 /* END SECTION: TRANSITION SCENE declarations */
@@ -2101,6 +2114,10 @@ GFDEF void gf_moc_disc_tractions(gf_real p, gf_real psi, gf_real phi, gf_real et
    the plain march's numbering), kind 1 = strip (rows of n+1 nodes). Cells of band i (rows i and
    i+1): the triangle (i,0),(i,1),(i+1,0); the characteristic quadrilaterals (i,c),(i,c+1),
    (i+1,c),(i+1,c-1); in a strip the triangle (i,L-1),(i+1,L-2),(i+1,L-1) at the boundary.
+   kind 2 = the Cauchy mesh of the transition scene (row i = beta-line b = i, 2i+1 nodes, node c
+   = alpha-line a = c - i, offset i*i + c): band i has the axis triangle (i,0),(i+1,1),(i+1,0),
+   the quadrilaterals (i,c-1),(i,c),(i+1,c+1),(i+1,c) for c = 1..2i and the plane triangle
+   (i,2i),(i+1,2i+2),(i+1,2i+1).
    ------------------------------------------------------------------------------------------ */
 typedef struct gf__disc_field {
     const gf_moc_node *nd;
@@ -2109,13 +2126,16 @@ typedef struct gf__disc_field {
     int hb, hc; /* hint: band and cell of the last hit */
 } gf__disc_field;
 
-GF__PRIVATE int gf__disc_len(const gf__disc_field *f, int i) { return f->kind ? f->n + 1 : f->n + 1 - i; }
+GF__PRIVATE int gf__disc_len(const gf__disc_field *f, int i) {
+    return f->kind == 2 ? 2 * i + 1 : (f->kind ? f->n + 1 : f->n + 1 - i);
+}
 GF__PRIVATE const gf_moc_node *gf__disc_at(const gf__disc_field *f, int i, int c) {
-    size_t o = f->kind ? (size_t)i * (size_t)(f->n + 1) : gf__moc_off(f->n, i);
+    size_t o = f->kind == 2 ? (size_t)i * (size_t)i : (f->kind ? (size_t)i * (size_t)(f->n + 1) : gf__moc_off(f->n, i));
     return &f->nd[o + (size_t)c];
 }
 GF__PRIVATE int gf__disc_ncell(const gf__disc_field *f, int i) {
     int L0 = gf__disc_len(f, i), L1 = gf__disc_len(f, i + 1), nq = L0 - 2 < L1 - 1 ? L0 - 2 : L1 - 1;
+    if (f->kind == 2) return 2 * i + 2;
     if (L0 < 2 || L1 < 1) return 0;
     if (nq < 0) nq = 0;
     return 1 + nq + (L1 == L0 ? 1 : 0);
@@ -2124,6 +2144,18 @@ GF__PRIVATE int gf__disc_ncell(const gf__disc_field *f, int i) {
 GF__PRIVATE void gf__disc_cell(const gf__disc_field *f, int i, int c, const gf_moc_node *v[4]) {
     int L0 = gf__disc_len(f, i), L1 = gf__disc_len(f, i + 1), nq = L0 - 2 < L1 - 1 ? L0 - 2 : L1 - 1;
     if (nq < 0) nq = 0;
+    if (f->kind == 2) { /* the Cauchy mesh: axis triangle, quadrilaterals, plane triangle */
+        if (c == 0) {
+            v[0] = gf__disc_at(f, i, 0); v[1] = gf__disc_at(f, i + 1, 1); v[2] = gf__disc_at(f, i + 1, 0); v[3] = NULL;
+        } else if (c <= 2 * i) {
+            v[0] = gf__disc_at(f, i, c - 1); v[1] = gf__disc_at(f, i, c);
+            v[2] = gf__disc_at(f, i + 1, c + 1); v[3] = gf__disc_at(f, i + 1, c);
+        } else {
+            v[0] = gf__disc_at(f, i, 2 * i); v[1] = gf__disc_at(f, i + 1, 2 * i + 2); v[2] = gf__disc_at(f, i + 1, 2 * i + 1);
+            v[3] = NULL;
+        }
+        return;
+    }
     if (c == 0) {
         v[0] = gf__disc_at(f, i, 0); v[1] = gf__disc_at(f, i, 1); v[2] = gf__disc_at(f, i + 1, 0); v[3] = NULL;
     } else if (c <= nq) {
@@ -3022,6 +3054,88 @@ GFDEF gf_status gf_moc_disc_top_curve(const gf_moc_disc_scene *scene, gf_real *x
     return st;
 }
 
+/* The strips from a first corner on (shared by the switch scene after A and the transition scene
+   after its wall corner L_N): strip after strip, each discontinuity reflected at the boundary it
+   meets, the strip becoming the next one's "+" field, until a reflection at r < r_out (or
+   max_strips). run->d->psi_w, scene.max_strips, base.n, base.r_out are used; (cvx, cvy) is the
+   corner's Cartesian velocity (continuous, sec. 4.8.2) for the profile entries. */
+GF__PRIVATE gf_status gf__disc_reflections(gf__disc_run *run, gf__disc_field *plus, int type, gf__disc_state *cs0,
+                                           gf_real zeta, gf_real zoff, gf_real rc, gf_real cvx, gf_real cvy) {
+    gf_moc_disc *d = run->d;
+    const gf_moc_disc_scene *s = &d->scene;
+    const gf__moc_k *k = run->k;
+    gf_real psi_w = d->psi_w;
+    gf__disc_state cs = *cs0, hit;
+    gf_status st;
+    int si;
+    memset(&hit, 0, sizeof hit);
+    for (si = 0; si < s->max_strips; si++) {
+        gf_moc_disc_strip *sp = &d->strips[si];
+        gf_moc_node *nodes = run->pool + run->pool_used, cm;
+        gf_moc_disc_node *co = &d->corner[d->n_corners++];
+        int rows = 0, wall_next;
+        gf_real x_cut;
+        co->x = cs.x; co->y = cs.y; co->eta = cs.eta; co->p_plus = cs.pp; co->psi_plus = cs.psip;
+        co->p_minus = cs.pm; co->psi_minus = cs.psim; co->type = type; co->strip = si; co->iterations = 0;
+        st = gf__disc_add(run, &cs, type, si, 0);
+        if (st != GF_OK) return gf__disc_fail(run, st, si, 0, "discontinuity output full");
+        cm = gf__disc_mk(cs.x, cs.y, cs.pm, cs.psim);
+        if (run->velocity) gf__disc_vab(k, cm.psi, cvx, cvy, &cm.v_alpha, &cm.v_beta);
+        gf__disc_prof(run, type == GF_MOC_DISC_BETA, -GF_R(1.0), &cm);
+        sp->type = type;
+        sp->cols = s->base.n + 1;
+        sp->first = run->pool_used;
+        sp->disc0 = d->n_disc - 1;
+        st = gf__disc_strip(run, si, type, &cs, zeta, zoff, rc, plus, nodes, &hit, &rows);
+        if (st != GF_OK) return st;
+        sp->rows = rows;
+        sp->ndisc = d->n_disc - sp->disc0;
+        d->n_strips = si + 1;
+        run->pool_used += (size_t)rows * (size_t)(s->base.n + 1);
+        d->strip_nodes = run->pool;
+        d->n_strip_nodes = run->pool_used;
+        /* the new corner on the other boundary */
+        wall_next = (type == GF_MOC_DISC_ALPHA);
+        x_cut = hit.x;
+        {
+            gf_moc_node hp = gf__disc_mk(hit.x, hit.y, hit.pp, wall_next ? psi_w : GF_R(0.0));
+            hp.psi = hit.psip;
+            if (run->velocity) {
+                gf_real p_, ps_;
+                if (gf__disc_locate(plus, hit.x, GF_FABS(hit.y), &p_, &ps_, &cvx, &cvy) != GF_OK) cvx = cvy = GF_R(0.0);
+                gf__disc_vab(k, hp.psi, cvx, cvy, &hp.v_alpha, &hp.v_beta);
+            }
+            gf__disc_prof(run, wall_next, x_cut, &hp);
+        }
+        rc = GF_SQRT(hit.x * hit.x + hit.y * hit.y);
+        /* next strip: the "+" field is this strip; the corner's "+" state its "-" state */
+        plus->nd = nodes;
+        plus->eps = k->eps;
+        plus->kind = 1;
+        plus->n = s->base.n;
+        plus->rows = rows;
+        plus->hb = rows - 2;
+        plus->hc = 0;
+        type = wall_next ? GF_MOC_DISC_BETA : GF_MOC_DISC_ALPHA;
+        st = gf__disc_corner(k, type, hit.x, hit.y, hit.pm, hit.psim, wall_next ? psi_w : GF_R(0.0), &cs, &zeta, &zoff, d->why);
+        if (st != GF_OK) return st;
+        if (rc < s->base.r_out || si + 1 == s->max_strips) { /* the last reflection: record and stop */
+            gf_moc_node m2 = gf__disc_mk(cs.x, cs.y, cs.pm, cs.psim);
+            gf_moc_disc_node *c2 = &d->corner[d->n_corners++];
+            if (run->velocity) gf__disc_vab(k, m2.psi, cvx, cvy, &m2.v_alpha, &m2.v_beta);
+            c2->x = cs.x; c2->y = cs.y; c2->eta = cs.eta; c2->p_plus = cs.pp; c2->psi_plus = cs.psip;
+            c2->p_minus = cs.pm; c2->psi_minus = cs.psim; c2->type = type; c2->strip = si + 1; c2->iterations = 0;
+            gf__disc_prof(run, wall_next, -GF_R(1.0), &m2);
+            if (rc >= s->base.r_out) {
+                gf__why(d->why, "max_strips = %d reached above r_out", s->max_strips);
+                return gf__disc_fail(run, GF_ENOCONV, si, rows, "max_strips reached");
+            }
+            break;
+        }
+    }
+    return GF_OK;
+}
+
 GFDEF gf_status gf_moc_disc_init(const gf_moc_disc_scene *scene, void *buf, size_t bytes, gf_moc_disc *d) {
     gf_moc_disc_scene s;
     gf__disc_layout L;
@@ -3033,13 +3147,12 @@ GFDEF gf_status gf_moc_disc_init(const gf_moc_disc_scene *scene, void *buf, size
     unsigned char *base;
     gf_real psi_w = GF_R(0.0), chord = GF_R(0.0), cvx = GF_R(0.0), cvy = GF_R(0.0);
     gf__disc_field plus;
-    gf__disc_state cs, hit;
-    int si, i, type;
+    gf__disc_state cs;
+    int i, type;
     gf_status st;
     if (!d) return GF_EINVAL;
     memset(d, 0, sizeof *d);
     memset(&cs, 0, sizeof cs);
-    memset(&hit, 0, sizeof hit);
     d->fail_strip = d->fail_row = -1;
     if (!scene) {
         gf__why(d->why, "scene is NULL");
@@ -3164,70 +3277,8 @@ GFDEF gf_status gf_moc_disc_init(const gf_moc_disc_scene *scene, void *buf, size
             gf__disc_vab(&k, a.psi, cvx, cvy, &a.v_alpha, &a.v_beta);
         }
         gf__disc_prof(&run, 0, -GF_R(1.0), &a);
-        for (si = 0; si < s.max_strips; si++) {
-            gf_moc_disc_strip *sp = &d->strips[si];
-            gf_moc_node *nodes = run.pool + run.pool_used, cm;
-            gf_moc_disc_node *co = &d->corner[d->n_corners++];
-            int rows = 0, wall_next;
-            gf_real x_cut;
-            co->x = cs.x; co->y = cs.y; co->eta = cs.eta; co->p_plus = cs.pp; co->psi_plus = cs.psip;
-            co->p_minus = cs.pm; co->psi_minus = cs.psim; co->type = type; co->strip = si; co->iterations = 0;
-            st = gf__disc_add(&run, &cs, type, si, 0);
-            if (st != GF_OK) return gf__disc_fail(&run, st, si, 0, "discontinuity output full");
-            cm = gf__disc_mk(cs.x, cs.y, cs.pm, cs.psim);
-            if (run.velocity) gf__disc_vab(&k, cm.psi, cvx, cvy, &cm.v_alpha, &cm.v_beta);
-            gf__disc_prof(&run, type == GF_MOC_DISC_BETA, -GF_R(1.0), &cm);
-            sp->type = type;
-            sp->cols = s.base.n + 1;
-            sp->first = run.pool_used;
-            sp->disc0 = d->n_disc - 1;
-            st = gf__disc_strip(&run, si, type, &cs, zeta, zoff, rc, &plus, nodes, &hit, &rows);
-            if (st != GF_OK) return st;
-            sp->rows = rows;
-            sp->ndisc = d->n_disc - sp->disc0;
-            d->n_strips = si + 1;
-            run.pool_used += (size_t)rows * (size_t)(s.base.n + 1);
-            d->strip_nodes = run.pool;
-            d->n_strip_nodes = run.pool_used;
-            /* the new corner on the other boundary */
-            wall_next = (type == GF_MOC_DISC_ALPHA);
-            x_cut = hit.x;
-            {
-                gf_moc_node hp = gf__disc_mk(hit.x, hit.y, hit.pp, wall_next ? psi_w : GF_R(0.0));
-                hp.psi = hit.psip;
-                if (run.velocity) {
-                    gf_real p_, ps_;
-                    if (gf__disc_locate(&plus, hit.x, GF_FABS(hit.y), &p_, &ps_, &cvx, &cvy) != GF_OK) cvx = cvy = GF_R(0.0);
-                    gf__disc_vab(&k, hp.psi, cvx, cvy, &hp.v_alpha, &hp.v_beta);
-                }
-                gf__disc_prof(&run, wall_next, x_cut, &hp);
-            }
-            rc = GF_SQRT(hit.x * hit.x + hit.y * hit.y);
-            /* next strip: the "+" field is this strip; the corner's "+" state its "-" state */
-            plus.nd = nodes;
-            plus.eps = k.eps;
-            plus.kind = 1;
-            plus.n = s.base.n;
-            plus.rows = rows;
-            plus.hb = rows - 2;
-            plus.hc = 0;
-            type = wall_next ? GF_MOC_DISC_BETA : GF_MOC_DISC_ALPHA;
-            st = gf__disc_corner(&k, type, hit.x, hit.y, hit.pm, hit.psim, wall_next ? psi_w : GF_R(0.0), &cs, &zeta, &zoff, d->why);
-            if (st != GF_OK) return st;
-            if (rc < s.base.r_out || si + 1 == s.max_strips) { /* the last reflection: record and stop */
-                gf_moc_node m2 = gf__disc_mk(cs.x, cs.y, cs.pm, cs.psim);
-                if (run.velocity) gf__disc_vab(&k, m2.psi, cvx, cvy, &m2.v_alpha, &m2.v_beta);
-                gf_moc_disc_node *c2 = &d->corner[d->n_corners++];
-                c2->x = cs.x; c2->y = cs.y; c2->eta = cs.eta; c2->p_plus = cs.pp; c2->psi_plus = cs.psip;
-                c2->p_minus = cs.pm; c2->psi_minus = cs.psim; c2->type = type; c2->strip = si + 1; c2->iterations = 0;
-                gf__disc_prof(&run, wall_next, -GF_R(1.0), &m2);
-                if (rc >= s.base.r_out) {
-                    gf__why(d->why, "max_strips = %d reached above r_out", s.max_strips);
-                    return gf__disc_fail(&run, GF_ENOCONV, si, rows, "max_strips reached");
-                }
-                break;
-            }
-        }
+        st = gf__disc_reflections(&run, &plus, type, &cs, zeta, zoff, rc, cvx, cvy);
+        if (st != GF_OK) return st;
     }
     if (!(s.outputs & GF_MOC_DISC_OUT_MESH)) {
         d->mesh = NULL;
@@ -3355,6 +3406,19 @@ GFDEF gf_status gf_moc_trans_plane_point(const gf_moc_trans_scene *s, gf_real y,
     return GF_OK;
 }
 
+GF__PRIVATE void gf__trans_defaults(gf_moc_trans_scene *s) {
+    if (s->base.n == 0) s->base.n = 40;
+    if (s->x_t == GF_R(0.0)) s->x_t = s->base.r_top;
+    if (s->regions == 0) s->regions = 2;
+    if (s->corner_tol == GF_R(0.0)) s->corner_tol = GF_R(1e-9);
+    gf__moc_apply_defaults(&s->base);
+    if (s->max_rows == 0) s->max_rows = 16 * s->base.n + 64;
+    if (s->max_strips == 0) s->max_strips = 64;
+    if (s->step_ratio == GF_R(0.0)) s->step_ratio = GF_R(1.0);
+    if (s->corner_size == GF_R(0.0)) s->corner_size = GF_R(0.1) / ((gf_real)s->base.n * (gf_real)s->base.n);
+    if (s->disc_tol == GF_R(0.0)) s->disc_tol = GF__DISC_TOL;
+}
+
 GF__PRIVATE gf_status gf__trans_validate(const gf_moc_trans_scene *s, char *why) {
     gf_moc_scene b = s->base;
     gf_status st;
@@ -3365,8 +3429,8 @@ GF__PRIVATE gf_status gf__trans_validate(const gf_moc_trans_scene *s, char *why)
     b.regions = 1;
     st = gf__moc_validate(&b, why);
     if (st != GF_OK) return st;
-    if (b.n > 20000) {
-        gf__why(why, "n = %d must be <= 20000 (the Cauchy mesh has (n+1)^2 nodes)", b.n);
+    if (b.n < 2 || b.n > 20000) {
+        gf__why(why, "n = %d must be in [2, 20000] (the Cauchy mesh has (n+1)^2 nodes)", b.n);
         return GF_EINVAL;
     }
     if (gf__moc_bad(s->x_t) || !(s->x_t > GF_R(0.0))) {
@@ -3397,6 +3461,17 @@ GF__PRIVATE gf_status gf__trans_validate(const gf_moc_trans_scene *s, char *why)
         gf__why(why, "corner_tol = %g must be in (0, 0.1]", (double)s->corner_tol);
         return GF_EINVAL;
     }
+    if ((s->outputs & ~GF_MOC_TRANS_OUT_VELOCITY) != 0 || s->max_rows < 4 || s->max_rows > 10000000 ||
+        s->max_strips < 1 || s->max_strips > 10000) {
+        gf__why(why, "outputs %d, max_rows %d or max_strips %d out of range", s->outputs, s->max_rows, s->max_strips);
+        return GF_EINVAL;
+    }
+    if (!GF_ISFINITE(s->step_ratio) || !(s->step_ratio > GF_R(0.0)) || s->step_ratio > GF_R(100.0) ||
+        !GF_ISFINITE(s->corner_size) || !(s->corner_size > GF_R(0.0)) || s->corner_size > GF_R(1e-2) ||
+        !GF_ISFINITE(s->disc_tol) || !(s->disc_tol > GF_R(0.0)) || s->disc_tol > GF_R(1e-3)) {
+        gf__why(why, "step_ratio, corner_size or disc_tol out of range");
+        return GF_EINVAL;
+    }
     return GF_OK;
 }
 
@@ -3405,38 +3480,257 @@ GF__PRIVATE void gf__trans_out(const gf__moc_wn *w, gf_moc_node *o) {
     o->y = w->y;
     o->p = w->p;
     o->psi = w->psi;
-    o->v_alpha = o->v_beta = GF_R(0.0);
+    o->v_alpha = w->va;
+    o->v_beta = w->vb;
 }
 
 /* Jump and yield checks from the Cartesian components of both sides (independent of the
-   closed form): traction (4.75) mismatch relative to |sigma_nn|, |f|/p (2.7). */
+   closed forms and of gf_moc_disc_tractions): the traction vector sigma n on the plane of normal
+   n = (cos eta, sin eta), its normal and tangential parts (4.75), mismatch relative to
+   max |sigma_nn|; |f|/p (2.7) on both sides. */
 GF__PRIVATE void gf__trans_check(const gf_moc_disc_node *o, gf_real phi, gf_real *trac, gf_real *yield) {
-    gf_real sp = GF_SIN(phi), ps[2], pp[2], sxx[2], syy[2], sxy[2], f;
+    gf_real sp = GF_SIN(phi), ps[2], pp[2], snn[2], snt[2], f, nx = GF_COS(o->eta), ny = GF_SIN(o->eta);
     int i;
     ps[0] = o->psi_plus; pp[0] = o->p_plus;
     ps[1] = o->psi_minus; pp[1] = o->p_minus;
     for (i = 0; i < 2; i++) {
-        sxx[i] = -pp[i] + pp[i] * sp * GF_COS(GF_R(2.0) * ps[i]);
-        syy[i] = -pp[i] - pp[i] * sp * GF_COS(GF_R(2.0) * ps[i]);
-        sxy[i] = pp[i] * sp * GF_SIN(GF_R(2.0) * ps[i]);
-        f = GF_SQRT(GF_R(0.25) * (sxx[i] - syy[i]) * (sxx[i] - syy[i]) + sxy[i] * sxy[i])
-            + GF_R(0.5) * (sxx[i] + syy[i]) * sp; /* q - p sin phi */
+        gf_real sxx = -pp[i] + pp[i] * sp * GF_COS(GF_R(2.0) * ps[i]);
+        gf_real syy = -pp[i] - pp[i] * sp * GF_COS(GF_R(2.0) * ps[i]);
+        gf_real sxy = pp[i] * sp * GF_SIN(GF_R(2.0) * ps[i]);
+        gf_real tx = sxx * nx + sxy * ny, ty = sxy * nx + syy * ny;
+        snn[i] = tx * nx + ty * ny;
+        snt[i] = -tx * ny + ty * nx;
+        f = GF_SQRT(GF_R(0.25) * (sxx - syy) * (sxx - syy) + sxy * sxy) + GF_R(0.5) * (sxx + syy) * sp; /* q - p sin phi */
         f = GF_FABS(f) / pp[i];
         if (f > *yield) *yield = f;
     }
-    f = gf__moc_max(GF_FABS(sxx[0] - sxx[1]), GF_FABS(sxy[0] - sxy[1])) / GF_FABS(sxx[0]);
+    f = gf__moc_max(GF_FABS(snn[0] - snn[1]), GF_FABS(snt[0] - snt[1])) /
+        gf__moc_max(GF_FABS(snn[0]), GF_FABS(snn[1]));
     if (f > *trac) *trac = f;
 }
 
-GFDEF gf_status gf_moc_trans_create(const gf_moc_trans_scene *scene, const gf_allocator *alloc,
-                                    gf_moc_trans *t) {
+/* The workspace: plane, Cauchy working and output nodes, axis, beta-line N; then either the
+   plain march below (compatible corner) or the tracker's strips, discontinuity nodes, corners,
+   profiles (as gf__disc_plan sizes them). */
+typedef struct gf__trans_layout {
+    size_t plane, w, cauchy, axis, curve, below, pool, disc, corner, wall, taxis, strips, arc, total;
+    size_t below_bytes, pool_nodes;
+    int cap_disc, cap_prof, tracked;
+} gf__trans_layout;
+
+/* the plain-march scene below beta-line N (compatible corner) on the curve arrays */
+GF__PRIVATE gf_moc_scene gf__trans_below_scene(const gf_moc_trans_scene *s, const gf_real *cx, const gf_real *cy,
+                                               const gf_real *cp, const gf_real *cs) {
+    gf_moc_scene m = s->base;
+    m.n = 2 * s->base.n;
+    m.regions = s->regions;
+    m.outputs = GF_MOC_OUT_WALL | GF_MOC_OUT_AXIS;
+    m.richardson = 0;
+    m.start = GF_MOC_START_TOP;
+    m.init_x = cx; m.init_y = cy; m.init_p = cp; m.init_psi = cs;
+    m.init_va = m.init_vb = NULL;
+    return m;
+}
+
+GF__PRIVATE gf_status gf__trans_plan(const gf_moc_trans_scene *s, gf__trans_layout *L, char *why) {
+    size_t at = 0, n1 = (size_t)s->base.n + 1, nn = n1 * n1, rows;
+    gf_moc_disc_node o;
+    gf_real b = s->x_t * GF_TAN(s->base.theta_w);
+    gf_status st;
+    char w2[128];
+    memset(L, 0, sizeof *L);
+    /* which path: the corner's passive psi against psi_w (a plane failure is reported by init) */
+    L->tracked = gf_moc_trans_plane_point(s, b, &o, w2) == GF_OK &&
+                 !(GF_FABS(o.psi_minus - gf__trans_psi_w(&s->base)) <= s->corner_tol);
+    if (!gf__moc_add(&at, n1, sizeof(gf_moc_disc_node), &L->plane)) goto overflow;
+    if (!gf__moc_add(&at, nn, sizeof(gf__moc_wn), &L->w)) goto overflow;
+    if (!gf__moc_add(&at, nn, sizeof(gf_moc_node), &L->cauchy)) goto overflow;
+    if (!gf__moc_add(&at, n1, sizeof(gf_moc_node), &L->axis)) goto overflow;
+    if (!gf__moc_add(&at, 8 * n1, sizeof(gf_real), &L->curve)) goto overflow;
+    if (!L->tracked) {
+        gf_real dummy[1];
+        gf_moc_scene m;
+        dummy[0] = GF_R(0.0);
+        m = gf__trans_below_scene(s, dummy, dummy, dummy, dummy); /* only the presence is read */
+        st = gf_moc_workspace_size(&m, &L->below_bytes);
+        if (st != GF_OK) {
+            gf__why(why, "the march below beta-line N: %s", gf_status_string(st));
+            return st;
+        }
+        if (!gf__moc_add(&at, L->below_bytes, 1, &L->below)) goto overflow;
+    } else {
+        /* as gf__disc_plan: 3 n + 64 rows per strip on average for ceil(max_strips / 4) + 8
+           strips, at least two full strips */
+        rows = (size_t)((s->max_strips + 3) / 4 + 8) * (3 * (size_t)s->base.n + 64);
+        if (rows < 2 * (size_t)s->max_rows) rows = 2 * (size_t)s->max_rows;
+        if (rows > 2000000000u || !gf_size_mul(rows, n1, &L->pool_nodes)) goto overflow;
+        L->cap_disc = (int)rows + 2 * s->max_strips + 4;
+        L->cap_prof = (int)rows + 2 * (int)n1 + 4 * s->max_strips + 8; /* + the Cauchy axis */
+        if (!gf__moc_add(&at, L->pool_nodes, sizeof(gf_moc_node), &L->pool)) goto overflow;
+        if (!gf__moc_add(&at, (size_t)L->cap_disc, sizeof(gf_moc_disc_node), &L->disc)) goto overflow;
+        if (!gf__moc_add(&at, (size_t)s->max_strips + 2, sizeof(gf_moc_disc_node), &L->corner)) goto overflow;
+        if (!gf__moc_add(&at, (size_t)L->cap_prof, sizeof(gf_moc_node), &L->wall)) goto overflow;
+        if (!gf__moc_add(&at, (size_t)L->cap_prof, sizeof(gf_moc_node), &L->taxis)) goto overflow;
+        if (!gf__moc_add(&at, (size_t)s->max_strips + 1, sizeof(gf_moc_disc_strip), &L->strips)) goto overflow;
+        if (!gf__moc_add(&at, n1, sizeof(gf_real), &L->arc)) goto overflow;
+    }
+    if (!gf_size_add(at, 32, &at)) goto overflow;
+    L->total = at;
+    return GF_OK;
+overflow:
+    gf__why(why, "workspace size overflows (n = %d)", s->base.n);
+    return GF_EINVAL;
+}
+
+GFDEF gf_status gf_moc_trans_workspace_size(const gf_moc_trans_scene *scene, size_t *bytes) {
     gf_moc_trans_scene s;
-    gf__moc_k k;
+    gf__trans_layout L;
+    char why[128];
+    gf_status st;
+    if (!scene || !bytes) return GF_EINVAL;
+    s = *scene;
+    gf__trans_defaults(&s);
+    st = gf__trans_validate(&s, why);
+    if (st == GF_OK) st = gf__trans_plan(&s, &L, why);
+    if (st == GF_OK) *bytes = L.total;
+    return st;
+}
+
+/* The Cauchy march: triangle of determinacy plus the axis region, beta-line by beta-line
+   (manual: BELOW). With velocity, (4.59)-(4.65) first order as in the strips. */
+GF__PRIVATE gf_status gf__trans_cauchy(gf_moc_trans *t, const gf__moc_k *k, gf__moc_wn *w, int velocity) {
+    const gf_moc_trans_scene *s = &t->scene;
     gf__moc_region rg;
+    gf__moc_k kv = *k;
+    int n = t->n, a, b, it;
+    gf_status st = GF_OK;
+    kv.vscheme = GF_MOC_VEL_THESIS;
+    memset(&rg, 0, sizeof rg);
+    rg.wall = 0; rg.f_alpha = 0; rg.theta_b = GF_R(0.0); rg.psi_b = GF_R(0.0);
+    for (b = 0; b <= n; b++) {
+        gf__moc_wn *L = &w[gf_moc_trans_index(n, b, b)];
+        L->x = s->x_t;
+        L->y = t->plane[b].y;
+        L->p = t->plane[b].p_minus;
+        L->psi = t->plane[b].psi_minus;
+        if (velocity) /* the bin's plug flow, unit speed downward: v = (-1, 0), continuous across the plane */
+            gf__disc_vab(k, L->psi, -GF_R(1.0), GF_R(0.0), &L->va, &L->vb);
+        for (a = b - 1; a >= -b; a--) {
+            gf__moc_wn *R = &w[gf_moc_trans_index(n, a, b)];
+            if (a == -b) { /* axis node along beta from (-b+1, b) */
+                const gf__moc_wn *A = &w[gf_moc_trans_index(n, a + 1, b)];
+                st = gf__moc_boundary_node(k, &rg, A, R);
+                if (st == GF_OK && velocity) st = gf__moc_vel_boundary(&kv, &rg, A, R, R->sf, GF_R(0.0), GF_R(0.0));
+            } else {
+                const gf__moc_wn *S = a + 1 <= b - 1 ? &w[gf_moc_trans_index(n, a + 1, b - 1)] : NULL;
+                const gf__moc_wn *P = &w[gf_moc_trans_index(n, a, b - 1)], *Q = &w[gf_moc_trans_index(n, a + 1, b)];
+                st = gf__moc_interior_node(k, P, Q, S, R, &it);
+                t->iterations += it;
+                if (st == GF_OK && velocity) st = gf__moc_vel_interior(&kv, P, Q, R, R->sf, R->so, 0, 0, 0, 0);
+            }
+            if (st == GF_OK && a > -b && R->y < GF_R(-1e-12) * s->x_t) {
+                /* the node fell across the axis: two beta-lines of the plane data crossed */
+                gf__why(t->why, "Cauchy march: node (a %d, b %d) at y = %g < 0: beta-lines cross (a "
+                        "discontinuity forms below the plane, not tracked)", a, b, (double)R->y);
+                t->fail_a = a; t->fail_b = b;
+                return GF_EMESH;
+            }
+            if (st == GF_OK && (!(R->p > GF_R(0.0)) || R->x < GF_R(0.0) ||
+                                R->y > R->x * k->stw / k->ctw * (GF_R(1.0) + GF_R(1e-9)) || R->x > s->x_t))
+                st = GF_EDOMAIN;
+            if (st != GF_OK) {
+                gf__why(t->why, "Cauchy march: node (a %d, b %d) at (%g, %g), p %g: %s", a, b, (double)R->x,
+                        (double)R->y, (double)R->p, gf_status_name(st));
+                t->fail_a = a; t->fail_b = b;
+                return st;
+            }
+        }
+    }
+    return GF_OK;
+}
+
+/* The corner discontinuity from L_N and its reflections (manual: THE WALL CORNER L_N): the
+   Cauchy mesh is the "+" field of the beta-type discontinuity (4.94) that leaves L_N with the
+   wall state psi_w on its "-" side; from there on the switch scene's strips (gf__disc_reflections). */
+GF__PRIVATE gf_status gf__trans_track(gf_moc_trans *t, const gf__moc_k *k, unsigned char *base,
+                                      const gf__trans_layout *L) {
+    const gf_moc_trans_scene *s = &t->scene;
+    gf_moc_disc *d = &t->track;
+    gf__disc_run run;
+    gf__disc_field plus;
+    gf__disc_state cs;
+    gf_moc_node a;
+    gf_real zeta = GF_R(0.0), zoff = GF_R(0.0), rc, cvx = -GF_R(1.0), cvy = GF_R(0.0);
+    int n = t->n, b;
+    gf_status st;
+    memset(d, 0, sizeof *d);
+    memset(&cs, 0, sizeof cs);
+    d->fail_strip = d->fail_row = -1;
+    d->scene.base = s->base;
+    d->scene.scene = GF_MOC_DISC_TRANSITION;
+    d->scene.outputs = (s->outputs & GF_MOC_TRANS_OUT_VELOCITY) ? GF_MOC_DISC_OUT_VELOCITY : 0;
+    d->scene.max_rows = s->max_rows;
+    d->scene.max_strips = s->max_strips;
+    d->scene.step_ratio = s->step_ratio;
+    d->scene.corner_size = s->corner_size;
+    d->scene.disc_tol = s->disc_tol;
+    d->n = n;
+    d->psi_w = t->psi_w;
+    d->disc = (gf_moc_disc_node *)(void *)(base + L->disc);
+    d->corner = (gf_moc_disc_node *)(void *)(base + L->corner);
+    d->wall = (gf_moc_node *)(void *)(base + L->wall);
+    d->axis = (gf_moc_node *)(void *)(base + L->taxis);
+    d->strips = (gf_moc_disc_strip *)(void *)(base + L->strips);
+    memset(&plus, 0, sizeof plus);
+    plus.nd = t->cauchy;
+    plus.eps = k->eps;
+    plus.kind = 2;
+    plus.n = n;
+    plus.rows = n + 1;
+    plus.hb = n - 1;
+    plus.hc = 2 * n - 1;
+    memset(&run, 0, sizeof run);
+    run.d = d;
+    run.k = k;
+    run.n = n;
+    run.max_rows = s->max_rows;
+    run.max_strips = s->max_strips;
+    run.pool = (gf_moc_node *)(void *)(base + L->pool);
+    run.pool_cap = L->pool_nodes;
+    run.cap_disc = L->cap_disc;
+    run.cap_prof = L->cap_prof;
+    /* the target step along a discontinuity is the plane spacing b/n at the corner's radius
+       (gf__disc_strip scales it by r_corner / r_top) */
+    rc = GF_SQRT(s->x_t * s->x_t + t->b * t->b);
+    run.target = s->step_ratio * (t->b / (gf_real)n) * s->base.r_top / rc;
+    run.ctol = s->disc_tol;
+    run.max_iter = s->base.max_iter;
+    run.arc = (gf_real *)(void *)(base + L->arc);
+    run.velocity = (s->outputs & GF_MOC_TRANS_OUT_VELOCITY) != 0;
+    /* profiles: the Cauchy axis (truncated below E by the first reflection), the corner's "+" */
+    for (b = 0; b <= n; b++) gf__disc_prof(&run, 0, -GF_R(1.0), &t->axis[b]);
+    a = t->cauchy[gf_moc_trans_index(n, n, n)];
+    gf__disc_prof(&run, 1, -GF_R(1.0), &a);
+    d->plain_nodes = t->n_cauchy;
+    st = gf__disc_corner(k, GF_MOC_DISC_BETA, s->x_t, t->b, t->plane[n].p_minus, t->plane[n].psi_minus, t->psi_w,
+                         &cs, &zeta, &zoff, d->why);
+    if (st != GF_OK) return st;
+    if (run.velocity) { cvx = -GF_R(1.0); cvy = GF_R(0.0); } /* the plug flow at the corner */
+    st = gf__disc_reflections(&run, &plus, GF_MOC_DISC_BETA, &cs, zeta, zoff, rc, cvx, cvy);
+    if (st != GF_OK) return st;
+    d->why[0] = '\0';
+    return GF_OK;
+}
+
+GFDEF gf_status gf_moc_trans_init(const gf_moc_trans_scene *scene, void *buf, size_t bytes, gf_moc_trans *t) {
+    gf_moc_trans_scene s;
+    gf__trans_layout L;
+    gf__moc_k k;
     gf__moc_wn *w = NULL;
     gf_real *cx, *cy, *cp, *cs, lim;
-    size_t n1, nn, bytes, at, i;
-    int n, a, b, it;
+    unsigned char *base;
+    size_t n1, nn, i;
+    int n, b, velocity;
     gf_status st;
     if (!t) return GF_EINVAL;
     memset(t, 0, sizeof *t);
@@ -3447,44 +3741,32 @@ GFDEF gf_status gf_moc_trans_create(const gf_moc_trans_scene *scene, const gf_al
         return GF_EINVAL;
     }
     s = *scene;
-    if (s.base.n == 0) s.base.n = 40;
-    if (s.x_t == GF_R(0.0)) s.x_t = s.base.r_top;
-    if (s.regions == 0) s.regions = 2;
-    if (s.corner_tol == GF_R(0.0)) s.corner_tol = GF_R(1e-9);
-    gf__moc_apply_defaults(&s.base);
+    gf__trans_defaults(&s);
     t->scene = s;
     st = gf__trans_validate(&s, t->why);
+    if (st == GF_OK) st = gf__trans_plan(&s, &L, t->why);
     if (st != GF_OK) return st;
-    if (alloc) t->alloc_ = *alloc;
+    if (!buf || bytes < L.total) {
+        gf__why(t->why, "workspace of %lu bytes, %lu needed", (unsigned long)bytes, (unsigned long)L.total);
+        return GF_ETOOSMALL;
+    }
+    base = (unsigned char *)buf;
+    base += (16 - ((size_t)base & 15)) & 15;
     n = s.base.n;
     t->n = n;
     t->b = s.x_t * GF_TAN(s.base.theta_w);
     t->sigma_v = gf__trans_sigma_v(&s, t->b);
     t->tau_w = gf__trans_tau_w(&s, t->sigma_v);
     t->psi_w = gf__trans_psi_w(&s.base);
+    velocity = (s.outputs & GF_MOC_TRANS_OUT_VELOCITY) != 0;
     n1 = (size_t)n + 1;
     nn = n1 * n1;
-    /* plane (n1 disc nodes), working nodes (nn), output nodes (nn), axis (n1), curve 4 (2n+1) */
-    at = 0;
-    if (!gf_size_mul(n1, sizeof(gf_moc_disc_node), &bytes) || !gf_size_add(at, bytes, &at)) goto overflow;
-    if (!gf_size_mul(nn, sizeof(gf__moc_wn), &bytes) || !gf_size_add(at, bytes, &at)) goto overflow;
-    if (!gf_size_mul(nn, sizeof(gf_moc_node), &bytes) || !gf_size_add(at, bytes, &at)) goto overflow;
-    if (!gf_size_mul(n1, sizeof(gf_moc_node), &bytes) || !gf_size_add(at, bytes, &at)) goto overflow;
-    if (!gf_size_mul(8 * n1, sizeof(gf_real), &bytes) || !gf_size_add(at, bytes, &at)) goto overflow;
-    t->mem_ = gf_alloc(alloc, at);
-    if (!t->mem_) {
-        gf__why(t->why, "allocator failed for %lu bytes", (unsigned long)at);
-        return GF_ENOMEM;
-    }
-    {
-        unsigned char *m = (unsigned char *)t->mem_;
-        t->plane = (gf_moc_disc_node *)(void *)m; m += n1 * sizeof(gf_moc_disc_node);
-        w = (gf__moc_wn *)(void *)m; m += nn * sizeof(gf__moc_wn);
-        t->cauchy = (gf_moc_node *)(void *)m; m += nn * sizeof(gf_moc_node);
-        t->axis = (gf_moc_node *)(void *)m; m += n1 * sizeof(gf_moc_node);
-        cx = (gf_real *)(void *)m;
-        cy = cx + 2 * n1; cp = cy + 2 * n1; cs = cp + 2 * n1;
-    }
+    t->plane = (gf_moc_disc_node *)(void *)(base + L.plane);
+    w = (gf__moc_wn *)(void *)(base + L.w);
+    t->cauchy = (gf_moc_node *)(void *)(base + L.cauchy);
+    t->axis = (gf_moc_node *)(void *)(base + L.axis);
+    cx = (gf_real *)(void *)(base + L.curve);
+    cy = cx + 2 * n1; cp = cy + 2 * n1; cs = cp + 2 * n1;
     /* 1. the plane: Janssen "+" traction, closed-form jump (4.73)-(4.77) */
     lim = GF_PI / GF_R(4.0) - s.base.phi / GF_R(2.0);
     for (b = 0; b <= n; b++) {
@@ -3500,101 +3782,114 @@ GFDEF gf_status gf_moc_trans_create(const gf_moc_trans_scene *scene, const gf_al
             return GF_ENOSOLUTION;
         }
     }
-    /* 2. the wall corner L_N: the beta-type corner discontinuity (4.94) it would need */
+    /* 2. the wall corner L_N: compatible (psi-(L_N) = psi_w within corner_tol), or the beta-type
+       corner discontinuity (4.94), or a fan (psi-(L_N) > psi_w: not tracked) */
     {
         gf_real pp = t->plane[n].psi_minus, pm = t->psi_w;
         t->corner_psi_minus = pp;
         t->corner_eta = GF_R(0.5) * (pp + pm) - GF_R(0.5) * GF_ACOS(GF_SIN(s.base.phi) * GF_COS(pp - pm));
-        t->corner_compatible = GF_FABS(pp - pm) <= s.corner_tol;
-        if (!t->corner_compatible) {
-            gf__why(t->why, "wall corner: psi- = %.4g deg vs psi_w = %.4g deg: a beta-type discontinuity "
-                    "(eta %.4g deg) leaves the corner, not tracked", (double)gf_deg(pp), (double)gf_deg(pm),
-                    (double)gf_deg(t->corner_eta));
+        t->corner_compatible = !L.tracked;
+        if (L.tracked && !(pp < pm)) {
+            gf__why(t->why, "wall corner: psi- = %.4g deg > psi_w = %.4g deg: a fan, not a discontinuity "
+                    "(not tracked)", (double)gf_deg(pp), (double)gf_deg(pm));
             t->fail_a = t->fail_b = n;
             return GF_EUNSUPPORTED;
         }
     }
-    /* 3. the Cauchy march: triangle of determinacy plus the axis region, beta-line by beta-line */
+    /* 3. the Cauchy march */
     gf__moc_setk(&k, &s.base, t->psi_w);
-    memset(&rg, 0, sizeof rg);
-    rg.wall = 0; rg.f_alpha = 0; rg.theta_b = GF_R(0.0); rg.psi_b = GF_R(0.0);
     memset(w, 0, nn * sizeof *w);
-    for (b = 0; b <= n; b++) {
-        gf__moc_wn *L = &w[gf_moc_trans_index(n, b, b)];
-        L->x = s.x_t;
-        L->y = t->plane[b].y;
-        L->p = t->plane[b].p_minus;
-        L->psi = t->plane[b].psi_minus;
-        for (a = b - 1; a >= -b; a--) {
-            gf__moc_wn *R = &w[gf_moc_trans_index(n, a, b)];
-            if (a == -b) /* axis node along beta from (-b+1, b) */
-                st = gf__moc_boundary_node(&k, &rg, &w[gf_moc_trans_index(n, a + 1, b)], R);
-            else {
-                const gf__moc_wn *S = a + 1 <= b - 1 ? &w[gf_moc_trans_index(n, a + 1, b - 1)] : NULL;
-                st = gf__moc_interior_node(&k, &w[gf_moc_trans_index(n, a, b - 1)],
-                                           &w[gf_moc_trans_index(n, a + 1, b)], S, R, &it);
-                t->iterations += it;
-            }
-            if (st == GF_OK && a > -b && R->y < GF_R(-1e-12) * s.x_t) {
-                /* the node fell across the axis: two beta-lines of the plane data crossed */
-                gf__why(t->why, "Cauchy march: node (a %d, b %d) at y = %g < 0: beta-lines cross (a "
-                        "discontinuity forms below the plane, not tracked)", a, b, (double)R->y);
-                t->fail_a = a; t->fail_b = b;
-                return GF_EMESH;
-            }
-            if (st == GF_OK && (!(R->p > GF_R(0.0)) || R->x < GF_R(0.0) ||
-                                R->y > R->x * k.stw / k.ctw * (GF_R(1.0) + GF_R(1e-9)) || R->x > s.x_t))
-                st = GF_EDOMAIN;
-            if (st != GF_OK) {
-                gf__why(t->why, "Cauchy march: node (a %d, b %d) at (%g, %g), p %g: %s", a, b, (double)R->x,
-                        (double)R->y, (double)R->p, gf_status_name(st));
-                t->fail_a = a; t->fail_b = b;
-                return st;
-            }
-        }
-    }
+    st = gf__trans_cauchy(t, &k, w, velocity);
+    if (st != GF_OK) return st;
     for (i = 0; i < nn; i++) gf__trans_out(&w[i], &t->cauchy[i]);
     t->n_cauchy = nn;
     for (b = 0; b <= n; b++) t->axis[b] = t->cauchy[gf_moc_trans_index(n, -b, b)];
     t->n_axis = n + 1;
-    /* 4. beta-line N (axis first, 2n+1 nodes) starts the plain march of the hopper below */
+    if (L.tracked) { /* 4a. the corner discontinuity and its reflections, down to r_out */
+        st = gf__trans_track(t, &k, base, &L);
+        t->have_track = 1; /* what was tracked is kept, also on failure */
+        if (t->track.max_rel_traction > t->max_rel_traction) t->max_rel_traction = t->track.max_rel_traction;
+        for (i = 0; i < (size_t)t->track.n_disc; i++)
+            gf__trans_check(&t->track.disc[i], s.base.phi, &t->max_rel_traction, &t->max_yield);
+        if (st != GF_OK) {
+            gf__why(t->why, "corner discontinuity: %s", t->track.why);
+            return st;
+        }
+        t->why[0] = '\0';
+        return GF_OK;
+    }
+    if (velocity) {
+        gf__why(t->why, "velocity: only with the tracked corner (the compatible path's plain march has no "
+                "velocity from a caller curve without va, vb)");
+        return GF_EUNSUPPORTED;
+    }
+    /* 4b. beta-line N (axis first, 2n+1 nodes) starts the plain march of the hopper below */
     for (i = 0; i < 2 * n1 - 1; i++) {
         const gf__moc_wn *c = &w[(size_t)n * (size_t)n + i]; /* (a = i - n, b = n) */
         cx[i] = c->x; cy[i] = c->y; cp[i] = c->p; cs[i] = c->psi;
     }
     cs[2 * n1 - 2] = t->psi_w; /* within corner_tol of the jump value */
     {
-        gf_moc_scene m = s.base;
-        m.n = 2 * n;
-        m.regions = s.regions;
-        m.outputs = GF_MOC_OUT_WALL | GF_MOC_OUT_AXIS;
-        m.richardson = 0;
-        m.start = GF_MOC_START_TOP;
-        m.init_x = cx; m.init_y = cy; m.init_p = cp; m.init_psi = cs;
-        m.init_va = m.init_vb = NULL;
-        st = gf_moc_create(&m, alloc, &t->below);
+        gf_moc_scene m = gf__trans_below_scene(&s, cx, cy, cp, cs);
+        st = gf_moc_init(&m, base + L.below, L.below_bytes, &t->below);
         if (st != GF_OK) {
             gf__why(t->why, "march below beta-line N: %s", t->below.why);
-            gf_moc_destroy(&t->below);
             return st;
         }
         t->have_below = 1;
     }
     return GF_OK;
-overflow:
-    gf__why(t->why, "workspace size overflows (n = %d)", n);
-    return GF_EINVAL;
+}
+
+GFDEF gf_status gf_moc_trans_create(const gf_moc_trans_scene *scene, const gf_allocator *alloc,
+                                    gf_moc_trans *t) {
+    size_t bytes = 0;
+    void *mem;
+    gf_status st;
+    if (!t) return GF_EINVAL;
+    memset(t, 0, sizeof *t);
+    st = gf_moc_trans_workspace_size(scene, &bytes);
+    if (st != GF_OK) return gf_moc_trans_init(scene, NULL, 0, t);
+    mem = gf_alloc(alloc, bytes);
+    if (!mem) {
+        t->fail_a = t->fail_b = -1;
+        gf__why(t->why, "allocator failed for %lu bytes", (unsigned long)bytes);
+        return GF_ENOMEM;
+    }
+    st = gf_moc_trans_init(scene, mem, bytes, t);
+    t->mem_ = mem;
+    if (alloc) t->alloc_ = *alloc;
+    return st;
 }
 
 GFDEF void gf_moc_trans_destroy(gf_moc_trans *t) {
     if (!t) return;
-    if (t->have_below) gf_moc_destroy(&t->below);
-    t->have_below = 0;
     if (t->mem_) gf_free(t->alloc_.alloc_fn || t->alloc_.free_fn ? &t->alloc_ : NULL, t->mem_);
     t->mem_ = NULL;
+    t->have_below = t->have_track = 0;
     t->plane = NULL;
     t->cauchy = t->axis = NULL;
     t->n_cauchy = 0;
+    memset(&t->track, 0, sizeof t->track);
+    memset(&t->below, 0, sizeof t->below);
+}
+
+GFDEF int gf_moc_trans_above_corner(const gf_moc_trans *t, gf_real x, gf_real y) {
+    const gf_moc_disc *d;
+    int i, i0, i1;
+    if (!t || !t->have_track || t->track.n_strips < 1) return 1;
+    d = &t->track;
+    i0 = d->strips[0].disc0;
+    i1 = i0 + d->strips[0].ndisc - 1;
+    for (i = i0; i < i1; i++) { /* L_N .. E: y falls from b to 0 */
+        const gf_moc_disc_node *u = &d->disc[i], *v = &d->disc[i + 1];
+        gf_real lo = u->y < v->y ? u->y : v->y, hi = u->y < v->y ? v->y : u->y;
+        if (y >= lo && y <= hi) {
+            gf_real xd = hi > lo ? u->x + (v->x - u->x) * (y - u->y) / (v->y - u->y) : gf__moc_max(u->x, v->x);
+            return x >= xd;
+        }
+    }
+    return y > d->disc[i0].y ? 1 : x >= d->disc[i1].x;
 }
 
 /* END SECTION: TRANSITION SCENE implementation */

@@ -1,13 +1,17 @@
 /* The bin-hopper transition scene (issue 4 item 1(b); DESIGN sec. 5 "Discontinuities", last
    bullet): the jump across the transition plane (closed form, checked here from the Cartesian
-   components with gf_moc_disc_tractions), the axis ratio (1 + sin phi)/(1 - sin phi), the wall
-   corner refusal of the thesis case, the Cauchy march and the plain march below it in the
-   compatible verification scene (theta_w 5, phi 30, phi_w 0 deg), refinement, bad input. */
+   components with gf_moc_disc_tractions), the axis ratio (1 + sin phi)/(1 - sin phi), the
+   tracked beta-type corner discontinuity of the thesis case from the wall corner L_N (its
+   starting slope against an independent root of the jump conditions, traction continuity and
+   yield at every discontinuity node, convergence of the point E where it meets the axis), the
+   Cauchy march and the plain march below it in the compatible verification scene (theta_w 5,
+   phi 30, phi_w 0 deg), refinement, ask-then-fill, bad input. */
 #define GRANFLOW_IMPLEMENTATION
 #include "../granflow_moc.h"
 #include "gf_test.h"
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 /* the compatible verification scene: the corner can carry psi_w, 6 regions run at n 20 */
@@ -52,16 +56,50 @@ static void check_plane(const gf_moc_trans *t) {
               (double)t->max_rel_traction, (double)t->max_yield);
 }
 
+/* Refinement: nested nodes (node (j, k) of n and (2j, 2k) of 2n are the same point in the
+   limit, DESIGN sec. 5): the last wall node of the first region below (its wall corner), the
+   middle wall node, and the axis end of beta-line N, n = 20, 40, 80, 160. The scheme is
+   second order (DESIGN sec. 5): accept an observed order >= 1.8 on the last triple. */
+static double order(const double *v) {
+    return log(fabs(v[1] - v[2]) / fabs(v[2] - v[3])) / log(2.0);
+}
+
+/* The tangential/normal traction ratio mismatch of two yield states on a plane of normal eta
+   (4.73)/(4.74) with p factored out: zero where a jump between psi_p and psi_m is possible. */
+static double jump_g(double psi_p, double psi_m, double eta, double sp) {
+    return sin(2 * (psi_p - eta)) * (-1 + sp * cos(2 * (psi_m - eta))) -
+           sin(2 * (psi_m - eta)) * (-1 + sp * cos(2 * (psi_p - eta)));
+}
+
+/* (4.75) from the Cartesian components of both sides of a node (normal (cos eta, sin eta)):
+   the relative mismatch of (sigma_nn, sigma_nt), and |f|/p (2.7) of both sides. Independent of
+   gf_moc_disc_tractions and of the closed forms in the library. */
+static void node_jump(const gf_moc_disc_node *o, double phi, double *trac, double *yield) {
+    double sp = sin(phi), nx = cos((double)o->eta), ny = sin((double)o->eta), nn[2], nt[2];
+    int i;
+    *yield = 0;
+    for (i = 0; i < 2; i++) {
+        double p = i ? (double)o->p_minus : (double)o->p_plus, ps = i ? (double)o->psi_minus : (double)o->psi_plus;
+        double sxx = -p + p * sp * cos(2 * ps), syy = -p - p * sp * cos(2 * ps), sxy = p * sp * sin(2 * ps);
+        double tx = sxx * nx + sxy * ny, ty = sxy * nx + syy * ny;
+        double f = fabs(sqrt(0.25 * (sxx - syy) * (sxx - syy) + sxy * sxy) + 0.5 * (sxx + syy) * sp) / p;
+        nn[i] = tx * nx + ty * ny;
+        nt[i] = -tx * ny + ty * nx;
+        if (f > *yield) *yield = f;
+    }
+    *trac = fmax(fabs(nn[0] - nn[1]), fabs(nt[0] - nt[1])) / fmax(fabs(nn[0]), fabs(nn[1]));
+}
+
 static void test_plane_jump_case1(void) {
     gf_moc_trans_scene s = gf_moc_trans_scene_defaults();
     gf_moc_trans t;
     gf_status st = gf_moc_trans_create(&s, NULL, &t);
-    double sp = sin((double)s.base.phi), b = 7 * tan(gf_rad(23.0)), z, sv;
-    /* the thesis case: the wall corner needs a discontinuity that is not tracked */
-    GFT_CHECK(st == GF_EUNSUPPORTED, "case 1: %s (%s)", gf_status_name(st), t.why);
-    GFT_CHECK(strstr(t.why, "corner") != NULL, "why names the corner: %s", t.why);
-    GFT_CHECK(t.n_cauchy == 0 && !t.have_below, "no field after the refusal");
-    GFT_CHECK(t.plane != NULL, "plane data kept");
+    double sp = sin((double)s.base.phi), b = 7 * tan(gf_rad(23.0)), z, sv, lo = gf_rad(-40.0), hi = gf_rad(-1.0);
+    double pw = gf_rad(23.0) + 0.5 * (gf_rad(11.5) + asin(sin(gf_rad(11.5)) / sp));
+    int i;
+    /* the thesis case: the corner discontinuity is tracked */
+    GFT_CHECK(st == GF_OK && t.have_track && !t.have_below, "case 1: %s (%s)", gf_status_name(st), t.why);
+    GFT_CHECK(t.plane != NULL, "plane data");
     if (!t.plane) return;
     check_plane(&t);
     /* exact: p-/p+ = (1 + sin phi)/(1 - sin phi) = 3 at phi 30 deg, psi+ = pi/2, psi- = 0 */
@@ -74,11 +112,202 @@ static void test_plane_jump_case1(void) {
     sv = 1800 * 9.81 * b / (tan(gf_rad(11.5)) * (1 - sp) / (1 + sp)) * (1 - exp(-z));
     GFT_REL(t.sigma_v, sv, 1e-12, "Janssen sigma_v");
     GFT_REL(t.plane[0].p_plus * (1 + sp), sv, 1e-12, "active on the axis: sigma_v = p+ (1 + sin phi)");
-    /* the corner: psi- ~ 1.95 deg against psi_w = 40.5 deg, the corner disc. (4.94) */
+    GFT_NEAR(t.psi_w, pw, 1e-14, "psi_w (4.36)");
+    /* the corner: psi- ~ 1.95 deg against psi_w = 40.5 deg; the starting slope of the corner
+       discontinuity is the root of the jump conditions in (-40, -1) deg, found here by bisection
+       (the library uses the closed form (4.94)); agreement to 1e-12 rad (bisection to 1e-15) */
     GFT_NEAR(gf_deg(t.corner_psi_minus), 1.949, 5e-3, "corner psi- (printed to 4 digits)");
-    GFT_CHECK(t.corner_eta > -GF_PI / 2 && t.corner_eta < 0, "corner eta %g in (-pi/2, 0)", (double)t.corner_eta);
+    GFT_CHECK(jump_g(t.corner_psi_minus, pw, lo, sp) * jump_g(t.corner_psi_minus, pw, hi, sp) < 0, "a root in (-40, -1) deg");
+    for (i = 0; i < 200 && hi - lo > 1e-15; i++) {
+        double m = 0.5 * (lo + hi);
+        if (jump_g(t.corner_psi_minus, pw, lo, sp) * jump_g(t.corner_psi_minus, pw, m, sp) <= 0) hi = m;
+        else lo = m;
+    }
+    GFT_NEAR(t.corner_eta, 0.5 * (lo + hi), 1e-12, "corner eta = root of the jump conditions");
+    GFT_NEAR(gf_deg(t.corner_eta), -12.27, 5e-3, "corner eta -12.27 deg");
+    if (t.have_track && t.track.n_corners > 1) {
+        const gf_moc_disc_node *c0 = &t.track.corner[0], *c1 = &t.track.corner[1];
+        GFT_NEAR(c0->eta, t.corner_eta, 1e-15, "tracked corner starts at the (4.94) slope");
+        GFT_CHECK(c0->x == t.scene.x_t && fabs((double)c0->y - b) < 1e-12 && c0->type == GF_MOC_DISC_BETA,
+                  "corner L_N, beta type: (%g, %g) type %d", (double)c0->x, (double)c0->y, c0->type);
+        GFT_NEAR(c0->psi_minus, pw, 1e-15, "corner '-' state psi_w");
+        GFT_NEAR(c0->psi_plus, t.corner_psi_minus, 1e-15, "corner '+' state = the plane's passive state");
+        /* it reaches the axis (E) below the plane, above beta-line N's axis end, and reflects */
+        GFT_CHECK(c1->y == 0 && c1->type == GF_MOC_DISC_ALPHA && c1->x < t.scene.x_t && c1->x > t.axis[t.n].x,
+                  "E on the axis between the plane and beta-line N: (%g, %g), beta-line N at x %g", (double)c1->x,
+                  (double)c1->y, (double)t.axis[t.n].x);
+    }
     gf_moc_trans_destroy(&t);
     gf_moc_trans_destroy(&t); /* twice is safe */
+}
+
+/* Every discontinuity node of the transition scene (plane and tracked), issue 4: (4.75)
+   continuous to 1e-10 relative and yield on both sides (1e-12: the states are built on the
+   yield surface, rounding ~1e-16); fields finite, inside the hopper; wall psi = psi_w and
+   axis psi = 0 below the corner; the Cauchy nodes above the corner discontinuity on its "+" side. */
+static void check_tracked(const gf_moc_trans *t, const char *name) {
+    const gf_moc_disc *d = &t->track;
+    double phi = (double)t->scene.base.phi, worst_t = 0, worst_y = 0, tw = tan((double)t->scene.base.theta_w);
+    size_t i;
+    int k, bad = 0, n_above = 0;
+    for (k = 0; k <= t->n; k++) {
+        double tr, yi;
+        node_jump(&t->plane[k], phi, &tr, &yi);
+        worst_t = fmax(worst_t, tr);
+        worst_y = fmax(worst_y, yi);
+    }
+    for (k = 0; k < d->n_disc; k++) {
+        double tr, yi;
+        const gf_moc_disc_node *o = &d->disc[k];
+        node_jump(o, phi, &tr, &yi);
+        worst_t = fmax(worst_t, tr);
+        worst_y = fmax(worst_y, yi);
+        if (!(GF_ISFINITE(o->x) && GF_ISFINITE(o->p_minus) && o->p_minus > 0 && o->p_plus > 0 && o->x <= t->scene.x_t &&
+              o->y >= 0 && o->y <= o->x * tw * (1 + 1e-9)))
+            bad++;
+    }
+    GFT_CHECK(worst_t < 1e-10 && worst_y < 1e-12, "%s: %d + %d discontinuity nodes: traction mismatch %.3g, yield %.3g",
+              name, t->n + 1, d->n_disc, worst_t, worst_y);
+    GFT_CHECK(t->max_rel_traction < 1e-10 && t->max_yield < 1e-12, "%s: reported %g %g", name,
+              (double)t->max_rel_traction, (double)t->max_yield);
+    GFT_CHECK(bad == 0, "%s: %d discontinuity nodes not finite or outside the hopper", name, bad);
+    for (i = 0, bad = 0; i < d->n_strip_nodes; i++) {
+        const gf_moc_node *v = &d->strip_nodes[i];
+        if (!(GF_ISFINITE(v->x) && GF_ISFINITE(v->y) && GF_ISFINITE(v->p) && GF_ISFINITE(v->psi) && v->p > 0 &&
+              v->x > 0 && v->y >= -1e-9 * v->x && v->y <= v->x * tw * (1 + 1e-9)))
+            bad++;
+    }
+    GFT_CHECK(bad == 0 && d->n_strip_nodes > 0, "%s: %d of %lu strip nodes not finite or outside", name, bad,
+              (unsigned long)d->n_strip_nodes);
+    /* entry 0: the corner's "+" (plane) state; the "+" entries of later wall corners are
+       interpolated on the wall edge of a strip, psi_w to rounding */
+    for (k = 1, bad = 0; k < d->n_wall; k++)
+        if (fabs((double)(d->wall[k].psi - t->psi_w)) > 1e-12) bad++;
+    GFT_CHECK(bad == 0 && fabs((double)(d->wall[0].psi - t->corner_psi_minus)) < 1e-15, "%s: %d wall entries off psi_w", name, bad);
+    for (k = 0, bad = 0; k < d->n_axis; k++)
+        if (fabs((double)d->axis[k].y) > 1e-12 || fabs((double)d->axis[k].psi) > 1e-12) bad++;
+    GFT_CHECK(bad == 0, "%s: %d axis entries off the axis or psi != 0", name, bad);
+    for (k = 1, bad = 0; k < d->n_wall; k++) bad += d->wall[k].x > d->wall[k - 1].x;
+    for (k = 1; k < d->n_axis; k++) bad += d->axis[k].x > d->axis[k - 1].x;
+    GFT_CHECK(bad == 0, "%s: profiles in order of decreasing height", name);
+    for (i = 0; i < t->n_cauchy; i++) n_above += gf_moc_trans_above_corner(t, t->cauchy[i].x, t->cauchy[i].y);
+    GFT_CHECK(n_above > t->n && (size_t)n_above < t->n_cauchy, "%s: %d of %lu Cauchy nodes above the corner discontinuity",
+              name, n_above, (unsigned long)t->n_cauchy);
+    GFT_CHECK(d->corner[d->n_corners - 1].x < t->scene.base.r_out * 1.0001, "%s: tracked down to r_out", name);
+}
+
+static void test_tracked_case1(void) {
+    int n;
+    for (n = 10; n <= 40; n *= 2) {
+        gf_moc_trans_scene s = gf_moc_trans_scene_defaults();
+        gf_moc_trans t;
+        gf_status st;
+        char name[32];
+        s.base.n = n;
+        st = gf_moc_trans_create(&s, NULL, &t);
+        snprintf(name, sizeof name, "case 1, n %d", n);
+        GFT_CHECK(st == GF_OK && t.have_track, "%s: %s %s", name, gf_status_name(st), t.why);
+        if (st == GF_OK) check_tracked(&t, name);
+        if (n == 40)
+            printf("# case 1 n 40: %d plane + %d tracked discontinuity nodes, %d corners (E at x %.9g m), traction "
+                   "mismatch %.2g, yield %.2g\n", t.n + 1, t.track.n_disc, t.track.n_corners, (double)t.track.corner[1].x,
+                   (double)t.max_rel_traction, (double)t.max_yield);
+        gf_moc_trans_destroy(&t);
+    }
+}
+
+/* The corner discontinuity's axis point E (and the next wall point F) converge as n grows:
+   n = 20, 40, 80, 160 (the steps along a discontinuity follow the plane spacing b/n). Measured:
+   E differences 1.02e-6, 1.8e-7, 3.5e-8 m (order 2.5, 2.4); F order ~1.4-1.5 (the strip's
+   first-order corner start). Accept order >= 2 for E and >= 1 for F on the last triple, and
+   |E(160) - E(80)| < 1e-7 m. */
+static void test_corner_convergence(void) {
+    double e[4], f[4];
+    int i, n = 20;
+    for (i = 0; i < 4; i++, n *= 2) {
+        gf_moc_trans_scene s = gf_moc_trans_scene_defaults();
+        gf_moc_trans t;
+        gf_status st;
+        s.base.n = n;
+        st = gf_moc_trans_create(&s, NULL, &t);
+        GFT_CHECK(st == GF_OK && t.track.n_corners > 2, "n %d: %s %s", n, gf_status_name(st), t.why);
+        if (st != GF_OK || t.track.n_corners <= 2) { gf_moc_trans_destroy(&t); return; }
+        e[i] = t.track.corner[1].x;
+        f[i] = t.track.corner[2].x;
+        gf_moc_trans_destroy(&t);
+    }
+    printf("# corner discontinuity meets the axis at E: x %.12g %.12g %.12g %.12g m (n 20..160), orders %.3g %.3g;"
+           " next wall point F order %.3g\n", e[0], e[1], e[2], e[3], log(fabs(e[0] - e[1]) / fabs(e[1] - e[2])) / log(2.0),
+           order(e), order(f));
+    GFT_CHECK(order(e) >= 2 && order(f) >= 1 && fabs(e[3] - e[2]) < 1e-7, "orders E %g, F %g; |dE| %g", order(e), order(f),
+              fabs(e[3] - e[2]));
+}
+
+/* Table 4.1 (theta_w 15/23/30, phi 20/30/35, phi_w 11.5/13/14.5 deg) x n 20: the transition
+   scene with the Janssen plane data runs for 26 cases; theta_w 30, phi 20, phi_w 14.5 (psi_w
+   60.8 deg > eps = 55 deg: the "-" alpha-lines of the wall state turn towards the axis before the
+   corner discontinuity reaches it) stops with GF_EDOMAIN, a status and a reason, no field below. */
+static void test_table41(void) {
+    static const double TW[3] = {15, 23, 30}, PH[3] = {20, 30, 35}, PW[3] = {11.5, 13, 14.5};
+    int a, b, c, ok = 0;
+    for (a = 0; a < 3; a++)
+        for (b = 0; b < 3; b++)
+            for (c = 0; c < 3; c++) {
+                gf_moc_trans_scene s = gf_moc_trans_scene_defaults();
+                gf_moc_trans t;
+                gf_status st;
+                char name[64];
+                s.base.n = 20;
+                s.base.theta_w = gf_rad(TW[a]);
+                s.base.phi = gf_rad(PH[b]);
+                s.base.phi_w = s.phi_wb = gf_rad(PW[c]);
+                s.k_janssen = (gf_real)((1 - sin(gf_rad(PH[b]))) / (1 + sin(gf_rad(PH[b]))));
+                st = gf_moc_trans_create(&s, NULL, &t);
+                snprintf(name, sizeof name, "theta_w %g phi %g phi_w %g", TW[a], PH[b], PW[c]);
+                if (a == 2 && b == 0 && c == 2)
+                    GFT_CHECK(st == GF_EDOMAIN && t.why[0], "%s: %s (%s)", name, gf_status_name(st), t.why);
+                else {
+                    GFT_CHECK(st == GF_OK, "%s: %s (%s)", name, gf_status_name(st), t.why);
+                    if (st == GF_OK) {
+                        check_tracked(&t, name);
+                        ok++;
+                    }
+                }
+                gf_moc_trans_destroy(&t);
+            }
+    printf("# Table 4.1 x n 20: %d of 27 cases tracked to r_out\n", ok);
+}
+
+/* ask, then fill: the same field in a caller buffer; a buffer one byte short is refused */
+static void test_ask_then_fill(void) {
+    gf_moc_trans_scene s = gf_moc_trans_scene_defaults();
+    gf_moc_trans t, u;
+    size_t bytes = 0;
+    void *buf;
+    gf_status st;
+    s.base.n = 12;
+    GFT_CHECK(gf_moc_trans_workspace_size(&s, &bytes) == GF_OK && bytes > 0, "workspace size %lu", (unsigned long)bytes);
+    buf = malloc(bytes);
+    GFT_CHECK(gf_moc_trans_init(&s, buf, bytes - 1, &u) == GF_ETOOSMALL && strstr(u.why, "needed"), "short buffer: %s", u.why);
+    st = gf_moc_trans_init(&s, buf, bytes, &u);
+    GFT_CHECK(st == GF_OK, "init: %s", u.why);
+    GFT_CHECK(gf_moc_trans_create(&s, NULL, &t) == GF_OK, "create: %s", t.why);
+    if (st == GF_OK) {
+        int k, same = t.track.n_disc == u.track.n_disc && t.track.n_strip_nodes == u.track.n_strip_nodes;
+        for (k = 0; same && k < t.track.n_disc; k++) /* field by field: the structs have padding */
+            same = t.track.disc[k].x == u.track.disc[k].x && t.track.disc[k].y == u.track.disc[k].y &&
+                   t.track.disc[k].p_minus == u.track.disc[k].p_minus && t.track.disc[k].psi_minus == u.track.disc[k].psi_minus;
+        GFT_CHECK(same, "init and create agree bit for bit");
+    }
+    gf_moc_trans_destroy(&u); /* no block of its own: a no-op */
+    gf_moc_trans_destroy(&t);
+    free(buf);
+    s = verification(10);
+    GFT_CHECK(gf_moc_trans_workspace_size(&s, &bytes) == GF_OK, "compatible scene size");
+    buf = malloc(bytes);
+    GFT_CHECK(gf_moc_trans_init(&s, buf, bytes, &u) == GF_OK && u.have_below, "compatible scene in a caller buffer: %s", u.why);
+    gf_moc_trans_destroy(&u);
+    free(buf);
 }
 
 static void test_verification_march(void) {
@@ -151,14 +380,6 @@ static void test_cauchy_exact(void) {
     gf_moc_trans_destroy(&t);
 }
 
-/* Refinement: nested nodes (node (j, k) of n and (2j, 2k) of 2n are the same point in the
-   limit, DESIGN sec. 5): the last wall node of the first region below (its wall corner), the
-   middle wall node, and the axis end of beta-line N, n = 20, 40, 80, 160. The scheme is
-   second order (DESIGN sec. 5): accept an observed order >= 1.8 on the last triple. */
-static double order(const double *v) {
-    return log(fabs(v[1] - v[2]) / fabs(v[2] - v[3])) / log(2.0);
-}
-
 static void test_refinement(void) {
     double pw[4], xw[4], pm[4], pa[4], xa[4];
     int i, n = 20;
@@ -225,21 +446,37 @@ static void test_bad_input(void) {
     s = verification(20); s.base.theta_w = gf_rad(15.0);
     GFT_CHECK(gf_moc_trans_create(&s, NULL, &t) == GF_EMESH && t.fail_b > 0 && t.n_cauchy == 0, "theta_w 15: %s", t.why);
     gf_moc_trans_destroy(&t);
-    /* allocator failures: first (Cauchy block) and second (the plain march below) */
+    /* allocator failure: one block (the Cauchy mesh and the march below or the tracker) */
     for (fa.fail_at = 1; fa.fail_at <= 2; fa.fail_at++) {
         gf_status st;
         fa.calls = fa.live = 0;
         al.alloc_fn = gft_fail_alloc; al.free_fn = gft_fail_free; al.user = &fa;
-        s = verification(10);
+        s = fa.fail_at == 1 ? verification(10) : gf_moc_trans_scene_defaults();
+        s.base.n = 10;
         st = gf_moc_trans_create(&s, &al, &t);
-        GFT_CHECK(st == GF_ENOMEM, "allocation %ld fails: %s (%s)", fa.fail_at, gf_status_name(st), t.why);
+        GFT_CHECK(fa.fail_at == 1 ? st == GF_ENOMEM : st == GF_OK, "allocation %ld fails: %s (%s)", fa.fail_at,
+                  gf_status_name(st), t.why);
         gf_moc_trans_destroy(&t);
         GFT_CHECK(fa.live == 0, "allocation %ld: %ld blocks leaked", fa.fail_at, fa.live);
     }
+    /* a wall corner fan (psi-(L_N) > psi_w) is not tracked: a status, no field; here the
+       compatible shear with a slightly rougher bin wall puts psi- above psi_w */
+    s = verification(10);
+    s.shear = GF_MOC_TRANS_JANSSEN;
+    s.phi_wb = gf_rad(25.0);
+    s.k_janssen = 1;
+    GFT_CHECK(gf_moc_trans_create(&s, NULL, &t) == GF_EUNSUPPORTED && strstr(t.why, "fan") && !t.have_track &&
+              t.corner_psi_minus > t.psi_w, "corner fan: %s (psi- %g, psi_w %g)", t.why, (double)t.corner_psi_minus,
+              (double)t.psi_w);
+    gf_moc_trans_destroy(&t);
 }
 
 int main(void) {
     GFT_RUN(test_plane_jump_case1);
+    GFT_RUN(test_tracked_case1);
+    GFT_RUN(test_corner_convergence);
+    GFT_RUN(test_table41);
+    GFT_RUN(test_ask_then_fill);
     GFT_RUN(test_verification_march);
     GFT_RUN(test_cauchy_exact);
     GFT_RUN(test_refinement);
