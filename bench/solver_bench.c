@@ -30,10 +30,23 @@
    gf-bench-peer: GF_HAVE_OPENBLAS -lopenblas
    gf-bench-peer: GF_HAVE_UMFPACK -lumfpack
 */
-#define _GNU_SOURCE
+#ifndef _GNU_SOURCE
+#define _GNU_SOURCE /* dlmopen, clock_gettime (gfio_cpu_seconds) */
+#endif
 #define GRANFLOW_IMPLEMENTATION
 #include "../granflow_fem.h"
 #include "../examples/gf_io.h"
+/* the mesh and the Q4 stiffness of the linear-algebra tests (their unused helpers too) */
+#if defined(__GNUC__) || defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-function"
+#pragma GCC diagnostic ignored "-Wunused-variable"
+#endif
+#include "../tests/gf_test.h"
+#include "../tests/linalg_fixtures.h"
+#if defined(__GNUC__) || defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -64,74 +77,42 @@ extern void dgbtrs_(const char *trans, const int *n, const int *kl, const int *k
 extern void openblas_set_num_threads(int n);
 #endif
 
-/* CPU time of the process: every solver here runs on one thread (OpenBLAS is set to 1), and on
-   a shared machine CPU time is far less noisy than wall time. */
-static double now(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
 /* ---- the silo mesh -------------------------------------------------------------------------- */
 typedef struct silo {
+    mesh m;                    /* tests/linalg_fixtures.h: unit squares, numbered column-wise */
     int nx, ny, nnode, nel, n; /* n = equations */
-    int *conn;                 /* nel x 4 */
+    const int *conn;           /* nel x 4 (m.conn) */
     int *eq;                   /* nel x 8 for the current numbering */
     double ke[64];             /* the element matrix (all elements equal: uniform mesh) */
 } silo;
 
-static void q4_stiffness_unit(double ke[64]) {
-    const double nu = 0.3, c = 1.0 / ((1.0 + nu) * (1.0 - 2.0 * nu));
-    const double D[3][3] = {{c * (1 - nu), c * nu, 0}, {c * nu, c * (1 - nu), 0},
-                            {0, 0, c * (1 - 2 * nu) / 2}};
-    const double xi[4] = {-1, 1, 1, -1}, et[4] = {-1, -1, 1, 1}, g = 0.5773502691896257;
-    int gp, a, b, r, s;
-    memset(ke, 0, sizeof(double) * 64);
-    for (gp = 0; gp < 4; ++gp) { /* unit square: J = I/2, det J = 1/4 */
-        double p = xi[gp] * g, q = et[gp] * g, B[3][8];
-        memset(B, 0, sizeof B);
-        for (a = 0; a < 4; ++a) {
-            double nx = 0.5 * xi[a] * (1 + et[a] * q), ny = 0.5 * et[a] * (1 + xi[a] * p);
-            B[0][2 * a] = nx;
-            B[1][2 * a + 1] = ny;
-            B[2][2 * a] = ny;
-            B[2][2 * a + 1] = nx;
-        }
-        for (a = 0; a < 8; ++a)
-            for (b = 0; b < 8; ++b) {
-                double sum = 0;
-                for (r = 0; r < 3; ++r)
-                    for (s = 0; s < 3; ++s) sum += B[r][a] * D[r][s] * B[s][b];
-                ke[8 * a + b] += 0.25 * sum;
-            }
-    }
-    for (a = 0; a < 8; ++a) {
-        ke[9 * a] += 0.5;
-        for (b = 0; b < 8; ++b) ke[8 * a + b] += 0.05 * (double)((3 * a + 5 * b) % 7 - 3) / 3.0;
-    }
-}
-
+/* nx x 5nx unit-square Q4 elements, natural numbering: node (i, j) = i (ny + 1) + j, up each
+   vertical line (mesh_make column-wise). Element matrix: the fixture's plane-strain Q4
+   stiffness (E = 1, nu = 0.3) + 0.5 I + a fixed non-symmetric part. */
 static int silo_make(silo *s, int nx) {
-    int i, j, e = 0;
+    static const double xe[4] = {0, 1, 1, 0}, ye[4] = {0, 0, 1, 1};
+    unsigned long long seed = 1; /* no jitter: the fixture's random numbers are not used */
+    int a, b;
     memset(s, 0, sizeof *s);
+    mesh_make(&s->m, nx, 5 * nx, 1, 0.0, &seed);
     s->nx = nx;
     s->ny = 5 * nx;
-    s->nnode = (nx + 1) * (s->ny + 1);
-    s->nel = nx * s->ny;
-    s->conn = (int *)malloc(sizeof(int) * 4 * (size_t)s->nel);
+    s->nnode = s->m.nnode;
+    s->nel = s->m.nel;
+    s->conn = s->m.conn;
     s->eq = (int *)malloc(sizeof(int) * 8 * (size_t)s->nel);
-    if (!s->conn || !s->eq) return 0;
-    /* natural numbering: node (i, j) = i * (ny + 1) + j, up each vertical line */
-    for (j = 0; j < s->ny; ++j)
-        for (i = 0; i < nx; ++i) {
-            int *c = s->conn + 4 * e++;
-            c[0] = i * (s->ny + 1) + j;
-            c[1] = (i + 1) * (s->ny + 1) + j;
-            c[2] = (i + 1) * (s->ny + 1) + j + 1;
-            c[3] = i * (s->ny + 1) + j + 1;
-        }
-    q4_stiffness_unit(s->ke);
+    if (!s->m.conn || !s->m.x || !s->eq) return 0;
+    q4_stiffness(xe, ye, s->ke);
+    for (a = 0; a < 8; ++a) {
+        s->ke[9 * a] += 0.5;
+        for (b = 0; b < 8; ++b) s->ke[8 * a + b] += 0.05 * (double)((3 * a + 5 * b) % 7 - 3) / 3.0;
+    }
     return 1;
+}
+
+static void silo_free(silo *s) {
+    mesh_free(&s->m);
+    free(s->eq);
 }
 
 /* Equation numbers for a node numbering (new_of_old NULL = natural); bottom nodes (j = 0) fixed. */
@@ -274,8 +255,18 @@ static double rel_residual(const gf_fem_matrix *A0, const double *x, const doubl
     return res;
 }
 
-#define MAXREP 5
-static int reps_done(int k, double spent) { return k >= MAXREP || (k >= 1 && spent > 2.0); }
+/* 1 to 5 factorisations, no new one once 2 s are spent; medians */
+static void reps_start(gfio_reps *tf, gfio_reps *ts) {
+    gfio_reps_init(tf, 1, 5, 2.0);
+    gfio_reps_init(ts, 1, 5, 0.0);
+}
+
+/* A run whose estimated flop count exceeds the budget is skipped, and said so. */
+static int over_budget(int n, const char *ord, const char *storage, double est, double budget) {
+    if (est <= budget) return 0;
+    printf("%8d  %-8s %-16s skipped: ~%.2g flop > budget %.2g\n", n, ord, storage, est, budget);
+    return 1;
+}
 
 /* granflow storage */
 static void run_granflow(const silo *s, const gf_fem_pattern *p, int storage, const char *ord,
@@ -283,9 +274,9 @@ static void run_granflow(const silo *s, const gf_fem_pattern *p, int storage, co
     gf_fem_matrix A;
     gf_fem_matrix_desc d;
     row r;
-    double tf[MAXREP], ts[MAXREP], spent = 0, est;
+    double est, t_f;
+    gfio_reps tf, ts;
     double *x = (double *)malloc(sizeof(double) * (size_t)s->n);
-    int k = 0;
     size_t prof;
     double fl;
     memset(&r, 0, sizeof r);
@@ -299,9 +290,7 @@ static void run_granflow(const silo *s, const gf_fem_pattern *p, int storage, co
     r.dofs = s->n;
     r.ordering = ord;
     r.storage = storage == GF_FEM_DENSE ? "dense" : storage == GF_FEM_BANDED ? "banded" : "skyline";
-    if (est > budget) {
-        printf("%8d  %-8s %-16s skipped: ~%.2g flop > budget %.2g\n", s->n, ord, r.storage, est,
-               budget);
+    if (over_budget(s->n, ord, r.storage, est, budget)) {
         free(x);
         return;
     }
@@ -310,26 +299,26 @@ static void run_granflow(const silo *s, const gf_fem_pattern *p, int storage, co
         free(x);
         return;
     }
-    while (!reps_done(k, spent)) {
+    reps_start(&tf, &ts);
+    while (gfio_reps_more(&tf)) {
         double t0;
         gf_fem_factor_info info;
         silo_assemble(s, &A);
-        t0 = now();
+        t0 = gfio_cpu_seconds();
         if (gf_fem_matrix_factor(&A, &info) != GF_OK) {
             printf("factor failed: %s\n", A.why);
             break;
         }
-        tf[k] = now() - t0;
-        t0 = now();
+        t_f = gfio_cpu_seconds() - t0;
+        t0 = gfio_cpu_seconds();
         gf_fem_matrix_solve(&A, b, x);
-        ts[k] = now() - t0;
-        spent += tf[k];
+        gfio_reps_add(&ts, gfio_cpu_seconds() - t0);
+        gfio_reps_add(&tf, t_f);
         r.flops = info.flops;
-        k++;
     }
-    r.repeats = k;
-    r.factor_s = k ? gfio_median(tf, k) : -1;
-    r.solve_s = k ? gfio_median(ts, k) : -1;
+    r.repeats = tf.n;
+    r.factor_s = tf.n ? gfio_reps_median(&tf) : -1;
+    r.solve_s = ts.n ? gfio_reps_median(&ts) : -1;
     r.profile = (double)A.profile;
     r.bandwidth = (double)p->bandwidth;
     r.rel_residual = rel_residual(A0, x, b);
@@ -345,9 +334,10 @@ static void run_dgbtrf(const silo *s, const gf_fem_pattern *p, const peer *pe, c
     gf_fem_matrix A;
     gf_fem_matrix_desc d;
     row r;
-    double tf[MAXREP], ts[MAXREP], spent = 0, est;
+    double est, t_f;
+    gfio_reps tf, ts;
     double *x = (double *)malloc(sizeof(double) * (size_t)s->n);
-    int k = 0, n = s->n, kl, ku, ldab, info, one = 1;
+    int n = s->n, kl, ku, ldab, info, one = 1;
     int *ipiv = (int *)malloc(sizeof(int) * (size_t)n);
     memset(&r, 0, sizeof r);
     memset(&d, 0, sizeof d);
@@ -357,8 +347,7 @@ static void run_dgbtrf(const silo *s, const gf_fem_pattern *p, const peer *pe, c
     r.ordering = ord;
     r.storage = pe->name;
     est = 4.0 * (double)n * (double)p->bandwidth * (double)p->bandwidth;
-    if (est > budget) {
-        printf("%8d  %-8s %-16s skipped: ~%.2g flop > budget %.2g\n", n, ord, r.storage, est, budget);
+    if (over_budget(n, ord, r.storage, est, budget)) {
         free(x);
         free(ipiv);
         return;
@@ -371,22 +360,22 @@ static void run_dgbtrf(const silo *s, const gf_fem_pattern *p, const peer *pe, c
     kl = A.kl;
     ku = A.ku;
     ldab = A.ldab;
-    while (!reps_done(k, spent)) {
+    reps_start(&tf, &ts);
+    while (gfio_reps_more(&tf)) {
         double t0;
         silo_assemble(s, &A);
-        t0 = now();
+        t0 = gfio_cpu_seconds();
         pe->trf(&n, &n, &kl, &ku, A.a, &ldab, ipiv, &info);
-        tf[k] = now() - t0;
+        t_f = gfio_cpu_seconds() - t0;
         if (info != 0) {
             printf("dgbtrf info %d\n", info);
             break;
         }
         memcpy(x, b, sizeof(double) * (size_t)n);
-        t0 = now();
+        t0 = gfio_cpu_seconds();
         pe->trs("N", &n, &kl, &ku, &one, A.a, &ldab, ipiv, x, &n, &info, 1);
-        ts[k] = now() - t0;
-        spent += tf[k];
-        k++;
+        gfio_reps_add(&ts, gfio_cpu_seconds() - t0);
+        gfio_reps_add(&tf, t_f);
     }
     { /* flops: granflow's banded count of the same algorithm on the same matrix */
         gf_fem_factor_info fi;
@@ -394,9 +383,9 @@ static void run_dgbtrf(const silo *s, const gf_fem_pattern *p, const peer *pe, c
         gf_fem_matrix_factor(&A, &fi);
         r.flops = fi.flops;
     }
-    r.repeats = k;
-    r.factor_s = k ? gfio_median(tf, k) : -1;
-    r.solve_s = k ? gfio_median(ts, k) : -1;
+    r.repeats = tf.n;
+    r.factor_s = tf.n ? gfio_reps_median(&tf) : -1;
+    r.solve_s = ts.n ? gfio_reps_median(&ts) : -1;
     r.profile = (double)A.profile;
     r.bandwidth = (double)p->bandwidth;
     r.rel_residual = rel_residual(A0, x, b);
@@ -409,10 +398,11 @@ static void run_dgbtrf(const silo *s, const gf_fem_pattern *p, const peer *pe, c
 
 #ifdef GF_HAVE_UMFPACK
 static void run_umfpack(const silo *s, const char *ord, const gf_fem_matrix *A0, const double *b) {
-    int n = s->n, k = 0, i;
+    int n = s->n, i;
     size_t nnz, *rp;
     int *col, *Ap;
-    double *val, tf[MAXREP], ts[MAXREP], spent = 0, Control[UMFPACK_CONTROL], Info[UMFPACK_INFO];
+    double *val, t_f, Control[UMFPACK_CONTROL], Info[UMFPACK_INFO];
+    gfio_reps tf, ts;
     double *x = (double *)malloc(sizeof(double) * (size_t)n);
     row r;
     memset(&r, 0, sizeof r);
@@ -427,13 +417,14 @@ static void run_umfpack(const silo *s, const char *ord, const gf_fem_matrix *A0,
     r.dofs = n;
     r.ordering = ord;
     r.storage = "umfpack";
-    while (!reps_done(k, spent)) {
+    reps_start(&tf, &ts);
+    while (gfio_reps_more(&tf)) {
         void *sym = NULL, *num = NULL;
-        double t0 = now();
+        double t0 = gfio_cpu_seconds();
         /* CSR of A = CSC of A^T: factor A^T, solve with UMFPACK_At, i.e. A x = b */
         int st = umfpack_di_symbolic(n, n, Ap, col, val, &sym, Control, Info);
         if (st == UMFPACK_OK) st = umfpack_di_numeric(Ap, col, val, sym, &num, Control, Info);
-        tf[k] = now() - t0;
+        t_f = gfio_cpu_seconds() - t0;
         if (st != UMFPACK_OK) {
             printf("umfpack status %d\n", st);
             if (sym) umfpack_di_free_symbolic(&sym);
@@ -445,17 +436,16 @@ static void run_umfpack(const silo *s, const char *ord, const gf_fem_matrix *A0,
             umfpack_di_get_lunz(&lnz, &unz, &nr, &nc, &nzud, num);
             r.profile = (double)lnz + (double)unz;
         }
-        t0 = now();
+        t0 = gfio_cpu_seconds();
         umfpack_di_solve(UMFPACK_At, Ap, col, val, x, b, num, Control, Info);
-        ts[k] = now() - t0;
-        spent += tf[k];
+        gfio_reps_add(&ts, gfio_cpu_seconds() - t0);
+        gfio_reps_add(&tf, t_f);
         umfpack_di_free_symbolic(&sym);
         umfpack_di_free_numeric(&num);
-        k++;
     }
-    r.repeats = k;
-    r.factor_s = k ? gfio_median(tf, k) : -1;
-    r.solve_s = k ? gfio_median(ts, k) : -1;
+    r.repeats = tf.n;
+    r.factor_s = tf.n ? gfio_reps_median(&tf) : -1;
+    r.solve_s = ts.n ? gfio_reps_median(&ts) : -1;
     r.bandwidth = -1;
     r.rel_residual = rel_residual(A0, x, b);
     {
@@ -675,13 +665,11 @@ int main(int argc, char **argv) {
         if (!silo_make(&s, nx_list[si])) return 1;
         silo_number(&s, NULL);
         if (s.n > max_dofs) {
-            free(s.conn);
-            free(s.eq);
+            silo_free(&s);
             break;
         }
         if (s.n < min_dofs) {
-            free(s.conn);
-            free(s.eq);
+            silo_free(&s);
             continue;
         }
         perm = (int *)malloc(sizeof(int) * (size_t)s.nnode);
@@ -733,8 +721,7 @@ int main(int argc, char **argv) {
             gf_fem_pattern_destroy(&p);
         }
         free(perm);
-        free(s.conn);
-        free(s.eq);
+        silo_free(&s);
     }
     gfio_close(g_csv);
     write_svg(svg_path);
