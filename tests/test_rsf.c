@@ -81,6 +81,42 @@ static int solve(const gf_rsf_params *p, const gf_rsf_config *c, gf_rsf *r) {
     return st == GF_OK;
 }
 
+/* The thesis cases 1 and 2 (theta_w, phi_w, phi in degrees). */
+static const double thesis_cases[2][3] = {{23, 11.5, 30}, {57, 14.5, 30}};
+
+/* One row of a case table {theta_w, phi_w, phi} (degrees), solved with the default config. */
+static int solve_case(const double deg[3], gf_rsf_params *p, gf_rsf *r) {
+    gf_rsf_config c = cfg_zero();
+    *p = case_params(deg[0], deg[1], deg[2]);
+    return solve(p, &c, r);
+}
+
+/* Points of n+1 equally spaced angles on [0, theta_w] where the field cannot be evaluated or
+   leaves the admissible set (sin phi + cos 2 psi_bar > 0 and gamma > 0, sec. 4.5.2). */
+static int inadmissible_points(const gf_rsf *r, const gf_rsf_params *p, int n) {
+    int i, bad = 0;
+    for (i = 0; i <= n; i++) {
+        gf_real t = p->theta_w * (gf_real)i / (gf_real)n, pb = 0, g = 0;
+        if (gf_rsf_eval(r, t, &pb, &g) != GF_OK || !(GF_SIN(p->phi) + GF_COS(2 * pb) > 0) ||
+            !(g > 0))
+            bad++;
+    }
+    return bad;
+}
+
+/* The reference integrator (n steps) started from the library's gamma(0) must stay admissible
+   and land on psi_bar_w: a spurious root misses by O(1). */
+static void check_reference_lands(const gf_rsf_params *p, const gf_rsf *r, int n,
+                                  double tolerance, const char *what) {
+    if (ref_solve(p, (double)r->gamma0, n, ref_buf)) {
+        GFT_CHECK(fabs((double)ref_buf[4 * n] - (double)r->psi_bar_w) <= tolerance,
+                  "%s: the reference from gamma(0) ends at %.17g, psi_bar_w %.17g (tol %.3g)",
+                  what, (double)ref_buf[4 * n], (double)r->psi_bar_w, tolerance);
+    } else {
+        GFT_CHECK(0, "%s: the reference left the admissible set", what);
+    }
+}
+
 /* ------------------------------------------------------------------------------------------ */
 
 static void test_case1_gamma0_and_boundary_values(void) {
@@ -111,11 +147,10 @@ static void test_wall_ratio_is_tan_phi_w(void) {
     const double cases[3][3] = {{23, 11.5, 30}, {57, 14.5, 30}, {10, 0, 35}};
     int k;
     for (k = 0; k < 3; k++) {
-        gf_rsf_params p = case_params(cases[k][0], cases[k][1], cases[k][2]);
-        gf_rsf_config c = cfg_zero();
+        gf_rsf_params p;
         gf_rsf r;
         gf_real t = 0, sn = 0, srr = 0, stt = 0, srt = 0;
-        if (!solve(&p, &c, &r)) continue;
+        if (!solve_case(cases[k], &p, &r)) continue;
         GFT_CHECK(gf_rsf_wall_ratios(&r, &t, &sn) == GF_OK, "wall ratios");
         GFT_NEAR(t, tan((double)p.phi_w), tol(1e-12, 32), "|s_rt/s_tt| = tan phi_w");
         GFT_CHECK(gf_rsf_polar_stress(&r, GF_R(2.0), p.theta_w, GF_R(3.0), &srr, &stt, &srt) ==
@@ -130,11 +165,11 @@ static void test_wall_ratio_is_tan_phi_w(void) {
 }
 
 static void test_case2_solves(void) {
-    gf_rsf_params p = case_params(57, 14.5, 30);
+    gf_rsf_params p;
     gf_rsf_config c = cfg_zero();
     gf_rsf r;
     gf_real pb = 0, g = 0;
-    if (!solve(&p, &c, &r)) return;
+    if (!solve_case(thesis_cases[1], &p, &r)) return;
     /* independent solution (scipy DOP853 rtol 1e-13 + brentq): 0.36009172593157157 */
     GFT_REL(r.gamma0, 0.360091725931572, tol(1e-10, 512), "case 2 gamma(0)");
     GFT_CHECK(gf_rsf_eval(&r, p.theta_w, &pb, &g) == GF_OK, "eval");
@@ -166,26 +201,17 @@ static void test_no_spurious_root(void) {
         gf_rsf_config c = cfg_zero();
         gf_rsf r;
         gf_status st = gf_rsf_create(&p, &c, NULL, &r);
-        int i, bad = 0;
+        char what[80];
+        int bad;
+        snprintf(what, sizeof what, "case tw %g pw %g phi %g", tw, pw, ph);
         if (st == GF_ENOSOLUTION) continue; /* allowed: a case without a radial field */
-        GFT_CHECK(st == GF_OK, "case tw %g pw %g phi %g: %s (%s)", tw, pw, ph,
-                  gf_status_name(st), r.why);
+        GFT_CHECK(st == GF_OK, "%s: %s (%s)", what, gf_status_name(st), r.why);
         if (st != GF_OK) continue;
         checked++;
-        for (i = 0; i <= 2000; i++) {
-            gf_real t = p.theta_w * (gf_real)i / GF_R(2000.0), pb = 0, g = 0;
-            if (gf_rsf_eval(&r, t, &pb, &g) != GF_OK) bad++;
-            if (!(GF_SIN(p.phi) + GF_COS(2 * pb) > 0) || !(g > 0)) bad++;
-        }
-        GFT_CHECK(bad == 0, "case tw %g pw %g phi %g: %d inadmissible points", tw, pw, ph, bad);
-        if (ref_solve(&p, (double)r.gamma0, 4096, ref_buf)) {
-            /* RK4 at 4096 steps is accurate to ~1e-13 here; a wrong root misses by O(1) */
-            GFT_NEAR((double)ref_buf[4 * 4096], r.psi_bar_w, tol(1e-10, 1024),
-                     "reference lands on psi_bar_w");
-        } else {
-            GFT_CHECK(0, "case tw %g pw %g phi %g: reference left the admissible set", tw, pw,
-                      ph);
-        }
+        bad = inadmissible_points(&r, &p, 2000);
+        GFT_CHECK(bad == 0, "%s: %d inadmissible points", what, bad);
+        /* RK4 at 4096 steps is accurate to ~1e-13 here */
+        check_reference_lands(&p, &r, 4096, tol(1e-10, 1024), what);
         {
             /* first root: below gamma(0), the residual has no value or keeps one sign */
             double g0 = (double)r.gamma0, sgn = 0;
@@ -201,8 +227,7 @@ static void test_no_spurious_root(void) {
                 if (sgn != 0 && (end > 0) != (sgn > 0)) changes++;
                 sgn = end > 0 ? 1 : -1;
             }
-            GFT_CHECK(changes == 0, "case tw %g pw %g phi %g: sign change below gamma(0)", tw,
-                      pw, ph);
+            GFT_CHECK(changes == 0, "%s: sign change below gamma(0)", what);
         }
         gf_rsf_destroy(&r);
     }
@@ -216,46 +241,35 @@ static void test_root_at_the_edge_of_the_admissible_set(void) {
     const double cases[3][3] = {{23, 29.99, 30}, {60, 44, 45}, {85, 30, 60}};
     int k;
     for (k = 0; k < 3; k++) {
-        gf_rsf_params p = case_params(cases[k][0], cases[k][1], cases[k][2]);
-        gf_rsf_config c = cfg_zero();
+        gf_rsf_params p;
         gf_rsf r;
         gf_real t = 0, sn = 0;
-        int i, bad = 0;
-        if (!solve(&p, &c, &r)) continue;
+        char what[32];
+        int bad;
+        snprintf(what, sizeof what, "edge case %d", k);
+        if (!solve_case(cases[k], &p, &r)) continue;
         /* F is steep at the edge: the residual is limited by the resolution of gamma(0); the
            library accepts such a root up to max(100 shoot_tol, 1000 eps) (gf_rsf_config) */
         GFT_NEAR(r.residual, 0.0, tol(1e-12, 1000), "residual at the edge");
         gf_rsf_wall_ratios(&r, &t, &sn);
         GFT_NEAR(t, tan((double)p.phi_w), tol(1e-12, 1000), "wall ratio at the edge");
-        for (i = 0; i <= 1000; i++) {
-            gf_real th = p.theta_w * (gf_real)i / GF_R(1000.0), pb = 0, g = 0;
-            gf_rsf_eval(&r, th, &pb, &g);
-            if (!(GF_SIN(p.phi) + GF_COS(2 * pb) > 0) || !(g > 0)) bad++;
-        }
-        GFT_CHECK(bad == 0, "case %d: %d inadmissible points", k, bad);
-        if (ref_solve(&p, (double)r.gamma0, REF_N, ref_buf)) {
-            /* near the singular wall the reference is less accurate; an O(1) miss would be a
-               spurious root */
-            GFT_NEAR((double)ref_buf[4 * REF_N], r.psi_bar_w, tol(1e-8, 1e4),
-                     "reference from gamma(0) lands on psi_bar_w");
-        } else {
-            GFT_CHECK(0, "case %d: the reference left the admissible set", k);
-        }
+        bad = inadmissible_points(&r, &p, 1000);
+        GFT_CHECK(bad == 0, "%s: %d inadmissible points", what, bad);
+        /* near the singular wall the reference is less accurate */
+        check_reference_lands(&p, &r, REF_N, tol(1e-8, 1e4), what);
         gf_rsf_destroy(&r);
     }
 }
 
 /* Dense output against the long-double reference on its grid (16384 steps: RK4 error ~1e-17). */
 static void test_dense_output_accuracy(void) {
-    const double cases[2][3] = {{23, 11.5, 30}, {57, 14.5, 30}};
     int k;
     for (k = 0; k < 2; k++) {
-        gf_rsf_params p = case_params(cases[k][0], cases[k][1], cases[k][2]);
-        gf_rsf_config c = cfg_zero();
+        gf_rsf_params p;
         gf_rsf r;
         double e_psi = 0, e_g = 0;
         int j;
-        if (!solve(&p, &c, &r)) continue;
+        if (!solve_case(thesis_cases[k], &p, &r)) continue;
         if (!ref_solve(&p, (double)r.gamma0, REF_N, ref_buf)) {
             GFT_CHECK(0, "reference failed");
             continue;
@@ -403,16 +417,14 @@ static void test_beta_line(void) {
 /* (4.72): h against the reference's ln|h|; h(0) = -1; and (v_r, v_theta) = (h/r, 0) satisfies
    Spencer's equations (2.21)/(2.22) with nu = 0 in Cartesian form (central differences). */
 static void test_velocity_h(void) {
-    const double cases[2][3] = {{23, 11.5, 30}, {57, 14.5, 30}};
     int k;
     for (k = 0; k < 2; k++) {
-        gf_rsf_params p = case_params(cases[k][0], cases[k][1], cases[k][2]);
-        gf_rsf_config c = cfg_zero();
+        gf_rsf_params p;
         gf_rsf r;
         gf_real th[9], h[9];
         double emax = 0, rmax = 0;
         int i;
-        if (!solve(&p, &c, &r)) continue;
+        if (!solve_case(thesis_cases[k], &p, &r)) continue;
         if (!ref_solve(&p, (double)r.gamma0, REF_N, ref_buf)) continue;
         for (i = 0; i < 9; i++) th[i] = (gf_real)((ld)p.theta_w * (8 - i) / 8); /* any order */
         GFT_CHECK(gf_rsf_velocity_h(&r, 9, th, 0, h) == GF_OK, "velocity h");
@@ -488,16 +500,15 @@ static void test_velocity_h(void) {
    d sxy/dx + d syy/dy = 0, central differences of the stresses from gf_rsf_point (4.56); and
    gf_rsf_point agrees with gf_rsf_polar_stress rotated to x, y. */
 static void test_equilibrium_and_point(void) {
-    const double cases[2][3] = {{23, 11.5, 30}, {57, 14.5, 30}};
     int k;
     for (k = 0; k < 2; k++) {
-        gf_rsf_params p = case_params(cases[k][0], cases[k][1], cases[k][2]);
-        gf_rsf_config c = cfg_zero();
+        gf_rsf_params p;
         gf_rsf r;
         double rho_g = 2.0, d = cbrt((double)GF_REAL_EPSILON), emax = 0, erot = 0;
-        double sphi = sin((double)p.phi);
+        double sphi;
         int a;
-        if (!solve(&p, &c, &r)) continue;
+        if (!solve_case(thesis_cases[k], &p, &r)) continue;
+        sphi = sin((double)p.phi);
         for (a = 1; a < 10; a++) {
             double t = (double)p.theta_w * a / 10, rad = 3.0, x = rad * cos(t), y = rad * sin(t);
             double px[4] = {x + d * rad, x - d * rad, x, x}, py[4] = {y, y, y + d * rad, y - d * rad};
