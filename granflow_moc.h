@@ -122,6 +122,10 @@
                       |dp|/p and |dpsi| (rad)
      richardson       != 0: also run 2N, extrapolate wall/axis profiles        0
      panels           Simpson panels per node gap for (4.55), (4.72)           8
+     max_nodes        bound on the work (and, with MESH, the memory): the      1e8 (~12 s at
+                      nodes regions N(N+1)/2 (+ regions 2N(2N+1)/2 with        8 M nodes/s;
+                      richardson); more: GF_EINVAL naming max_nodes, before    4.8 GB mesh)
+                      anything is allocated (theta_w -> 0 needs ~1/theta_w regions)
      rsf              gf_rsf_config of the radial field                        granflow.h defaults
      init_x..init_vb  caller-supplied initial curve (n+1 entries each, index  NULL: radial field
                       0 on the axis, n on the wall); init_va/vb for velocity
@@ -302,6 +306,7 @@ typedef struct gf_moc_scene {
     gf_real tol;
     int richardson;
     int panels;
+    size_t max_nodes; /* bound on the nodes of the march (0 = 1e8) */
     gf_rsf_config rsf;
     /* caller-supplied initial curve (a beta-characteristic, axis end first), or NULL */
     const gf_real *init_x, *init_y, *init_p, *init_psi, *init_va, *init_vb;
@@ -700,6 +705,7 @@ extern "C" {
 #define GF__MOC_TOL GF_R(1e-15)
 #endif
 #define GF__MOC_HTAB 1024 /* intervals of the exact-velocity table (EXACT_ERROR) */
+#define GF__MOC_MAX_NODES 100000000 /* default scene.max_nodes: ~12 s at 8 M nodes/s */
 #define GF__MOC_COARSE_STEPS 64
 
 /* constants of one run */
@@ -1468,6 +1474,7 @@ GF__PRIVATE void gf__moc_apply_defaults(gf_moc_scene *s) {
     if (s->max_iter == 0) s->max_iter = 50;
     if (s->tol == GF_R(0.0)) s->tol = GF__MOC_TOL;
     if (s->panels == 0) s->panels = 8;
+    if (s->max_nodes == 0) s->max_nodes = GF__MOC_MAX_NODES;
 }
 
 GF__PRIVATE gf_status gf__moc_validate(const gf_moc_scene *s, char *why) {
@@ -1662,6 +1669,15 @@ GF__PRIVATE gf_status gf__moc_plan(const gf_moc_scene *s, int regions, gf__moc_l
     int need_rsf = !s->init_x || (s->outputs & GF_MOC_OUT_EXACT_ERROR);
     int mesh = (s->outputs & GF_MOC_OUT_MESH) != 0, vel = (s->outputs & GF_MOC_OUT_VELOCITY) != 0;
     gf_rsf_params par = gf__moc_rsf_params(s);
+    /* the work bound (scene.max_nodes), before any size is computed: counted in double, so
+       huge n and regions cannot wrap it */
+    double nodes = (double)regions * (double)s->n * ((double)s->n + 1.0) / 2.0 + (double)n1;
+    if (s->richardson) nodes += (double)regions * (double)n2 * ((double)n2 - 1.0) / 2.0 + (double)n2;
+    if (!(nodes <= (double)s->max_nodes)) {
+        gf__why(why, "the march needs %.3g nodes (%d regions, n = %d%s) > max_nodes = %.3g",
+                nodes, regions, s->n, s->richardson ? ", richardson" : "", (double)s->max_nodes);
+        return GF_EINVAL;
+    }
     memset(L, 0, sizeof *L);
     L->grid = mesh || vel;
     if (L->grid) {

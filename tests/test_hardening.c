@@ -3,7 +3,9 @@
    tests/fuzz/regressions/<harness>/ and replayed by tests/check_fuzz.sh. gf-test-float */
 #define GRANFLOW_IMPLEMENTATION
 #include "granflow_fem.h"
+#include "granflow_moc.h"
 #include "gf_test.h"
+#include <time.h>
 
 /* fuzz_core: gf_solve2 returned GF_OK with x = -inf for a regular diagonal system whose
    solution overflows (a subnormal diagonal entry); it must say GF_ENONFINITE and leave x, y. */
@@ -163,14 +165,59 @@ static void test_q4_nonfinite_results(void) {
     GFT_CHECK(fin, "eps finite");
 }
 
+/* issue 8: the MOC march had no bound on its work: theta_w -> 0 needs ~1/theta_w regions of
+   N(N+1)/2 nodes (theta_w = 1e-4 rad: 32,288 regions at N = 80). scene.max_nodes (0 = 1e8)
+   bounds it: beyond it gf_moc_workspace_size / gf_moc_create say GF_EINVAL naming max_nodes
+   before anything is allocated (the counting allocator sees no call) and promptly (the region
+   count comes from a fixed 64-step RK4 field). The count is exact: case 1, N = 80 is
+   8 regions x 3240 + 81 = 26001 nodes (moc.nodes), refused at max_nodes = 26000. */
+static void test_moc_max_nodes(void) {
+    gft_failing_alloc f = {0, 0, 0};
+    gf_allocator al;
+    gf_moc_scene s = gf_moc_scene_defaults();
+    gf_moc m;
+    size_t bytes = 0;
+    gf_status st;
+    clock_t t0 = clock();
+    double sec;
+    al.alloc_fn = gft_fail_alloc;
+    al.free_fn = gft_fail_free;
+    al.user = &f;
+    s.theta_w = GF_R(1e-4);
+    s.n = 160; /* 4.2e8 nodes */
+    st = gf_moc_workspace_size(&s, &bytes);
+    GFT_CHECK(st == GF_EINVAL, "workspace_size: %s", gf_status_name(st));
+    st = gf_moc_create(&s, &al, &m);
+    GFT_CHECK(st == GF_EINVAL && strstr(m.why, "max_nodes"), "create: %s %s", gf_status_name(st), m.why);
+    GFT_CHECK(f.calls == 0 && f.live == 0, "%ld allocations before the refusal", f.calls);
+    gf_moc_destroy(&m);
+    s.n = 80; /* 1.05e8 nodes: just over the default */
+    st = gf_moc_create(&s, &al, &m);
+    GFT_CHECK(st == GF_EINVAL && strstr(m.why, "max_nodes"), "create n 80: %s %s", gf_status_name(st), m.why);
+    gf_moc_destroy(&m);
+    sec = (double)(clock() - t0) / CLOCKS_PER_SEC;
+    GFT_CHECK(sec < 1.0, "the refusals took %.3f s", sec);
+    printf("# theta_w 1e-4 rad refused in %.4f s: %s\n", sec, m.why);
+    s = gf_moc_scene_defaults();
+    s.max_nodes = 26000;
+    st = gf_moc_create(&s, &al, &m);
+    GFT_CHECK(st == GF_EINVAL && strstr(m.why, "max_nodes"), "26000: %s %s", gf_status_name(st), m.why);
+    gf_moc_destroy(&m);
+    s.max_nodes = 26001;
+    st = gf_moc_create(&s, &al, &m);
+    GFT_CHECK(st == GF_OK && m.nodes == 26001, "26001: %s %s, %lu nodes", gf_status_name(st), m.why,
+              (unsigned long)m.nodes);
+    gf_moc_destroy(&m);
+    GFT_CHECK(f.live == 0, "leak %ld", f.live);
+}
+
 int main(void) {
     (void)gft_rand; /* gf_test.h helpers this file does not need */
-    (void)gft_fail_alloc;
-    (void)gft_fail_free;
     GFT_RUN(test_solve2_overflowing_solution);
     GFT_RUN(test_elastic_matrix_overflowing_diagonal);
     GFT_RUN(test_mc_return_overflowing_state);
     GFT_RUN(test_banded_column_pointer);
     GFT_RUN(test_q4_nonfinite_results);
+    GFT_RUN(test_moc_max_nodes);
     return gft_summary("test_hardening");
 }
