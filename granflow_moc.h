@@ -262,8 +262,14 @@
      (4.73)-(4.77) gf__trans_jump            across the plane x = x_t (normal +x, eta = 0): Mohr
                                              circle through (sigma_xx, sigma_xy), closed form,
                                              passive root "-", active root "+"
-     (4.94)        gf_moc_trans_create       beta-type corner discontinuity at L_N (reported only)
-     (4.34),(4.35),(4.40)-(4.44) Cauchy march via gf__moc_boundary_node / gf__moc_interior_node
+     (4.94)        gf__trans_track           beta-type corner discontinuity at L_N: slope by
+                                             gf__disc_corner (closed form), then tracked
+     (4.78)-(4.93) gf__trans_track           the corner discontinuity and its reflections by the
+                                             switch scene's gf__disc_strip / gf__disc_reflections
+     (4.105),(4.106) gf__disc_cell (kind 2)  point location in the Cauchy mesh ("+" field)
+     (4.34),(4.35),(4.40)-(4.44) gf__trans_cauchy  Cauchy march via gf__moc_boundary_node /
+                                             gf__moc_interior_node
+     (4.59)-(4.65) gf__trans_cauchy          velocity of the Cauchy field (plug flow on the plane)
      Janssen       gf__trans_sigma_v         sigma_v = rho g h (1 - e^-z)/z, z = mu_w K h / b
 */
 #ifndef GRANFLOW_MOC_H
@@ -394,9 +400,10 @@ GFDEF void gf_moc_velocity_xy(const gf_moc *moc, const gf_moc_node *nd, gf_real 
 
    THE SCENE GF_MOC_DISC_TRANSITION (bin-hopper switch, active above / passive below): run it
    with gf_moc_trans_create (section TRANSITION SCENE below: its exact definition, the Cauchy
-   march from the transition plane, and why the thesis case stops at the wall corner); through
-   gf_moc_disc_create it returns GF_EUNSUPPORTED naming gf_moc_trans_create (the strip tracker's
-   outputs do not describe a Cauchy start).
+   march from the transition plane, the tracked wall-corner discontinuity, which reuses this
+   section's strips through gf__disc_reflections); through gf_moc_disc_create it returns
+   GF_EUNSUPPORTED naming gf_moc_trans_create (its scene, the plane and the Cauchy field do not
+   fit gf_moc_disc_scene / gf_moc_disc; the tracked part is gf_moc_trans.track, a gf_moc_disc).
 
    WHAT IS COMPUTED (the strip construction). Marching down from the top curve:
    S0 = region 0 (the wall region ABC) of the plain march (gf_moc with the top curve as caller
@@ -551,6 +558,15 @@ GFDEF void gf_moc_disc_tractions(gf_real p, gf_real psi, gf_real phi, gf_real et
 
 /* BEGIN SECTION: TRANSITION SCENE declarations (issue 4 item 1(b); thesis sec. 4.8, DESIGN sec. 5)
 
+   QUICK EXAMPLE (thesis case 1: the wall-corner discontinuity tracked down to r_out)
+     gf_moc_trans_scene ts = gf_moc_trans_scene_defaults();
+     gf_moc_trans t;
+     gf_status st = gf_moc_trans_create(&ts, NULL, &t);
+     if (st == GF_OK)                                    // t.have_track: t.track is a gf_moc_disc
+         for (i = 0; i < t.track.n_wall; i++) printf("%g %g\n", t.track.wall[i].x, t.track.wall[i].p);
+     else fprintf(stderr, "%s: %s\n", gf_status_string(st), t.why);
+     gf_moc_trans_destroy(&t);
+
    THE BIN-HOPPER TRANSITION SCENE (gf_moc_trans_create). Hopper coordinates (x up the axis, apex
    at the origin, wall y = x tan theta_w). The TRANSITION PLANE is x = x_t (x_t = base.r_top unless
    set); the bin above it has half-width b = x_t tan theta_w and a fill of height h_bin above the
@@ -580,56 +596,115 @@ GFDEF void gf_moc_disc_tractions(gf_real p, gf_real psi, gf_real phi, gf_real et
    parallelogram guess through (a+1, b-1)); axis node (-b, b) along beta from (-b+1, b)
    (gf__moc_boundary_node, psi = 0). This is the triangle of determinacy 0 <= a <= b plus the
    axis region a < 0; its last line, beta-line N from the corner L_N (a = N) to the axis (a = -N),
-   is a complete beta-characteristic with 2N + 1 nodes, handed to the plain march (gf_moc, caller
-   curve, n = 2N, `regions` regions, wall region first) for the hopper below.
-   THE WALL CORNER L_N. The plain march needs psi = psi_w (4.36) at L_N. With Janssen shear the
-   corner carries psi-(L_N) ~ 2 deg against psi_w ~ 40 deg (case 1). That corner is NOT a fan:
-   the beta-type discontinuity (4.94) it needs, eta = (psi+ + psi-)/2 - acos(sin phi cos(psi+ -
-   psi-))/2 with "+" = the Cauchy state and "-" = psi_w, runs from L_N between the plane and
-   beta-line N, i.e. INSIDE the Cauchy triangle; moreover for psi_w > pi/4 - phi/2 (every thesis
-   case with theta_w >= 23 deg) a wall state next to the corner has beta-lines that leave through
-   the plane. This is not tracked: when |psi-(L_N) - psi_w| > corner_tol the scene returns
-   GF_EUNSUPPORTED after filling the plane data (plane[], exact) and the corner figures
-   (corner_psi_minus, corner_eta), with n_cauchy = 0 and no march below (no wrong field). The
-   well-posed variant shear = GF_MOC_TRANS_COMPATIBLE keeps sigma_v and the linear profile but
-   takes tau_w from psi-(L_N) = psi_w, tau_w = -sigma_v sin phi sin 2psi_w/(sin phi cos 2psi_w - 1);
-   it needs psi_w < pi/4 - phi/2, and more: psi- grows from 0 on the axis to psi_w at the corner,
-   which makes the beta-lines from the plane converge; measured (n 20, regions 1..6): theta_w 5,
-   phi_w 0 deg runs 6 regions (phi 30 and 40 deg); theta_w 5, phi_w 2: 3 (phi 30); theta_w 10,
-   phi_w 0, phi 30: 1; theta_w >= 10 with phi_w >= 2, or theta_w 15: the beta-lines cross already
-   in the Cauchy march (GF_EMESH). Crossings are statuses (GF_EMESH: from the Cauchy march, or
-   from the plain march below, why names where), never a field. The tests use theta_w 5, phi 30,
-   phi_w = phi_wb = 0 deg.
+   is a complete beta-characteristic with 2N + 1 nodes; below it the hopper follows from the wall
+   corner (next paragraph).
+   THE WALL CORNER L_N. The hopper wall needs psi = psi_w (4.36) at L_N. Three cases, by the
+   passive psi-(L_N) of the plane against psi_w:
+   (a) |psi-(L_N) - psi_w| <= corner_tol (COMPATIBLE): beta-line N is handed to the plain march
+       (gf_moc, caller curve, n = 2N, `regions` regions, wall region first): `below`.
+   (b) psi-(L_N) < psi_w (every Table 4.1 case with the Janssen plane): a BETA-TYPE
+       DISCONTINUITY leaves L_N with the plane's passive state on its "+" side and psi_w on its
+       "-" side, at the slope (4.94) eta = (psi+ + psi-)/2 - acos(sin phi cos(psi+ - psi-))/2
+       (gf__disc_corner), and is TRACKED (below).
+   (c) psi-(L_N) > psi_w: the characteristics diverge at L_N (a fan, not a discontinuity): not
+       tracked, GF_EUNSUPPORTED after the plane data and corner figures, no field.
+   Geometry of case 1 (theta_w 23, phi 30, phi_w = phi_wb 11.5 deg, eps = 60 deg): psi+ = 1.949,
+   psi_w = 40.50, eta = -12.27 deg: the discontinuity leaves L_N inwards 12.27 deg below the
+   plane. On its "+" side the beta-lines (psi+ + eps = 61.9 deg) descend inwards 28.1 deg below
+   the plane and the alpha-lines outwards 31.9 deg below it: both reach it from the plane side,
+   so the "+" region between the plane and the discontinuity is the plane's domain of
+   determinacy and the Cauchy field there IS the solution (its backward characteristics reach
+   the plane without meeting the discontinuity). On its "-" side the wall state's beta-lines
+   (psi_w + eps = 100.5 deg) rise inwards 10.5 deg from the wall and END ON the discontinuity
+   (from a wall point delta below L_N after an arc of ~2.1 delta, below the plane), the
+   alpha-lines leave it down-outwards to the wall: unknowns eta, psi-, p- per node; equations
+   the two jump conditions (4.75) and the "-" beta relation (4.90): well posed. (The earlier
+   note "a wall state next to the corner has beta-lines that leave through the plane" holds for
+   a wall state WITHOUT the discontinuity; with it those beta-lines end on it.)
+   TRACKING (case (b)): the Cauchy mesh is the "+" field (point location in its cells: axis
+   triangles, characteristic quadrilaterals, plane triangles; bilinear / linear interpolation,
+   sec. 4.8.1.1-2); then EXACTLY the switch scene's construction after its wall point D
+   (DISCONTINUITIES, gf__disc_strip / gf__disc_reflections): strip 0 between the discontinuity
+   and the wall (rows: alpha-lines from the discontinuity to the wall, wall nodes along alpha,
+   discontinuity nodes along beta from P_I, corner start row of corner_size r_LN, target step
+   step_ratio b/n along the discontinuity at L_N); it meets the axis at E (case 1: x = 6.26726 m),
+   where an alpha-type discontinuity reflects with strip 0 as its "+" field, and so on until a
+   reflection at r < base.r_out (case 1: 8 strips, corners L_N, E = 6.267, wall 3.938, axis
+   3.578, ..., wall 0.781 m). OUTPUTS in t->track (a gf_moc_disc, memory owned by t: never pass
+   it to gf_moc_disc_destroy): disc[] every tracked node (strip k = the (k+1)-th discontinuity;
+   the plane's nodes are plane[]), corner[] (L_N, E, F, ...), strips[]/strip_nodes[], wall[]
+   (the corner's "+" plane state first, then psi_w entries in order of decreasing height) and
+   axis[] (the Cauchy axis nodes down to E, then the strips'), disc_iterations, disc_evals.
+   cauchy[] holds the whole Cauchy mesh down to beta-line N; only its part above the corner
+   discontinuity is the solution: gf_moc_trans_above_corner(t, x, y).
+   VELOCITY (outputs GF_MOC_TRANS_OUT_VELOCITY, sec. 4.8.2): the plane carries the bin's plug
+   flow v = (-1, 0) (unit speed: the velocity equations are linear, scale freely), continuous
+   across the plane; the Cauchy field by the thesis scheme (4.59)-(4.65) (first order, the axis
+   closed as in the plain march); in the strips continuous across every discontinuity, as in the
+   switch scene. The plug flow is not an exact solution of the double-shearing equations (their
+   tan(phi - nu) term ties the spin to the turning of the stress axes): above the corner
+   discontinuity the field stays within 5.4e-5 of it (case 1). The corner L_N itself carries the
+   plug velocity (normal component sin theta_w onto the hopper wall: the velocity's own corner
+   incompatibility): the first three wall entries; from then on zero normal velocity. In case (a)
+   only cauchy[] has velocity (`below` is a stress march).
+   Crossings are statuses (GF_EMESH: from the Cauchy march, or from the plain march below, why
+   names where), never a field. COMPATIBLE shear (shear = GF_MOC_TRANS_COMPATIBLE) keeps sigma_v
+   and the linear profile but takes tau_w from psi-(L_N) = psi_w, tau_w = -sigma_v sin phi sin
+   2psi_w/(sin phi cos 2psi_w - 1); it needs psi_w < pi/4 - phi/2, and more: psi- grows from 0 on
+   the axis to psi_w at the corner, which makes the beta-lines from the plane converge; measured
+   (n 20, regions 1..6): theta_w 5, phi_w 0 deg runs 6 regions (phi 30 and 40 deg); theta_w 5,
+   phi_w 2: 3 (phi 30); theta_w 10, phi_w 0, phi 30: 1; theta_w >= 10 with phi_w >= 2, or
+   theta_w 15: the beta-lines cross already in the Cauchy march (GF_EMESH). The compatible tests
+   use theta_w 5, phi 30, phi_w = phi_wb = 0 deg.
 
    THE SCENE STRUCT (gf_moc_trans_scene_defaults(): thesis case 1 via gf_moc_scene_defaults, n 40,
    x_t = r_top = 7 m, h_bin = 10 m, K = (1 - sin phi)/(1 + sin phi), phi_wb = phi_w, JANSSEN):
      field        meaning                                                   default (zero)
-     base         physics, base.n (plane intervals), tol, max_iter, solver    -
+     base         physics, base.n (plane intervals, 2..20000), base.r_out   -
+                  (end of the tracking), tol, max_iter, solver
      x_t          transition plane height (m), > 0                           base.r_top
      h_bin        fill height above the plane (m), > 0 (zero means zero: EINVAL)  defaults(): 10
      k_janssen    Janssen K, > 0                                           defaults(): K_active
      phi_wb       bin wall friction angle (rad), [0, phi)                   defaults(): phi_w
      shear        GF_MOC_TRANS_JANSSEN / GF_MOC_TRANS_COMPATIBLE             JANSSEN
-     regions      regions of the plain march below beta-line N (1..10000)   2
-     corner_tol   |psi-(L_N) - psi_w| accepted at the corner (rad)           1e-9
+     regions      regions of the plain march below beta-line N, case (a)    2
+     corner_tol   |psi-(L_N) - psi_w| taken as compatible (rad), (0, 0.1]    1e-9
+     outputs      GF_MOC_TRANS_OUT_VELOCITY                                 0 (stress only)
+     max_rows, max_strips, step_ratio, corner_size, disc_tol: the tracker's, as in
+                  gf_moc_disc_scene                          16 n + 64, 64, 1, 0.1/n^2, 1e-13
    OUTPUTS: plane[0..n] (axis first; eta = 0, "+" active, "-" passive), cauchy[] ((n+1)^2
    nodes, index gf_moc_trans_index(n, a, b) = b*b + a + b), axis[] the Cauchy axis nodes (-b, b),
-   b = 0..n, and `below` (a gf_moc: wall/axis profiles of the plain march, have_below = 1).
-   When the plain march below fails, cauchy[]/axis[] are kept with its status (why: "march
-   below ..."). corner_tol > 0 larger than the default lets an incompatible corner through to
-   the plain march, which then meets the jump (case theta_w 5, phi_w 0, Janssen: GF_EMESH).
-   max_rel_traction: max |jump of (sigma_nn, sigma_nt)| / |sigma_nn|, max_yield: max |f|/p on
-   both sides from the Cartesian components. Memory: create/destroy only (allocator; two
-   blocks: the Cauchy mesh, about (n+1)^2 x 150 bytes, and the plain march of 2n): there is no
-   ask-then-fill variant yet. No velocity.
-   MEASURED (tests/test_moc_transition.c): jump mismatch (4.75) <= 3.3e-16 relative, yield
-   <= 1.4e-16; p-/p+ on the axis = 3 to 3e-16 (phi 30 deg). Verification scene (theta_w 5,
-   phi 30, phi_w = phi_wb 0 deg, x_t 7 m, h_bin 10 m, regions 1), n 20-40-80-160 (nested
-   nodes): the last wall node's p 305574.536, .405, .373, .364 Pa and x, the middle wall node
-   and the axis end of beta-line N converge at order 2.0. Case 1 (Janssen): sigma_v 157878 Pa,
-   tau_w 10707 Pa, corner psi- 1.949 deg against psi_w 40.50 deg, corner eta -12.27 deg:
-   GF_EUNSUPPORTED. TO DO: track the corner discontinuity through the Cauchy mesh (a beta-type
-   strip with the Cauchy field as "+", like the strip after D of the switch scene).            */
+   b = 0..n; case (a): `below` (a gf_moc: wall/axis profiles of the plain march, have_below = 1);
+   case (b): `track` (have_track = 1). When the march below or the tracking fails, cauchy[]/axis[]
+   (and what was tracked) are kept with its status (why: "march below ..." / "corner
+   discontinuity: ..."). corner_tol larger than the default lets an incompatible corner through
+   to the plain march, which then meets the jump (case theta_w 5, phi_w 0, corner_tol 0.1:
+   GF_EMESH). max_rel_traction: max |jump of (sigma_nn, sigma_nt)| / max |sigma_nn| over the
+   plane and every tracked node, max_yield: max |f|/p on both sides, both from the Cartesian
+   components (gf__trans_check).
+   MEMORY: ask, then fill (gf_moc_trans_workspace_size, gf_moc_trans_init on a caller buffer;
+   destroy is then a no-op) or gf_moc_trans_create (one block from the allocator): the Cauchy
+   mesh, about (n+1)^2 x 150 bytes, plus the plain march of 2n (case (a)) or the tracker's strip
+   pool (as gf_moc_disc: 24 (3n + 64)(n + 1) nodes by default; case (b)).
+   LIMITS: Table 4.1 theta_w 30, phi 20, phi_w 14.5 deg (psi_w 60.8 deg > eps = 55 deg): the
+   "-" alpha-lines turn towards the axis, and a row of strip 0 (discontinuity to wall) leaves
+   the hopper before the corner discontinuity reaches the axis: GF_EDOMAIN (strip 0, "interior
+   node"), no field below. Passive state below; cohesionless; the float build compiles but the
+   tracker's finite-difference Newton is tuned for double (as gf_moc_disc).
+   MEASURED (tests/test_moc_transition.c, tests/check_trans_sweep.sh): plane jump mismatch (4.75)
+   <= 3.3e-16, yield <= 1.4e-16; p-/p+ on the axis = 3 to 3e-16 (phi 30 deg). Case 1 (n 20-160):
+   every discontinuity node (plane and tracked) continuous to <= 2.5e-15 relative, yield <=
+   1.9e-16 on both sides; the corner eta equals the independent root of the jump conditions to
+   1e-12; E (where the corner discontinuity meets the axis) x = 6.26725698, .26725596, .26725578,
+   .26725574 m for n 20, 40, 80, 160: order 2.5, 2.4; the next wall point order ~1.5; 2.3-2.7
+   Newton iterations per discontinuity node; n 80: 0.05 s, n 160: 0.4 s (-O2, 2609 / 5746
+   tracked nodes). Table 4.1 x n 20/40/80: 26 of 27 cases tracked to r_out (78 runs), the case
+   above GF_EDOMAIN. Velocity: the Cauchy node (n/4, n/2) converges at first order (difference
+   ratio 1.99, n 20-40-80). Verification scene (theta_w 5, phi 30, phi_w = phi_wb 0 deg, x_t 7 m,
+   h_bin 10 m, COMPATIBLE, regions 1), n 20-40-80-160 (nested nodes): the last wall node's p
+   305574.536, .405, .373, .364 Pa and x, the middle wall node and the axis end of beta-line N
+   converge at order 2.0; the Janssen smooth-bin (phi_wb 0) Cauchy field is the exact uniform
+   psi = 0 field to 1.4e-15.                                                                   */
 
 #define GF_MOC_TRANS_JANSSEN 0
 #define GF_MOC_TRANS_COMPATIBLE 1
@@ -2811,6 +2886,8 @@ GF__PRIVATE gf_status gf__disc_strip(gf__disc_run *run, int si, int type, const 
             }
         }
         d->disc_iterations += it;
+        d->disc_evals += cx.evals; /* residual evaluations (point locations) of this node */
+        cx.evals = 0;
         if (st != GF_OK) return gf__disc_fail(run, st, si, i + 1, "discontinuity node");
         if (hitting) { /* exactly on the boundary */
             if (rg.wall) s.y = GF_R(0.0);
@@ -3833,11 +3910,6 @@ GFDEF gf_status gf_moc_trans_init(const gf_moc_trans_scene *scene, void *buf, si
         }
         t->why[0] = '\0';
         return GF_OK;
-    }
-    if (velocity) {
-        gf__why(t->why, "velocity: only with the tracked corner (the compatible path's plain march has no "
-                "velocity from a caller curve without va, vb)");
-        return GF_EUNSUPPORTED;
     }
     /* 4b. beta-line N (axis first, 2n+1 nodes) starts the plain march of the hopper below */
     for (i = 0; i < 2 * n1 - 1; i++) {

@@ -744,19 +744,68 @@ static int run_switch(const options *o) {
 }
 
 /* --scene transition (issue 4 item 1(b)): the bin-hopper transition plane x = r_top, Janssen
-   active state above, the jump to the passive state below, the Cauchy march and the plain
-   march below (granflow_moc.h TRANSITION SCENE). The thesis case refuses at the wall corner
-   (exit 2) after writing the plane's discontinuity.csv. */
+   active state above, the jump to the passive state below, the Cauchy march; the thesis cases
+   (Janssen shear) track the beta-type corner discontinuity from the wall corner L_N and its
+   reflections down to r_out, the compatible scene marches the plain field below beta-line N
+   (granflow_moc.h TRANSITION SCENE). discontinuity.csv: the contract columns, then `line`
+   (0 = the transition plane, k >= 1 = the k-th tracked discontinuity: 1 leaves the wall corner
+   L_N, 2 is its reflection at the axis point E, ...) and `type` (plane, alpha, beta). */
+static void trans_disc_row(FILE *f, const gf_moc_disc_node *o, int line, const char *type) {
+    double v[7];
+    v[0] = (double)o->x; v[1] = (double)o->y; v[2] = (double)o->eta;
+    v[3] = (double)o->p_plus; v[4] = (double)o->psi_plus;
+    v[5] = (double)o->p_minus; v[6] = (double)o->psi_minus;
+    gfio_num(f, v[0]);
+    gfio_csv_num(f, v[1]); gfio_csv_num(f, v[2]); gfio_csv_num(f, v[3]); gfio_csv_num(f, v[4]);
+    gfio_csv_num(f, v[5]); gfio_csv_num(f, v[6]);
+    gfio_csv_int(f, line);
+    gfio_csv_str(f, type);
+    fputc('\n', f);
+}
+
+/* a Cartesian velocity from (v_alpha, v_beta) at psi, (3.18)/(3.19) */
+static void trans_vxy(const gf_moc_node *v, double eps, double *vx, double *vy) {
+    *vx = (double)v->v_alpha * cos((double)v->psi - eps) + (double)v->v_beta * cos((double)v->psi + eps);
+    *vy = (double)v->v_alpha * sin((double)v->psi - eps) + (double)v->v_beta * sin((double)v->psi + eps);
+}
+
+/* the Cauchy node is part of the solution: above the corner discontinuity (always without one) */
+static int trans_shown(const gf_moc_trans *t, const gf_moc_node *v) {
+    return gf_moc_trans_above_corner(t, v->x, v->y);
+}
+
+/* the plane and every tracked discontinuity, thick */
+static void trans_discs(gfio_svg *s, const gf_moc_trans *t, double *px, double *py, int cap) {
+    int i, k;
+    for (i = 0; i <= t->n && i < cap; i++) {
+        px[i] = (double)t->plane[i].y; py[i] = (double)t->plane[i].x;
+    }
+    gfio_svg_polyline(s, i, px, py, "#000000", 2.5, 0);
+    for (k = 0; t->have_track && k < t->track.n_strips; k++) {
+        const gf_moc_disc_strip *sp = &t->track.strips[k];
+        double *qx = (double *)malloc(2 * (size_t)(sp->ndisc + 1) * sizeof(double)), *qy;
+        if (!qx) continue;
+        qy = qx + (sp->ndisc + 1);
+        for (i = 0; i < sp->ndisc; i++) {
+            qx[i] = (double)t->track.disc[sp->disc0 + i].y;
+            qy[i] = (double)t->track.disc[sp->disc0 + i].x;
+        }
+        gfio_svg_polyline(s, sp->ndisc, qx, qy, "#000000", 2.5, 0);
+        free(qx);
+    }
+}
+
 static int run_transition(const options *o) {
     gf_moc_trans_scene ts = gf_moc_trans_scene_defaults();
     gf_moc_trans t;
     gf_status st;
     double t0, t1;
-    int i, rc = 0, pass;
+    int i, rc = 0, pass, n_wall, n_axis;
     ts.base.theta_w = (gf_real)rad(o->theta_w);
     ts.base.phi = (gf_real)rad(o->phi);
     ts.base.phi_w = (gf_real)rad(o->phi_w);
     ts.base.r_top = (gf_real)o->r_top;
+    ts.base.r_out = (gf_real)o->r_out;
     ts.base.n = o->n;
     ts.x_t = (gf_real)o->r_top;
     ts.phi_wb = ts.base.phi_w;
@@ -764,12 +813,15 @@ static int run_transition(const options *o) {
     ts.h_bin = (gf_real)o->h_bin;
     ts.shear = o->shear;
     ts.regions = o->trans_regions;
+    if (o->out || o->velocity) ts.outputs = GF_MOC_TRANS_OUT_VELOCITY;
     t0 = gfio_seconds();
     st = gf_moc_trans_create(&ts, NULL, &t);
     t1 = gfio_seconds();
+    n_wall = t.have_track ? t.track.n_wall : (t.have_below ? t.below.n_wall : 0);
+    n_axis = t.have_track ? t.track.n_axis : t.n_axis + (t.have_below ? t.below.n_axis - 1 : 0);
     if (t.plane) {
         printf("n,x_t_m,b_m,sigma_v_Pa,tau_w_Pa,p_ratio_axis,corner_psi_minus_deg,psi_w_deg,corner_eta_deg,"
-               "cauchy_nodes,wall_nodes,axis_nodes,max_rel_traction,status,seconds\n");
+               "cauchy_nodes,wall_nodes,axis_nodes,max_rel_traction,status,seconds,discontinuity_nodes,corners,x_E_m\n");
         printf("%d", t.n);
         gfio_csv_num(stdout, (double)t.scene.x_t);
         gfio_csv_num(stdout, (double)t.b);
@@ -780,105 +832,141 @@ static int run_transition(const options *o) {
         gfio_csv_num(stdout, (double)gf_deg(t.psi_w));
         gfio_csv_num(stdout, (double)gf_deg(t.corner_eta));
         gfio_csv_int(stdout, (long)t.n_cauchy);
-        gfio_csv_int(stdout, t.have_below ? t.below.n_wall : 0);
-        gfio_csv_int(stdout, t.n_axis + (t.have_below ? t.below.n_axis - 1 : 0));
+        gfio_csv_int(stdout, n_wall);
+        gfio_csv_int(stdout, n_axis);
         gfio_csv_num(stdout, (double)t.max_rel_traction);
         gfio_csv_str(stdout, gf_status_name(st));
         gfio_csv_num(stdout, t1 - t0);
+        gfio_csv_int(stdout, t.n + 1 + (t.have_track ? t.track.n_disc : 0));
+        gfio_csv_int(stdout, t.have_track ? t.track.n_corners : 0);
+        gfio_csv_num(stdout, t.have_track && t.track.n_corners > 1 ? (double)t.track.corner[1].x : (double)NAN);
         printf("\n");
     }
-    if (o->out && t.plane) { /* the plane is the (prescribed) discontinuity: one row per plane node */
+    if (o->out && t.plane) { /* every discontinuity node: the plane's, then the tracked ones */
         FILE *f = gfio_open(o->out, "discontinuity.csv");
         if (!f) rc = 1;
         else {
-            fprintf(f, "x_m,y_m,eta_rad,p_plus_Pa,psi_plus_rad,p_minus_Pa,psi_minus_rad\n");
-            for (i = 0; i <= t.n; i++) {
-                double v[7];
-                v[0] = (double)t.plane[i].x; v[1] = (double)t.plane[i].y; v[2] = (double)t.plane[i].eta;
-                v[3] = (double)t.plane[i].p_plus; v[4] = (double)t.plane[i].psi_plus;
-                v[5] = (double)t.plane[i].p_minus; v[6] = (double)t.plane[i].psi_minus;
-                gfio_csv_row(f, 7, v);
-            }
+            fprintf(f, "x_m,y_m,eta_rad,p_plus_Pa,psi_plus_rad,p_minus_Pa,psi_minus_rad,line,type\n");
+            for (i = 0; i <= t.n; i++) trans_disc_row(f, &t.plane[i], 0, "plane");
+            for (i = 0; t.have_track && i < t.track.n_disc; i++)
+                trans_disc_row(f, &t.track.disc[i], t.track.disc[i].strip + 1,
+                               t.track.disc[i].type == GF_MOC_DISC_ALPHA ? "alpha" : "beta");
             if (gfio_close(f)) rc = 1;
         }
     }
     if (st != GF_OK) {
-        fprintf(stderr, "error: %s: %s%s\n", gf_status_string(st), t.why,
-                st == GF_EUNSUPPORTED ? " (try --shear compatible --theta-w 5 --phi-w 0)" : "");
+        fprintf(stderr, "error: %s: %s\n", gf_status_string(st), t.why);
         gf_moc_trans_destroy(&t);
         return st == GF_EINVAL || st == GF_ENOSOLUTION || st == GF_EUNSUPPORTED ? 2 : 1;
     }
     if (o->out && !rc) {
-        double xmax = (double)t.scene.x_t, ymax = (double)t.b;
+        double xmax = (double)t.scene.x_t, ymax = (double)t.b, xlo = xmax, eps = 0.25 * HOPPER_PI + 0.5 * (double)ts.base.phi;
+        int n = t.n, step = n / 20 > 1 ? n / 20 : 1, cap = 2 * n + 2, k, a, b, c;
+        double *px = (double *)malloc(2 * (size_t)cap * sizeof(double)), *py = px ? px + cap : NULL;
         gfio_svg s;
         FILE *f;
-        for (pass = 0; pass < 2 && !rc; pass++) { /* wall.csv: corner + march; axis.csv: Cauchy + march */
-            int k, nb = pass ? t.below.n_axis : t.below.n_wall;
-            const gf_moc_node *v = pass ? t.below.axis : t.below.wall;
+        if (!px) rc = 1;
+        for (pass = 0; pass < 2 && !rc; pass++) { /* wall.csv, axis.csv */
             f = gfio_open(o->out, pass ? "axis.csv" : "wall.csv");
             if (!f) { rc = 1; break; }
             fprintf(f, "x_m,y_m,p_Pa,psi_rad,sigma_nn_Pa\n");
-            for (k = 0; k < (pass ? t.n_axis - 1 : 0) + nb; k++) { /* the march repeats the hand-over node */
-                const gf_moc_node *u = pass ? (k < t.n_axis - 1 ? &t.axis[k] : &v[k - (t.n_axis - 1)]) : &v[k];
+            for (k = 0; k < (pass ? n_axis : n_wall); k++) {
+                const gf_moc_node *u;
                 gf_real snn = 0;
                 double w[5];
+                if (t.have_track) u = pass ? &t.track.axis[k] : &t.track.wall[k];
+                else if (pass) u = k < t.n_axis - 1 ? &t.axis[k] : &t.below.axis[k - (t.n_axis - 1)]; /* hand-over once */
+                else u = &t.below.wall[k];
                 gf_moc_disc_tractions(u->p, u->psi, ts.base.phi, pass ? GF_PI / 2 : ts.base.theta_w + GF_PI / 2, &snn, NULL);
                 w[0] = (double)u->x; w[1] = (double)u->y; w[2] = (double)u->p; w[3] = (double)u->psi; w[4] = -(double)snn;
                 gfio_csv_row(f, 5, w);
+                if (w[0] < xlo) xlo = w[0];
             }
             if (gfio_close(f)) rc = 1;
         }
-        for (pass = 0; pass < 2 && !rc; pass++) { /* mesh.svg: Cauchy characteristics; stress.svg */
-            double wx[2], wy[2], *px, *py;
-            int n = t.n, step = n / 20 > 1 ? n / 20 : 1, a, b, c;
-            f = gfio_open(o->out, pass ? "stress.svg" : "mesh.svg");
+        if (xlo > (double)t.axis[n].x) xlo = (double)t.axis[n].x;
+        xlo -= 0.02 * (xmax - xlo);
+        for (pass = 0; pass < 3 && !rc; pass++) { /* mesh.svg (Fig. 4.25), stress.svg (4.26), velocity.svg (4.27) */
+            static const char *const names[3] = {"mesh.svg", "stress.svg", "velocity.svg"};
+            static const char *const titles[3] = {
+                "transition: characteristics, the plane and the discontinuities thick (Fig. 4.25)",
+                "transition: principal stresses (passive below the plane; Fig. 4.26)",
+                "transition: velocity, continuous across the discontinuities (Fig. 4.27), arrows ~ |v| r"};
+            double wx[2], wy[2], vmax = 0, L = 0.025 * (xmax - xlo);
+            int vp;
+            f = gfio_open(o->out, names[pass]);
             if (!f) { rc = 1; break; }
-            double xlo = (double)t.axis[n].x;
-            if (t.below.n_axis && (double)t.below.axis[t.below.n_axis - 1].x < xlo) xlo = (double)t.below.axis[t.below.n_axis - 1].x;
-            if (t.below.n_wall && (double)t.below.wall[t.below.n_wall - 1].x < xlo) xlo = (double)t.below.wall[t.below.n_wall - 1].x;
-            xlo -= 0.02 * (xmax - xlo);
-            gfio_svg_begin(&s, f, 700.0, 800.0, 0.0, ymax * 1.08, xlo, xmax + 0.04 * (xmax - xlo), 1,
-                           pass ? "principal stresses below the transition plane (passive)"
-                                : "transition plane (thick), Cauchy characteristics, wall and axis",
+            gfio_svg_begin(&s, f, 700.0, 800.0, 0.0, ymax * 1.08, xlo, xmax + 0.04 * (xmax - xlo), 1, titles[pass],
                            "y (m)", "x (m), up the axis");
             wx[0] = xmax * 1.04; wy[0] = wx[0] * tan((double)ts.base.theta_w); wx[1] = 0; wy[1] = 0;
             gfio_svg_polyline(&s, 2, wy, wx, "#000000", 1.5, 0);
-            px = (double *)malloc(2 * (size_t)(2 * n + 2) * sizeof(double));
-            if (!px) { gfio_svg_close(&s); gfio_close(f); rc = 1; break; }
-            py = px + (2 * n + 2);
-            if (!pass) {
-                for (b = 0; b <= n; b += step) { /* beta-lines b */
+            if (pass == 0) {
+                for (b = 0; b <= n; b += step) { /* Cauchy beta-lines b, above the corner discontinuity */
                     for (c = 0, a = b; a >= -b; a--, c++) {
                         const gf_moc_node *v = &t.cauchy[gf_moc_trans_index(n, a, b)];
-                        px[c] = (double)v->y; py[c] = (double)v->x;
+                        px[c] = trans_shown(&t, v) ? (double)v->y : (double)NAN;
+                        py[c] = (double)v->x;
                     }
                     gfio_svg_polyline(&s, c, px, py, "#9ecf9e", 0.5, 0);
                 }
                 for (a = -n; a <= n; a += step) { /* alpha-lines a */
                     for (c = 0, b = a < 0 ? -a : a; b <= n; b++, c++) {
                         const gf_moc_node *v = &t.cauchy[gf_moc_trans_index(n, a, b)];
-                        px[c] = (double)v->y; py[c] = (double)v->x;
+                        px[c] = trans_shown(&t, v) ? (double)v->y : (double)NAN;
+                        py[c] = (double)v->x;
                     }
                     gfio_svg_polyline(&s, c, px, py, "#7fa7d0", 0.5, 0);
                 }
-                for (c = 0; c < t.below.n_wall && c < 2 * n + 2; c++) {
-                    px[c] = (double)t.below.wall[c].y; py[c] = (double)t.below.wall[c].x;
+                if (t.have_below) { /* the plain march's wall */
+                    for (c = 0; c < t.below.n_wall && c < cap; c++) {
+                        px[c] = (double)t.below.wall[c].y; py[c] = (double)t.below.wall[c].x;
+                    }
+                    gfio_svg_polyline(&s, c, px, py, "#d62728", 1.5, 0);
                 }
-                gfio_svg_polyline(&s, c, px, py, "#d62728", 1.5, 0);
-            } else {
+            }
+            for (vp = pass == 2 ? 0 : 1; vp < 2; vp++) { /* velocity: a scale pass first */
                 size_t q;
-                for (q = 0; q < t.n_cauchy; q += (size_t)step)
-                    disc_cross(&s, &t.cauchy[q], (double)ts.base.phi, 0.003 * xmax);
+                for (q = 0; pass > 0 && q < t.n_cauchy; q += (size_t)step) {
+                    const gf_moc_node *v = &t.cauchy[q];
+                    double vx, vy, sp;
+                    if (!trans_shown(&t, v)) continue;
+                    if (pass == 1) { disc_cross(&s, v, (double)ts.base.phi, 0.003 * xmax); continue; }
+                    trans_vxy(v, eps, &vx, &vy);
+                    sp = hypot(vx, vy) * hypot((double)v->x, (double)v->y);
+                    if (!vp) { if (sp > vmax) vmax = sp; continue; }
+                    if (vmax > 0 && sp > 0)
+                        gfio_svg_arrow(&s, (double)v->y, (double)v->x, L * vy / hypot(vx, vy) * sp / vmax,
+                                       L * vx / hypot(vx, vy) * sp / vmax, "#9467bd", 0.8);
+                }
+                for (k = 0; t.have_track && k < t.track.n_strips; k++) { /* the strips, row by row */
+                    const gf_moc_disc_strip *sp = &t.track.strips[k];
+                    int r, rstep = sp->rows / (pass == 0 ? 40 : 25) > 1 ? sp->rows / (pass == 0 ? 40 : 25) : 1;
+                    for (r = 0; r < sp->rows; r += rstep) {
+                        const gf_moc_node *row = &t.track.strip_nodes[sp->first + (size_t)r * (size_t)sp->cols];
+                        if (pass == 0) {
+                            for (c = 0; c < sp->cols && c < cap; c++) { px[c] = (double)row[c].y; py[c] = (double)row[c].x; }
+                            gfio_svg_polyline(&s, c, px, py, k % 2 ? "#7fa7d0" : "#9ecf9e", 0.5, 0);
+                            continue;
+                        }
+                        for (c = 0; c < sp->cols; c += step) {
+                            double vx, vy, spd;
+                            if (pass == 1) { disc_cross(&s, &row[c], (double)ts.base.phi, 0.003 * xmax); continue; }
+                            trans_vxy(&row[c], eps, &vx, &vy);
+                            spd = hypot(vx, vy) * hypot((double)row[c].x, (double)row[c].y);
+                            if (!vp) { if (spd > vmax) vmax = spd; continue; }
+                            if (vmax > 0 && spd > 0)
+                                gfio_svg_arrow(&s, (double)row[c].y, (double)row[c].x, L * vy / hypot(vx, vy) * spd / vmax,
+                                               L * vx / hypot(vx, vy) * spd / vmax, k % 2 ? "#1f77b4" : "#2ca02c", 0.8);
+                        }
+                    }
+                }
             }
-            for (i = 0; i <= n && i < 2 * n + 2; i++) {
-                px[i] = (double)t.plane[i].y; py[i] = (double)t.plane[i].x;
-            }
-            gfio_svg_polyline(&s, n + 1, px, py, "#000000", 2.5, 0);
-            free(px);
+            trans_discs(&s, &t, px, py, cap);
             gfio_svg_close(&s);
             if (gfio_close(f)) rc = 1;
         }
-        if (!rc) fprintf(stderr, "wrote %s/discontinuity.csv, wall.csv, axis.csv, mesh.svg, stress.svg (no velocity)\n", o->out);
+        free(px);
+        if (!rc) fprintf(stderr, "wrote %s/discontinuity.csv, wall.csv, axis.csv, mesh.svg, stress.svg, velocity.svg\n", o->out);
     }
     gf_moc_trans_destroy(&t);
     return rc;

@@ -3,7 +3,8 @@
 # with --out it writes discontinuity.csv with EXACTLY the columns
 # x_m,y_m,eta_rad,p_plus_Pa,psi_plus_rad,p_minus_Pa,psi_minus_rad (one row per discontinuity
 # node), wall.csv, axis.csv, mesh.svg, stress.svg, velocity.svg, none with nan/inf;
-# --switch < 0 (a fan) is refused with exit 2; --scene transition: see below.
+# --switch < 0 (a fan) is refused with exit 2; --scene transition: see below (the same contract
+# columns, then line,type).
 cd "$(dirname "$0")/.." || exit 2
 B=build/tests/hopper_disc_cli
 mkdir -p $B
@@ -31,23 +32,40 @@ fi
 $EXE --switch -2 --n 20 > $B/fan.out 2> $B/fan.err; rc=$?
 [ $rc -eq 2 ] && grep -q fan $B/fan.err && [ ! -s $B/fan.out ] && echo "ok - --switch -2: a fan, refused (exit 2)" || echo "not ok - --switch -2: rc $rc"
 # --scene transition (granflow_moc.h TRANSITION SCENE): the thesis case (Janssen wall shear)
-# writes the plane's discontinuity.csv (one row per plane node, n + 1) and is refused at the wall
-# corner (exit 2, the untracked corner discontinuity named); the compatible verification scene
-# runs and writes every file.
+# tracks the wall-corner discontinuity: exit 0, discontinuity.csv starts with EXACTLY the contract
+# columns (then line,type: line 0 = the plane, 1 = the corner discontinuity from L_N, ...), one
+# row per discontinuity node (the data line's discontinuity_nodes: n + 1 plane rows plus the
+# tracked ones), every file written, no nan/inf; the compatible verification scene runs too.
 rm -rf $B/tr
-$EXE --scene transition --n 20 --out $B/tr > $B/tr.out 2> $B/tr.err; rc=$?
-h=$(head -n 1 $B/tr/discontinuity.csv 2>/dev/null)
-rows=$(($(wc -l < $B/tr/discontinuity.csv 2>/dev/null || echo 0) - 1))
-[ $rc -eq 2 ] && grep -q "corner" $B/tr.err && [ "$h" = "x_m,y_m,eta_rad,p_plus_Pa,psi_plus_rad,p_minus_Pa,psi_minus_rad" ] && [ "$rows" = 21 ] \
-  && echo "ok - --scene transition (case 1): plane written ($rows rows), wall corner refused (exit 2)" \
-  || echo "not ok - --scene transition (case 1): rc $rc, header '$h', rows $rows"
+C="x_m,y_m,eta_rad,p_plus_Pa,psi_plus_rad,p_minus_Pa,psi_minus_rad"
+if $EXE --scene transition --n 20 --out $B/tr > $B/tr.out 2> $B/tr.err; then
+  h=$(head -n 1 $B/tr/discontinuity.csv | cut -d, -f1-7)
+  nd=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "discontinuity_nodes") k = i } NR == 2 { print $k }' $B/tr.out)
+  rows=$(($(wc -l < $B/tr/discontinuity.csv) - 1))
+  plane=$(awk -F, 'NR > 1 && $8 == 0 && $9 == "plane"' $B/tr/discontinuity.csv | wc -l)
+  corner=$(awk -F, 'NR > 1 && $8 == 1 && $9 == "beta"' $B/tr/discontinuity.csv | wc -l)
+  [ "$h" = "$C" ] && [ "$rows" = "$nd" ] && [ "$plane" -eq 21 ] && [ "$corner" -gt 20 ] && [ "$(wc -l < $B/tr.out)" -eq 2 ] \
+    && echo "ok - --scene transition (case 1): tracked, discontinuity.csv contract columns, $rows rows ($plane plane, $corner corner discontinuity)" \
+    || echo "not ok - --scene transition (case 1): header '$h', rows $rows vs '$nd', plane $plane, corner $corner"
+  miss=""
+  for f in wall.csv axis.csv mesh.svg stress.svg velocity.svg; do [ -s $B/tr/$f ] || miss="$miss $f"; done
+  [ -z "$miss" ] && echo "ok - --scene transition (case 1): --out files written" || echo "not ok - transition missing:$miss"
+  if grep -qi 'nan\|inf' $B/tr/*.csv; then echo "not ok - transition (case 1): nan/inf in the CSVs"; else echo "ok - transition (case 1): no nan/inf"; fi
+else
+  echo "not ok - --scene transition (case 1) fails"; cat $B/tr.err
+fi
+# the smooth 5 deg hopper (phi_w 0) with the Janssen plane: a small corner jump, tracked
+$EXE --scene transition --theta-w 5 --phi-w 0 --n 20 > $B/fan2.out 2> $B/fan2.err; rc=$?
+[ $rc -eq 0 ] && echo "ok - --scene transition --theta-w 5 --phi-w 0: tracked (psi- 0 < psi_w 5 deg at the corner)" \
+  || { echo "not ok - --scene transition --theta-w 5 --phi-w 0: rc $rc"; cat $B/fan2.err; }
 rm -rf $B/trc
 if $EXE --scene transition --shear compatible --theta-w 5 --phi-w 0 --n 20 --out $B/trc > $B/trc.out 2> $B/trc.err; then
   miss=""
   for f in discontinuity.csv wall.csv axis.csv mesh.svg stress.svg; do [ -s $B/trc/$f ] || miss="$miss $f"; done
   rows=$(($(wc -l < $B/trc/discontinuity.csv) - 1))
   ratio=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "p_ratio_axis") k = i } NR == 2 { print $k }' $B/trc.out)
-  [ -z "$miss" ] && [ "$rows" = 21 ] && awk -v r="$ratio" 'BEGIN { exit !(r > 3 - 1e-12 && r < 3 + 1e-12) }' \
+  h=$(head -n 1 $B/trc/discontinuity.csv | cut -d, -f1-7)
+  [ -z "$miss" ] && [ "$rows" = 21 ] && [ "$h" = "$C" ] && awk -v r="$ratio" 'BEGIN { exit !(r > 3 - 1e-12 && r < 3 + 1e-12) }' \
     && echo "ok - --scene transition --shear compatible: files, 21 plane rows, p-/p+ = 3 on the axis" \
     || echo "not ok - --scene transition compatible: missing '$miss', rows $rows, ratio '$ratio'"
   if grep -qi 'nan\|inf' $B/trc/*.csv; then echo "not ok - transition: nan/inf in the CSVs"; else echo "ok - transition: no nan/inf"; fi

@@ -278,6 +278,77 @@ static void test_table41(void) {
     printf("# Table 4.1 x n 20: %d of 27 cases tracked to r_out\n", ok);
 }
 
+/* Velocity (GF_MOC_TRANS_OUT_VELOCITY, sec. 4.8.2): the bin's plug flow v = (-1, 0) enters
+   through the plane. A rigid translation is NOT an exact solution of the double-shearing
+   equations (3.30)/(3.31) unless psi is constant along the flow (their tan(phi - nu) term ties
+   the spin to the rotation of the stress axes), so the Cauchy field stays close to the plug flow
+   (psi <= 2 deg there: |v - v_plug| < 1e-3) without reproducing it; the thesis scheme
+   (4.59)-(4.65) is first order: the nested Cauchy node (a, b) = (n/4, n/2) (above the corner
+   discontinuity) must converge with difference ratio > 1.6 over n 20-40-80. Below the corner
+   discontinuity: every strip node finite and flowing down (v_x < 0), zero normal velocity on the
+   wall (1e-12 relative) after the corner's three entries (its "+" and "-" states and the corner
+   row's wall end carry the corner's plug velocity: the velocity's own corner incompatibility),
+   v_y = 0 on the axis. */
+static double velocity_run(int n, double *plug_err) {
+    gf_moc_trans_scene s = gf_moc_trans_scene_defaults();
+    gf_moc_trans t;
+    double eps = GF_PI / 4 + 0.5 * (double)s.base.phi, tw = tan((double)s.base.theta_w), vy_node = 0;
+    size_t i;
+    int k, bad = 0, up = 0;
+    s.base.n = n;
+    s.outputs = GF_MOC_TRANS_OUT_VELOCITY;
+    *plug_err = 1;
+    if (gf_moc_trans_create(&s, NULL, &t) != GF_OK) {
+        GFT_CHECK(0, "velocity run n %d: %s", n, t.why);
+        gf_moc_trans_destroy(&t);
+        return 0;
+    }
+    *plug_err = 0;
+    for (i = 0; i < t.n_cauchy; i++) {
+        const gf_moc_node *v = &t.cauchy[i];
+        double ps = (double)v->psi, va = (double)v->v_alpha, vb = (double)v->v_beta;
+        double vx = va * cos(ps - eps) + vb * cos(ps + eps), vy = va * sin(ps - eps) + vb * sin(ps + eps);
+        if (gf_moc_trans_above_corner(&t, v->x, v->y)) *plug_err = fmax(*plug_err, hypot(vx + 1, vy));
+        if (i == gf_moc_trans_index(n, n / 4, n / 2)) {
+            GFT_CHECK(gf_moc_trans_above_corner(&t, v->x, v->y), "node (n/4, n/2) above the corner discontinuity");
+            vy_node = vy;
+        }
+    }
+    for (i = 0; i < t.track.n_strip_nodes; i++) {
+        const gf_moc_node *v = &t.track.strip_nodes[i];
+        double ps = (double)v->psi, va = (double)v->v_alpha, vb = (double)v->v_beta;
+        double vx = va * cos(ps - eps) + vb * cos(ps + eps);
+        if (!GF_ISFINITE(v->v_alpha) || !GF_ISFINITE(v->v_beta)) bad++;
+        if (!(vx < 0)) up++;
+    }
+    GFT_CHECK(bad == 0 && up == 0, "n %d: %d strip velocities not finite, %d not downward", n, bad, up);
+    for (k = 3, bad = 0; k < t.track.n_wall; k++) {
+        const gf_moc_node *v = &t.track.wall[k];
+        double ps = (double)v->psi, va = (double)v->v_alpha, vb = (double)v->v_beta;
+        double vx = va * cos(ps - eps) + vb * cos(ps + eps), vy = va * sin(ps - eps) + vb * sin(ps + eps);
+        if (fabs(-vx * tw + vy) / sqrt(1 + tw * tw) > 1e-12 * hypot(vx, vy)) bad++;
+    }
+    for (k = 0; k < t.track.n_axis; k++) {
+        const gf_moc_node *v = &t.track.axis[k];
+        double ps = (double)v->psi, va = (double)v->v_alpha, vb = (double)v->v_beta;
+        double vx = va * cos(ps - eps) + vb * cos(ps + eps), vy = va * sin(ps - eps) + vb * sin(ps + eps);
+        if (fabs(vy) > 1e-12 * fabs(vx)) bad++;
+    }
+    GFT_CHECK(bad == 0, "n %d: %d wall/axis entries with a normal velocity", n, bad);
+    gf_moc_trans_destroy(&t);
+    return vy_node;
+}
+
+static void test_velocity(void) {
+    double e[3], v[3];
+    int i;
+    for (i = 0; i < 3; i++) v[i] = velocity_run(20 << i, &e[i]);
+    printf("# velocity: v_y at Cauchy node (n/4, n/2) %.10g %.10g %.10g (n 20, 40, 80), difference ratio %.3g;"
+           " max |v - v_plug| above the corner discontinuity %.3g\n", v[0], v[1], v[2], (v[0] - v[1]) / (v[1] - v[2]), e[2]);
+    GFT_CHECK((v[0] - v[1]) / (v[1] - v[2]) > 1.6 && e[0] < 1e-3 && e[1] < 1e-3 && e[2] < 1e-3, "ratio %g, plug errors %g %g %g",
+              (v[0] - v[1]) / (v[1] - v[2]), e[0], e[1], e[2]);
+}
+
 /* ask, then fill: the same field in a caller buffer; a buffer one byte short is refused */
 static void test_ask_then_fill(void) {
     gf_moc_trans_scene s = gf_moc_trans_scene_defaults();
@@ -477,6 +548,7 @@ int main(void) {
     GFT_RUN(test_corner_convergence);
     GFT_RUN(test_table41);
     GFT_RUN(test_ask_then_fill);
+    GFT_RUN(test_velocity);
     GFT_RUN(test_verification_march);
     GFT_RUN(test_cauchy_exact);
     GFT_RUN(test_refinement);
