@@ -57,9 +57,40 @@ static gf_status timed(const gf_moc_disc_scene *s, int reps, double *med, gf_moc
     return st;
 }
 
+/* The transition scene (granflow_moc.h TRANSITION SCENE, thesis case 1 with the Janssen plane,
+   x_t 7 m, h_bin 10 m): the wall-corner discontinuity tracked from L_N down to r_out 1 m. Median
+   processor time of `reps` runs; *xe = E, where the corner discontinuity meets the axis. */
+static gf_status timed_trans(int n, int reps, double *med, double *xe, int *n_disc, double *iters,
+                             double *strip_nodes) {
+    gfio_reps tr;
+    gf_status st = GF_OK;
+    gfio_reps_init(&tr, reps, reps, 0.0);
+    while (gfio_reps_more(&tr)) {
+        gf_moc_trans_scene s = gf_moc_trans_scene_defaults();
+        gf_moc_trans t;
+        double t0;
+        s.base.n = n;
+        t0 = gfio_cpu_seconds();
+        st = gf_moc_trans_create(&s, NULL, &t);
+        gfio_reps_add(&tr, gfio_cpu_seconds() - t0);
+        if (st == GF_OK && t.track.n_corners > 1) {
+            *xe = (double)t.track.corner[1].x;
+            *n_disc = t.track.n_disc;
+            *iters = (double)t.track.disc_iterations / (double)t.track.n_disc;
+            *strip_nodes = (double)t.track.n_strip_nodes;
+        } else if (st == GF_OK)
+            st = GF_EMESH;
+        gf_moc_trans_destroy(&t);
+        if (st != GF_OK) break;
+    }
+    *med = gfio_reps_median(&tr);
+    return st;
+}
+
 int main(int argc, char **argv) {
     const char *out = "bench/out";
     int reps = 3, maxn = 160, i, c, nrow = 0;
+    double trans_order = (double)NAN; /* observed order of E (transition scene) */
     row rows[64];
     FILE *csv, *md, *svgf;
     for (i = 1; i < argc; i++) {
@@ -113,6 +144,46 @@ int main(int argc, char **argv) {
             gf_moc_disc_destroy(&p);
         }
     }
+    { /* the transition scene: error of E against 2 x max-n; "plain" = the continuous march
+         (gf_moc, radial field from r_top 7 m to r_out 1 m) of the same N over the same hopper */
+        static const int ns[9] = {10, 14, 20, 28, 40, 56, 80, 113, 160};
+        double tref, xref = 0, it, sn, sx = 0, sy = 0, sxx = 0, sxy = 0, m = 0;
+        int q, nd;
+        if (timed_trans(2 * maxn, 1, &tref, &xref, &nd, &it, &sn) != GF_OK) printf("transition: fails at N %d\n", 2 * maxn);
+        else
+            for (q = 0; q < 9 && ns[q] <= maxn && nrow < 64; q++) {
+                row *w = &rows[nrow];
+                gfio_reps tr;
+                gf_moc_scene ps = gf_moc_scene_defaults();
+                double xe = 0;
+                ps.n = ns[q];
+                if (timed_trans(ns[q], reps, &w->t_track, &xe, &nd, &w->iters, &w->plain_nodes_track) != GF_OK) {
+                    printf("transition N %d fails\n", ns[q]);
+                    continue;
+                }
+                gfio_reps_init(&tr, reps, reps, 0.0);
+                while (gfio_reps_more(&tr)) {
+                    gf_moc pm;
+                    double t0 = gfio_cpu_seconds();
+                    gf_status sp = gf_moc_create(&ps, NULL, &pm);
+                    gfio_reps_add(&tr, gfio_cpu_seconds() - t0);
+                    w->nodes_plain_run = sp == GF_OK ? (double)pm.nodes : (double)NAN;
+                    gf_moc_destroy(&pm);
+                }
+                w->t_plain = gfio_reps_median(&tr);
+                w->scene = "transition_case1";
+                w->n = ns[q];
+                w->err_D = fabs(xe - xref);
+                w->n_disc = nd;
+                w->ratio = w->t_track / w->t_plain;
+                if (w->err_D > 0) {
+                    double X = log((double)ns[q]), Y = log(w->err_D);
+                    sx += X; sy += Y; sxx += X * X; sxy += X * Y; m += 1;
+                }
+                nrow++;
+            }
+        trans_order = m > 2 ? -(m * sxy - sx * sy) / (m * sxx - sx * sx) : (double)NAN;
+    }
     csv = gfio_open(out, "moc_disc_bench.csv");
     md = gfio_open(out, "moc_disc_bench.md");
     svgf = gfio_open(out, "moc_disc_bench.svg");
@@ -139,6 +210,10 @@ int main(int argc, char **argv) {
                 "Error of the wall point D against the same scene at N = %d, median of %d runs "
                 "(processor time). `track_over_plain`: tracker time / continuous march of the same "
                 "domain.\n\n", 2 * maxn, reps);
+    if (trans_order == trans_order) /* not NaN */
+        fprintf(md, "- transition_case1 (the wall-corner discontinuity, `err_D` = |E - E_ref|, E where it "
+                    "meets the axis): observed order %.2f (least squares over N = 10..%d); `plain` = the "
+                    "continuous march of the radial field over the same hopper\n", trans_order, maxn);
     for (c = 0; c < 2; c++) { /* least-squares slope of log err vs log N (the errors scatter between
                                  non-nested N: the rows along a discontinuity are set by the P_I control) */
         double sx = 0, sy = 0, sxx = 0, sxy = 0, m = 0, rt = 0;
