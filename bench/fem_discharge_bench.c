@@ -16,7 +16,8 @@
    3. skips: what each skip saves (same scene, same steps, default vs the skip turned off):
       closed outlet at rest, plastic tangents only at plastic points, no friction iteration on
       a frictionless wall, no history/VTK without --out (the CLI driver), Anderson on/off.
-   Writes DIR/fem_discharge_bench.csv, .md and .svg (log error vs log seconds). */
+   Writes DIR/fem_discharge_bench.csv, .md, .svg (log error vs log dt and vs log seconds) and
+   fem_discharge_bench_cost.svg (ms per step and its linear-solver part vs DOF). */
 #define _POSIX_C_SOURCE 199309L /* clock_gettime for gfio_cpu_seconds */
 #define GRANFLOW_IMPLEMENTATION
 #include "granflow_fem.h"
@@ -106,8 +107,10 @@ int main(int argc, char **argv) {
     gf_fem_static_params p = gf_fem_static_params_defaults();
     gf_fem_discharge_params dp = gf_fem_discharge_params_defaults();
     gf_fem_discharge_config dc;
-    double ex[2][8], ey[2][8], px[2][8], py[2][8];
-    int ne[2] = {0, 0}, np2[2] = {0, 0};
+    /* for the plots: dt, error of the two probes and time per dt run (problem k); cost per
+       step and its linear-solver part per storage */
+    double pdt[2][8], pe0[2][8], pe1[2][8], ptm[2][8], cdof[3][4], cstep[3][4], clin[3][4];
+    int nd[2] = {0, 0}, nc[3] = {0, 0, 0};
     for (i = 1; i < argc; i++) {
         r = gfio_arg_string(argc, argv, &i, "--out-dir", &dir);
         if (!r) r = gfio_arg_flag(argv, i, "--quick", &quick);
@@ -151,6 +154,11 @@ int main(int argc, char **argv) {
                     sname[st], nx, sc.d.ndof, 1e3 * t / steps, 1e3 * sc.d.time_assembly / steps,
                     1e3 * sc.d.time_factor / steps, 1e3 * sc.d.time_solve / steps,
                     1e3 * sc.d.time_residual / steps, 100 * lin, sc.d.iterations / steps);
+            if (nc[st] < 4) {
+                cdof[st][nc[st]] = sc.d.ndof;
+                cstep[st][nc[st]] = 1e3 * t / steps;
+                clin[st][nc[st]++] = 1e3 * (sc.d.time_factor + sc.d.time_solve) / steps;
+            }
             unmake(&sc);
         }
 
@@ -195,13 +203,11 @@ int main(int argc, char **argv) {
             fprintf(md, "| %s%g) | %g | %.3f | %.4g | %.4g |\n",
                     k == 0 ? "elastic-viscous (Richardson ref. from dt " : "plastic flow (ref. dt ",
                     dts[n - 1], dts[j], tm[j], e0, e1);
-            if (e0 > 0 && tm[j] > 0) {
-                ex[k][ne[k]] = log10(tm[j]);
-                ey[k][ne[k]++] = log10(e0);
-            }
-            if (e1 > 0 && tm[j] > 0) {
-                px[k][np2[k]] = log10(tm[j]);
-                py[k][np2[k]++] = log10(e1);
+            if (nd[k] < 8) {
+                pdt[k][nd[k]] = dts[j];
+                pe0[k][nd[k]] = e0;
+                pe1[k][nd[k]] = e1;
+                ptm[k][nd[k]++] = tm[j];
             }
         }
     }
@@ -280,40 +286,72 @@ int main(int argc, char **argv) {
             }
         }
     }
+    /* fem_discharge_bench.svg: probe error vs dt and vs processor time (log-log); the
+       elastic-viscous transient converges at first order, the plastic flow does not settle
+       (stick/slip and loading switches: no order claimed) */
     svgf = gfio_open(dir, "fem_discharge_bench.svg");
     if (svgf) {
         gfio_svg g;
-        double lo, hi, ylo, yhi, all[32], ally[32];
-        int m = 0;
-        for (k = 0; k < 2; k++)
-            for (i = 0; i < ne[k]; i++) {
-                all[m] = ex[k][i];
-                ally[m++] = ey[k][i];
-            }
-        for (k = 0; k < 2; k++)
-            for (i = 0; i < np2[k]; i++) {
-                all[m] = px[k][i];
-                ally[m++] = py[k][i];
-            }
-        gfio_range(m, all, 0.05, &lo, &hi);
-        gfio_range(m, ally, 0.05, &ylo, &yhi);
-        gfio_svg_begin(&g, svgf, 720, 520, lo, hi, ylo, yhi, 0,
-                       "discharge: probe pressure error vs processor time (dt 8e-3 ... 2.5e-4)",
-                       "log10 seconds", "log10 |error| (Pa)");
-        gfio_svg_polyline(&g, ne[0], ex[0], ey[0], gfio_color(0), 2, 0);
-        gfio_svg_points(&g, ne[0], ex[0], ey[0], 3, gfio_color(0));
-        gfio_svg_polyline(&g, np2[0], px[0], py[0], gfio_color(1), 2, 0);
-        gfio_svg_polyline(&g, ne[1], ex[1], ey[1], gfio_color(2), 2, 1);
-        gfio_svg_polyline(&g, np2[1], px[1], py[1], gfio_color(3), 2, 1);
-        gfio_svg_legend(&g, "elastic-viscous, transition probe", gfio_color(0), 0);
-        gfio_svg_legend(&g, "elastic-viscous, outlet probe", gfio_color(1), 0);
-        gfio_svg_legend(&g, "plastic flow, transition probe", gfio_color(2), 1);
-        gfio_svg_legend(&g, "plastic flow, outlet probe", gfio_color(3), 1);
+        gfio_series sr[5];
+        static const char *const lab[4] = {"visc. transition", "visc. outlet", "plastic transition",
+                                           "plastic outlet"};
+        double ref_x[2], ref_y[2];
+        memset(sr, 0, sizeof sr);
+        for (k = 0; k < 4; k++) {
+            sr[k].n = nd[k / 2];
+            sr[k].x = pdt[k / 2];
+            sr[k].y = k % 2 ? pe1[k / 2] : pe0[k / 2];
+            sr[k].label = lab[k];
+            sr[k].dashed = k >= 2;
+            sr[k].color = 1 + k;
+        }
+        /* slope-1 guide through the first elastic-viscous transition point */
+        ref_x[0] = nd[0] ? pdt[0][0] : 1e-3;
+        ref_x[1] = nd[0] ? pdt[0][nd[0] - 1] : 1e-4;
+        ref_y[0] = nd[0] ? pe0[0][0] : 1;
+        ref_y[1] = ref_y[0] * ref_x[1] / ref_x[0];
+        sr[4].n = 2;
+        sr[4].x = ref_x;
+        sr[4].y = ref_y;
+        sr[4].label = "slope 1 (first order)";
+        sr[4].dashed = 1;
+        sr[4].color = 8;
+        gfio_svg_open(&g, svgf, 1200, 520);
+        gfio_svg_loglog(&g, 0, 0, 600, 520, 5, sr, 3, "discharge: probe pressure error vs dt",
+                        "log10 dt (s)", "log10 |error| (Pa)");
+        for (k = 0; k < 4; k++) sr[k].x = ptm[k / 2];
+        gfio_svg_loglog(&g, 600, 0, 600, 520, 4, sr, 2, "discharge: probe error vs processor time",
+                        "log10 processor seconds (whole run)", "log10 |error| (Pa)");
+        gfio_svg_close(&g);
+        gfio_close(svgf);
+    }
+    /* fem_discharge_bench_cost.svg: processor ms per step vs DOF per storage, and the part of it
+       in the linear solver (factorisations + solves) */
+    svgf = gfio_open(dir, "fem_discharge_bench_cost.svg");
+    if (svgf) {
+        gfio_svg g;
+        gfio_series sr[6];
+        static const char *const lab[6] = {"dense: whole step", "banded: whole step", "skyline: whole step",
+                                           "dense: linear solver", "banded: linear solver",
+                                           "skyline: linear solver"};
+        memset(sr, 0, sizeof sr);
+        for (k = 0; k < 6; k++) {
+            sr[k].n = nc[k % 3];
+            sr[k].x = cdof[k % 3];
+            sr[k].y = k < 3 ? cstep[k % 3] : clin[k % 3];
+            sr[k].label = lab[k];
+            sr[k].dashed = k >= 3;
+            sr[k].color = 1 + k % 3;
+        }
+        gfio_svg_open(&g, svgf, 760, 520);
+        gfio_svg_loglog(&g, 0, 0, 760, 520, 6, sr, 1,
+                        "discharge: cost per time step vs DOF (0.1 s of flow, dt 1e-3)",
+                        "log10 DOFs", "log10 processor ms per step");
         gfio_svg_close(&g);
         gfio_close(svgf);
     }
     gfio_close(csv);
     gfio_close(md);
-    fprintf(stderr, "wrote %s/fem_discharge_bench.{csv,md,svg}\n", dir);
+    fprintf(stderr, "wrote %s/fem_discharge_bench.{csv,md,svg}, fem_discharge_bench_cost.svg\n", dir);
     return 0;
 }

@@ -11,7 +11,8 @@
    continuous march of the same top curve with psi_A = 0 over the same domain (gf_moc); the split
    of the tracker's own work (discontinuity nodes vs strip nodes) is measured with callgrind, not
    here (time differences of this size are noise on a shared machine). Writes
-   moc_disc_bench.csv, moc_disc_bench.md, moc_disc_bench.svg. */
+   moc_disc_bench.csv, moc_disc_bench.md, moc_disc_bench.svg (error of D vs time; seconds vs N
+   of the tracker and of the plain march). */
 #define _POSIX_C_SOURCE 199309L /* clock_gettime for gfio_cpu_seconds */
 #define GRANFLOW_IMPLEMENTATION
 #include "../granflow_moc.h"
@@ -228,33 +229,43 @@ int main(int argc, char **argv) {
             fprintf(md, "- %s: observed order of D (least squares over N = 10..%d): %.2f; tracking costs up to "
                         "%.1f x the plain march of the same domain\n", nm, maxn, -(m * sxy - sx * sy) / (m * sxx - sx * sx), rt);
     }
-    {
+    { /* left: error of D vs time; right: the cost of tracking, seconds vs N, tracker and the
+         plain march of the same domain */
         gfio_svg s;
-        double lo = 1e300, hi = -1e300, tlo = 1e300, thi = -1e300, xs[64], ys[64];
-        int k, m;
-        for (i = 0; i < nrow; i++) {
-            if (rows[i].err_D > 0) {
-                if (log10(rows[i].err_D) < lo) lo = log10(rows[i].err_D);
-                if (log10(rows[i].err_D) > hi) hi = log10(rows[i].err_D);
-            }
-            if (log10(rows[i].t_track) < tlo) tlo = log10(rows[i].t_track);
-            if (log10(rows[i].t_track) > thi) thi = log10(rows[i].t_track);
-        }
-        gfio_svg_begin(&s, svgf, 720, 480, tlo - 0.2, thi + 0.2, lo - 0.3, hi + 0.3, 0,
-                       "discontinuity tracker: error of D vs time", "log10 processor seconds", "log10 |D - D_ref| (m)");
+        gfio_series sr[4];
+        double x[4][64], y[4][64], yp[2][64], np[2][64];
+        static const char *const lab[4] = {"case 1: tracker", "case 2: tracker", "case 1: plain march",
+                                           "case 2: plain march"};
+        int k;
+        memset(sr, 0, sizeof sr);
         for (k = 0; k < 2; k++) {
-            m = 0;
+            int m = 0;
             for (i = 0; i < nrow; i++)
-                if (!strcmp(rows[i].scene, k ? "case2_psiA5" : "case1_psiA5") && rows[i].err_D > 0) {
-                    xs[m] = log10(rows[i].t_track);
-                    ys[m++] = log10(rows[i].err_D);
+                if (!strcmp(rows[i].scene, k ? "case2_psiA5" : "case1_psiA5")) {
+                    x[k][m] = rows[i].t_track;
+                    y[k][m] = rows[i].err_D;
+                    np[k][m] = rows[i].n;
+                    yp[k][m++] = rows[i].t_plain;
                 }
-            if (m) {
-                gfio_svg_polyline(&s, m, xs, ys, gfio_color(k), 1.8, 0);
-                gfio_svg_points(&s, m, xs, ys, 3, gfio_color(k));
-                gfio_svg_legend(&s, k ? "case 2, psi_A 5 deg" : "case 1, psi_A 5 deg", gfio_color(k), 0);
-            }
+            sr[k].n = m;
+            sr[k].x = x[k];
+            sr[k].y = y[k];
+            sr[k].label = k ? "case 2, psi_A 5 deg" : "case 1, psi_A 5 deg";
+            sr[k].color = 1 + k;
         }
+        gfio_svg_open(&s, svgf, 1200, 520);
+        gfio_svg_loglog(&s, 0, 0, 600, 520, 2, sr, 0, "discontinuity tracker: error of D vs time",
+                        "log10 processor seconds", "log10 |D - D_ref| (m)");
+        for (k = 0; k < 4; k++) {
+            sr[k].n = sr[k % 2].n;
+            sr[k].x = np[k % 2];
+            sr[k].y = k < 2 ? x[k] : yp[k % 2];
+            sr[k].label = lab[k];
+            sr[k].dashed = k >= 2;
+            sr[k].color = 1 + k % 2;
+        }
+        gfio_svg_loglog(&s, 600, 0, 600, 520, 4, sr, 1, "cost of tracking: tracker vs plain march (psi_A 0)",
+                        "log10 N", "log10 median processor seconds");
         gfio_svg_close(&s);
     }
     if (gfio_close(csv) || gfio_close(md) || gfio_close(svgf)) return 1;

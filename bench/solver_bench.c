@@ -24,7 +24,8 @@
    GFLOP/s: the operations of the algorithm (granflow's count for dense/banded/skyline; the banded
    count for dgbtrf, the same algorithm; UMFPACK's own Info[UMFPACK_FLOPS]).
    Output: CSV (default bench/out/solver.csv), an SVG of factor time vs DOF next to it
-   (solver.svg), a note with the ratios (solver.md), and a table on stdout.
+   (solver.svg), one of the peer/skyline time ratios (solver_ratio.svg), a note with the ratios
+   (solver.md), and a table on stdout.
 
    gf-bench-peer: GF_HAVE_DLMOPEN -ldl
    gf-bench-peer: GF_HAVE_OPENBLAS -lopenblas
@@ -476,49 +477,83 @@ static void usage(void) {
            "  and UMFPACK. Writes DIR/solver.csv (default bench/out), solver.svg, solver.md.\n");
 }
 
+/* solver.svg: factor time vs DOF, each storage and peer (solid: RCM order, dashed: natural) */
 static void write_svg(const char *path) {
     FILE *f = fopen(path, "w");
     gfio_svg s;
-    const char *st[6] = {"dense", "banded", "skyline", "lapack_dgbtrf", "openblas_dgbtrf", "umfpack"};
-    double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
-    int i, k, o;
+    static const char *const st[6] = {"dense", "banded", "skyline", "lapack_dgbtrf", "openblas_dgbtrf", "umfpack"};
+    static double X[12][64], Y[12][64];
+    gfio_series sr[12];
+    int i, k;
     if (!f) return;
-    for (i = 0; i < g_nrows; ++i) {
-        double X = log10((double)g_rows[i].dofs), Y = log10(g_rows[i].factor_s);
-        if (X < xmin) xmin = X;
-        if (X > xmax) xmax = X;
-        if (Y < ymin) ymin = Y;
-        if (Y > ymax) ymax = Y;
-    }
-    if (g_nrows == 0) {
-        xmin = 3;
-        xmax = 5;
-        ymin = -3;
-        ymax = 1;
-    }
-    gfio_svg_begin(&s, f, 820, 560, xmin - 0.05, xmax + 0.05, ymin - 0.2, ymax + 0.2, 0,
-                   "factorisation time vs size (solid: RCM order, dashed: natural)",
-                   "log10 DOFs", "log10 factor seconds (median)");
-    for (k = 0; k < 6; ++k) {
-        int any = 0;
-        for (o = 0; o < 2; ++o) {
-            double X[64], Y[64];
-            int m = 0;
-            for (i = 0; i < g_nrows && m < 64; ++i)
-                if (!strcmp(g_rows[i].storage, st[k]) &&
-                    !strcmp(g_rows[i].ordering, o ? "natural" : "rcm") && g_rows[i].factor_s > 0) {
-                    X[m] = log10((double)g_rows[i].dofs);
-                    Y[m] = log10(g_rows[i].factor_s);
-                    m++;
-                }
-            if (m) {
-                gfio_svg_polyline(&s, m, X, Y, gfio_color(k), 2.0, o);
-                gfio_svg_points(&s, m, X, Y, 3.0, gfio_color(k));
-                any = 1;
+    memset(sr, 0, sizeof sr);
+    for (k = 0; k < 12; ++k) {
+        int m = 0;
+        for (i = 0; i < g_nrows && m < 64; ++i)
+            if (!strcmp(g_rows[i].storage, st[k % 6]) &&
+                !strcmp(g_rows[i].ordering, k < 6 ? "rcm" : "natural") && g_rows[i].factor_s > 0) {
+                X[k][m] = (double)g_rows[i].dofs;
+                Y[k][m++] = g_rows[i].factor_s;
             }
-        }
-        if (any) gfio_svg_legend(&s, st[k], gfio_color(k), 0);
+        sr[k].n = m;
+        sr[k].x = X[k];
+        sr[k].y = Y[k];
+        sr[k].label = k < 6 ? st[k] : NULL;
+        sr[k].dashed = k >= 6;
+        sr[k].color = 1 + k % 6;
     }
+    gfio_svg_open(&s, f, 820, 560);
+    gfio_svg_loglog(&s, 0, 0, 820, 560, 12, sr, 1,
+                    "factorisation time vs size (solid: RCM order, dashed: natural)", "log10 DOFs",
+                    "log10 factor seconds (median)");
+    gfio_svg_close(&s);
+    fclose(f);
+}
+
+static const row *find_row(int dofs, const char *ord, const char *storage);
+
+/* solver_ratio.svg: factor time of each peer (and of granflow banded) / granflow skyline, RCM
+   order, vs DOF; above 1 the skyline is faster */
+static void write_ratio_svg(const char *path) {
+    FILE *f = fopen(path, "w");
+    gfio_svg s;
+    static const char *const st[4] = {"banded", "lapack_dgbtrf", "openblas_dgbtrf", "umfpack"};
+    static const char *const lab[4] = {"granflow banded", "reference LAPACK dgbtrf", "OpenBLAS dgbtrf",
+                                       "UMFPACK"};
+    static double X[5][64], Y[5][64];
+    gfio_series sr[5];
+    int i, k;
+    if (!f) return;
+    memset(sr, 0, sizeof sr);
+    for (k = 0; k < 4; ++k) {
+        int m = 0;
+        for (i = 0; i < g_nrows && m < 64; ++i) {
+            const row *sk = &g_rows[i], *o;
+            if (strcmp(sk->storage, "skyline") || strcmp(sk->ordering, "rcm") || !(sk->factor_s > 0)) continue;
+            o = find_row(sk->dofs, "rcm", st[k]);
+            if (!o || !(o->factor_s > 0)) continue;
+            X[k][m] = (double)sk->dofs;
+            Y[k][m++] = o->factor_s / sk->factor_s;
+        }
+        sr[k].n = m;
+        sr[k].x = X[k];
+        sr[k].y = Y[k];
+        sr[k].label = lab[k];
+        sr[k].color = 2 + k;
+    }
+    X[4][0] = 1000;
+    X[4][1] = 200000;
+    Y[4][0] = Y[4][1] = 1;
+    sr[4].n = 2;
+    sr[4].x = X[4];
+    sr[4].y = Y[4];
+    sr[4].label = "1 = as fast as the skyline";
+    sr[4].dashed = 1;
+    sr[4].color = 8;
+    gfio_svg_open(&s, f, 820, 560);
+    gfio_svg_loglog(&s, 0, 0, 820, 560, 5, sr, 0,
+                    "factor time of the peers / granflow skyline (RCM order; > 1: skyline faster)",
+                    "log10 DOFs", "log10 (peer / skyline factor time)");
     gfio_svg_close(&s);
     fclose(f);
 }
@@ -570,7 +605,7 @@ int main(int argc, char **argv) {
     const char *const ordering_choices[] = {"both", "natural", "rcm", NULL};
     double budget_gflop = 80.0;
     const char *out = NULL, *out_dir = "bench/out";
-    char csv_path[1024], svg_path[1024], md_path[1024];
+    char csv_path[1024], svg_path[1024], md_path[1024], ratio_path[1024];
     const int nx_list[] = {10, 14, 22, 32, 45, 71, 100, 140};
     peer peers[2];
     int npeers = 0;
@@ -624,11 +659,13 @@ int main(int argc, char **argv) {
         if (L > 4 && !strcmp(out + L - 4, ".csv")) L -= 4;
         snprintf(svg_path, sizeof svg_path, "%.*s.svg", (int)L, out);
         snprintf(md_path, sizeof md_path, "%.*s.md", (int)L, out);
+        snprintf(ratio_path, sizeof ratio_path, "%.*s_ratio.svg", (int)L, out);
         g_csv = fopen(csv_path, "w");
     } else {
         snprintf(csv_path, sizeof csv_path, "%s/solver.csv", out_dir);
         snprintf(svg_path, sizeof svg_path, "%s/solver.svg", out_dir);
         snprintf(md_path, sizeof md_path, "%s/solver.md", out_dir);
+        snprintf(ratio_path, sizeof ratio_path, "%s/solver_ratio.svg", out_dir);
         g_csv = gfio_open(out_dir, "solver.csv");
     }
     if (!g_csv) {
@@ -725,7 +762,8 @@ int main(int argc, char **argv) {
     }
     gfio_close(g_csv);
     write_svg(svg_path);
+    write_ratio_svg(ratio_path);
     write_note(md_path, argc, argv);
-    printf("wrote %s, %s, %s\n", csv_path, svg_path, md_path);
+    printf("wrote %s, %s, %s, %s\n", csv_path, svg_path, ratio_path, md_path);
     return 0;
 }

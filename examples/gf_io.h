@@ -680,4 +680,74 @@ GFIO_FN int gfio_arg_other(const char *arg, const char *usage) {
     return 2;
 }
 
+/* A log-log panel of work-precision series. Series k: n points (x[i], y[i]) in data units
+   (values <= 0 or non-finite are left out); drawn as log10(x), log10(y) with markers, solid or
+   dashed, labelled in a legend at a corner (0 top right, 1 top left, 2 bottom left, 3 bottom
+   right) sized to the longest label. The axes are the log10 values (so "-3" is 1e-3). */
+#include <math.h>
+typedef struct gfio_series {
+    int n;
+    const double *x, *y;
+    const char *label;
+    int dashed;
+    int color; /* gfio_color(color - 1); 0: gfio_color(series index) */
+} gfio_series;
+
+/* Draws the panel at (left, top, w, h) px of an open gfio_svg (see gfio_svg_axes). */
+GFIO_FN void gfio_svg_loglog(gfio_svg *s, double left, double top, double w, double h, int ns,
+                             const gfio_series *sr, int legend_corner, const char *title,
+                             const char *xlabel, const char *ylabel) {
+    double x0 = 0, x1 = 0, y0 = 0, y1 = 0, lw = 0, lx, ly;
+    int k, i, any = 0, nl = 0;
+    for (k = 0; k < ns; k++)
+        for (i = 0; i < sr[k].n; i++) {
+            double x = sr[k].x[i], y = sr[k].y[i];
+            if (!(x > 0) || !(y > 0) || !gfio_isfinite(x) || !gfio_isfinite(y)) continue;
+            x = log10(x);
+            y = log10(y);
+            if (!any || x < x0) x0 = x;
+            if (!any || x > x1) x1 = x;
+            if (!any || y < y0) y0 = y;
+            if (!any || y > y1) y1 = y;
+            any = 1;
+        }
+    if (!any) {
+        x0 = y0 = 0;
+        x1 = y1 = 1;
+    }
+    gfio_svg_axes(s, left, top, w, h, x0 - 0.05 * (x1 - x0) - 0.05, x1 + 0.05 * (x1 - x0) + 0.05,
+                  y0 - 0.05 * (y1 - y0) - 0.1, y1 + 0.05 * (y1 - y0) + 0.1, 0, title, xlabel, ylabel);
+    for (k = 0; k < ns; k++) {
+        double X[256], Y[256];
+        int m = 0;
+        for (i = 0; i < sr[k].n && m < 256; i++) {
+            double x = sr[k].x[i], y = sr[k].y[i];
+            if (!(x > 0) || !(y > 0) || !gfio_isfinite(x) || !gfio_isfinite(y)) continue;
+            X[m] = log10(x);
+            Y[m++] = log10(y);
+        }
+        gfio_svg_polyline(s, m, X, Y, gfio_color(sr[k].color ? sr[k].color - 1 : k), 2.0, sr[k].dashed);
+        gfio_svg_points(s, m, X, Y, 3.0, gfio_color(sr[k].color ? sr[k].color - 1 : k));
+        if (sr[k].label && 6.2 * (double)strlen(sr[k].label) > lw) lw = 6.2 * (double)strlen(sr[k].label);
+        if (sr[k].label) nl++;
+    }
+    lw += 36.0;
+    lx = (legend_corner == 1 || legend_corner == 2) ? s->px + 8.0 : s->px + s->pw - lw;
+    ly = (legend_corner >= 2) ? s->py + s->ph - 16.0 * nl - 4.0 : s->py + 4.0;
+    fprintf(s->f, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" fill=\"white\" "
+                  "fill-opacity=\"0.85\" stroke=\"#cccccc\"/>\n",
+            lx - 4.0, ly, lw, 16.0 * nl + 4.0);
+    for (k = 0, i = 0; k < ns; k++) {
+        double Yl;
+        if (!sr[k].label) continue;
+        Yl = ly + 16.0 * ++i;
+        fprintf(s->f, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" stroke=\"%s\" "
+                      "stroke-width=\"2\"%s/><text x=\"%.2f\" y=\"%.2f\" font-size=\"11\">",
+                lx, Yl - 4.0, lx + 24.0, Yl - 4.0, gfio_color(sr[k].color ? sr[k].color - 1 : k),
+                sr[k].dashed ? " stroke-dasharray=\"6,4\"" : "", lx + 30.0, Yl);
+        gfio_svg_puttext(s->f, sr[k].label);
+        fputs("</text>\n", s->f);
+    }
+}
+
 #endif /* GF_IO_H */
