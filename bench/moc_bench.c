@@ -264,9 +264,13 @@ int main(int argc, char **argv) {
                 "of case 1. Measured here (`build/moc_bench --out-dir %s`):\n\n", dir);
     fprintf(md, "| case | config | N | err_p | err_wall_p | err_v | nodes/s | instr/node | it/node |\n|---|---|---|---|---|---|---|---|---|\n");
     for (i = 0; i < nr; i++)
-        if (rows[i].n == 160 || (rows[i].n == 320 && rows[i].conf == 0))
-            fprintf(md, "| %d | %s | %d | %.3g | %.3g | %.3g | %.3g | %.0f | %.2f |\n", rows[i].cas, conf_name[rows[i].conf],
-                    rows[i].n, rows[i].err_p, rows[i].err_wall_p, rows[i].err_v, rows[i].nps, rows[i].instr, rows[i].ipn);
+        if (rows[i].n == 160 || (rows[i].n == 320 && rows[i].conf == 0)) {
+            char ev[32] = "-", in[32] = "-"; /* not measured for this configuration: "-", never nan */
+            if (gfio_isfinite(rows[i].err_v)) snprintf(ev, sizeof ev, "%.3g", rows[i].err_v);
+            if (gfio_isfinite(rows[i].instr)) snprintf(in, sizeof in, "%.0f", rows[i].instr);
+            fprintf(md, "| %d | %s | %d | %.3g | %.3g | %s | %.3g | %s | %.2f |\n", rows[i].cas, conf_name[rows[i].conf],
+                    rows[i].n, rows[i].err_p, rows[i].err_wall_p, ev, rows[i].nps, in, rows[i].ipn);
+        }
     fprintf(md, "\n(richardson at N = 160 extrapolates the 160 and 320 runs; instr/node is the callgrind difference\n"
                 "between N = 160 and N = 80; nodes/s is processor time on a possibly shared machine.)\n");
     gfio_close(md);
