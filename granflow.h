@@ -1730,6 +1730,22 @@ GF__PRIVATE gf_status gf__rsf_bytes(const gf__rsf_num *nm, size_t *bytes) {
     return GF_OK;
 }
 
+/* Checks par and cfg and sizes the knot arrays: the common start of gf_rsf_create (to size its
+   block) and gf__rsf_solve (to check the caller's). */
+GF__PRIVATE gf_status gf__rsf_prepare(const gf_rsf_params *par, const gf_rsf_config *cfg,
+                                      gf__rsf_phys *c, gf__rsf_num *nm, size_t *bytes,
+                                      char *why) {
+    gf_status st = gf__rsf_params_check(par, c, why);
+    if (st != GF_OK) return st;
+    st = gf__rsf_config_resolve(cfg, c->theta_w, nm, why);
+    if (st != GF_OK) return st;
+    if (gf__rsf_bytes(nm, bytes) != GF_OK) {
+        gf__why(why, "cfg.steps = %d: workspace size overflows", nm->steps);
+        return GF_EINVAL;
+    }
+    return GF_OK;
+}
+
 GFDEF gf_status gf_rsf_workspace_size(const gf_rsf_params *par, const gf_rsf_config *cfg,
                                       size_t *bytes) {
     gf__rsf_num nm;
@@ -1764,14 +1780,8 @@ GF__PRIVATE gf_status gf__rsf_solve(const gf_rsf_params *par, const gf_rsf_confi
     int polish;
     if (!rsf) return GF_EINVAL;
     gf__rsf_clear(rsf);
-    st = gf__rsf_params_check(par, &c, rsf->why);
+    st = gf__rsf_prepare(par, cfg, &c, &nm, &need, rsf->why);
     if (st != GF_OK) return st;
-    st = gf__rsf_config_resolve(cfg, c.theta_w, &nm, rsf->why);
-    if (st != GF_OK) return st;
-    if (gf__rsf_bytes(&nm, &need) != GF_OK) {
-        gf__why(rsf->why, "cfg.steps = %d: workspace size overflows", nm.steps);
-        return GF_EINVAL;
-    }
     if (!buf || bytes < need) {
         gf__why(rsf->why, "workspace of %lu bytes is smaller than the %lu asked for",
                 (unsigned long)bytes, (unsigned long)need);
@@ -1853,14 +1863,8 @@ GFDEF gf_status gf_rsf_create(const gf_rsf_params *par, const gf_rsf_config *cfg
     gf__rsf_phys c;
     if (!rsf) return GF_EINVAL;
     memset(rsf, 0, sizeof *rsf);
-    st = gf__rsf_params_check(par, &c, rsf->why);
+    st = gf__rsf_prepare(par, cfg, &c, &nm, &bytes, rsf->why);
     if (st != GF_OK) return st;
-    st = gf__rsf_config_resolve(cfg, c.theta_w, &nm, rsf->why);
-    if (st != GF_OK) return st;
-    if (gf__rsf_bytes(&nm, &bytes) != GF_OK) {
-        gf__why(rsf->why, "cfg.steps = %d: workspace size overflows", nm.steps);
-        return GF_EINVAL;
-    }
     st = gf__create_buffer(alloc, bytes, rsf->why, &mem);
     if (st != GF_OK) return st;
     if (alloc) rsf->alloc_ = *alloc; /* gf__rsf_solve keeps alloc_ and mem_ (NULL) */
