@@ -668,7 +668,7 @@ GFDEF void gf_moc_disc_tractions(gf_real p, gf_real psi, gf_real phi, gf_real et
      phi_wb       bin wall friction angle (rad), [0, phi)                   defaults(): phi_w
      shear        GF_MOC_TRANS_JANSSEN / GF_MOC_TRANS_COMPATIBLE             JANSSEN
      regions      regions of the plain march below beta-line N, case (a)    2
-     corner_tol   |psi-(L_N) - psi_w| taken as compatible (rad), (0, 0.1]    1e-9
+     corner_tol   |psi-(L_N) - psi_w| taken as compatible (rad), (0, 0.1]    1e-9 (float 1e-5)
      outputs      GF_MOC_TRANS_OUT_VELOCITY                                 0 (stress only)
      max_rows, max_strips, step_ratio, corner_size, disc_tol: the tracker's, as in
                   gf_moc_disc_scene                          16 n + 64, 64, 1, 0.1/n^2, 1e-13
@@ -3503,7 +3503,11 @@ GF__PRIVATE void gf__trans_defaults(gf_moc_trans_scene *s) {
     if (s->base.n == 0) s->base.n = 40;
     if (s->x_t == GF_R(0.0)) s->x_t = s->base.r_top;
     if (s->regions == 0) s->regions = 2;
+#ifdef GRANFLOW_REAL_FLOAT
+    if (s->corner_tol == GF_R(0.0)) s->corner_tol = GF_R(1e-5); /* float rounding of the corner jump */
+#else
     if (s->corner_tol == GF_R(0.0)) s->corner_tol = GF_R(1e-9);
+#endif
     gf__moc_apply_defaults(&s->base);
     if (s->max_rows == 0) s->max_rows = 16 * s->base.n + 64;
     if (s->max_strips == 0) s->max_strips = 64;
@@ -3938,11 +3942,10 @@ GFDEF gf_status gf_moc_trans_create(const gf_moc_trans_scene *scene, const gf_al
     memset(t, 0, sizeof *t);
     st = gf_moc_trans_workspace_size(scene, &bytes);
     if (st != GF_OK) return gf_moc_trans_init(scene, NULL, 0, t);
-    mem = gf_alloc(alloc, bytes);
-    if (!mem) {
+    st = gf__create_buffer(alloc, bytes, t->why, &mem);
+    if (st != GF_OK) {
         t->fail_a = t->fail_b = -1;
-        gf__why(t->why, "allocator failed for %lu bytes", (unsigned long)bytes);
-        return GF_ENOMEM;
+        return st;
     }
     st = gf_moc_trans_init(scene, mem, bytes, t);
     t->mem_ = mem;
@@ -3952,8 +3955,7 @@ GFDEF gf_status gf_moc_trans_create(const gf_moc_trans_scene *scene, const gf_al
 
 GFDEF void gf_moc_trans_destroy(gf_moc_trans *t) {
     if (!t) return;
-    if (t->mem_) gf_free(t->alloc_.alloc_fn || t->alloc_.free_fn ? &t->alloc_ : NULL, t->mem_);
-    t->mem_ = NULL;
+    gf__release_buffer(&t->alloc_, &t->mem_);
     t->have_below = t->have_track = 0;
     t->plane = NULL;
     t->cauchy = t->axis = NULL;

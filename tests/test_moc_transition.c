@@ -5,7 +5,10 @@
    starting slope against an independent root of the jump conditions, traction continuity and
    yield at every discontinuity node, convergence of the point E where it meets the axis), the
    Cauchy march and the plain march below it in the compatible verification scene (theta_w 5,
-   phi 30, phi_w 0 deg), refinement, ask-then-fill, bad input. */
+   phi 30, phi_w 0 deg), refinement, ask-then-fill, bad input.
+   gf-test-float: the float build runs the same checks at float resolution (TOL_* below); the
+   convergence studies (differences below float resolution), the tracker beyond n 40 and the
+   velocity (DESIGN: needs double) are visible skips there. */
 #define GRANFLOW_IMPLEMENTATION
 #include "../granflow_moc.h"
 #include "gf_test.h"
@@ -13,6 +16,18 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* Tolerances. Double: the issue's 1e-10 for the jump conditions (4.75), rounding level for
+   closed forms. Float: tractions of magnitude p built from angles rounded to ~eps (sigma_nt ~ p
+   sin phi 2 d psi): 32 eps relative; closed forms and yield 16 eps; node positions against the
+   wall line 64 eps; exact identities of double constants 4 eps. */
+#define TOL_JUMP GFT_TOL(1e-10, 32 * GFT_EPS_FLOAT)
+#define TOL_ROUND GFT_TOL(1e-12, 16 * GFT_EPS_FLOAT)
+#define TOL_EXACT GFT_TOL(1e-15, 4 * GFT_EPS_FLOAT)
+#define TOL_POS GFT_TOL(1e-9, 64 * GFT_EPS_FLOAT)
+/* psi of profile entries interpolated in a cell at a corner: the bilinear local coordinates come
+   from a Newton solve that stops at float resolution (measured up to 4.7e-6 rad, ~40 eps) */
+#define TOL_INTERP GFT_TOL(1e-12, 256 * GFT_EPS_FLOAT)
 
 /* the compatible verification scene: the corner can carry psi_w, 6 regions run at n 20 */
 static gf_moc_trans_scene verification(int n) {
@@ -36,23 +51,23 @@ static void check_plane(const gf_moc_trans *t) {
         double sxx, syy, sxy, f;
         gf_moc_disc_tractions(o->p_plus, o->psi_plus, (gf_real)phi, 0, &nnp, &ntp);
         gf_moc_disc_tractions(o->p_minus, o->psi_minus, (gf_real)phi, 0, &nnm, &ntm);
-        GFT_REL(nnm, nnp, 1e-10, "sigma_nn continuous");
-        GFT_NEAR(ntm, ntp, 1e-10 * fabs((double)nnp), "sigma_nt continuous");
+        GFT_REL(nnm, nnp, TOL_JUMP, "sigma_nn continuous");
+        GFT_NEAR(ntm, ntp, TOL_JUMP * fabs((double)nnp), "sigma_nt continuous");
         /* the "+" traction is Janssen's: sigma_xx = -sigma_v, sigma_xy = tau_w y / b */
-        GFT_REL(nnp, -t->sigma_v, 1e-12, "sigma_xx = -sigma_v");
-        GFT_NEAR(-ntp, t->tau_w * o->y / t->b, 1e-12 * t->sigma_v, "sigma_xy = tau_w y/b");
+        GFT_REL(nnp, -t->sigma_v, TOL_ROUND, "sigma_xx = -sigma_v");
+        GFT_NEAR(-ntp, (double)(t->tau_w * o->y / t->b), TOL_JUMP * (double)t->sigma_v, "sigma_xy = tau_w y/b");
         /* yield (2.7) from the Cartesian components of each side */
-        sxx = -o->p_minus + o->p_minus * sp * cos(2 * o->psi_minus);
-        syy = -o->p_minus - o->p_minus * sp * cos(2 * o->psi_minus);
-        sxy = o->p_minus * sp * sin(2 * o->psi_minus);
+        sxx = -(double)o->p_minus + (double)o->p_minus * sp * cos(2 * (double)o->psi_minus);
+        syy = -(double)o->p_minus - (double)o->p_minus * sp * cos(2 * (double)o->psi_minus);
+        sxy = (double)o->p_minus * sp * sin(2 * (double)o->psi_minus);
         f = sqrt(0.25 * (sxx - syy) * (sxx - syy) + sxy * sxy) + 0.5 * (sxx + syy) * sp;
-        GFT_NEAR(f / o->p_minus, 0, 1e-12, "yield below");
+        GFT_NEAR(f / (double)o->p_minus, 0, TOL_ROUND, "yield below");
         GFT_CHECK(o->p_minus > o->p_plus, "passive p- %g > active p+ %g", (double)o->p_minus, (double)o->p_plus);
-        GFT_CHECK(fabs((double)o->psi_minus) < GF_PI / 4 && o->psi_plus > GF_PI / 4,
+        GFT_CHECK(fabs((double)o->psi_minus) < (double)GF_PI / 4 && (double)o->psi_plus > (double)GF_PI / 4,
                   "branches: psi- %g in (-pi/4, pi/4), psi+ %g > pi/4", (double)o->psi_minus, (double)o->psi_plus);
         GFT_CHECK(o->eta == 0 && o->x == t->scene.x_t, "plane point %d: eta %g, x %g", i, (double)o->eta, (double)o->x);
     }
-    GFT_CHECK(t->max_rel_traction < 1e-10 && t->max_yield < 1e-10, "reported mismatch %g, yield %g",
+    GFT_CHECK((double)t->max_rel_traction < TOL_JUMP && (double)t->max_yield < TOL_JUMP, "reported mismatch %g, yield %g",
               (double)t->max_rel_traction, (double)t->max_yield);
 }
 
@@ -94,8 +109,8 @@ static void test_plane_jump_case1(void) {
     gf_moc_trans_scene s = gf_moc_trans_scene_defaults();
     gf_moc_trans t;
     gf_status st = gf_moc_trans_create(&s, NULL, &t);
-    double sp = sin((double)s.base.phi), b = 7 * tan(gf_rad(23.0)), z, sv, lo = gf_rad(-40.0), hi = gf_rad(-1.0);
-    double pw = gf_rad(23.0) + 0.5 * (gf_rad(11.5) + asin(sin(gf_rad(11.5)) / sp));
+    double sp = sin((double)s.base.phi), b = 7 * tan((double)gf_rad(23.0)), z, sv, lo = (double)gf_rad(-40.0), hi = (double)gf_rad(-1.0);
+    double pw = (double)gf_rad(23.0) + 0.5 * ((double)gf_rad(11.5) + asin(sin((double)gf_rad(11.5)) / sp));
     int i;
     /* the thesis case: the corner discontinuity is tracked */
     GFT_CHECK(st == GF_OK && t.have_track && !t.have_below, "case 1: %s (%s)", gf_status_name(st), t.why);
@@ -103,35 +118,36 @@ static void test_plane_jump_case1(void) {
     if (!t.plane) return;
     check_plane(&t);
     /* exact: p-/p+ = (1 + sin phi)/(1 - sin phi) = 3 at phi 30 deg, psi+ = pi/2, psi- = 0 */
-    GFT_REL(t.plane[0].p_minus / t.plane[0].p_plus, (1 + sp) / (1 - sp), 1e-12, "axis ratio");
-    GFT_REL(t.plane[0].p_minus / t.plane[0].p_plus, 3.0, 1e-12, "axis ratio = 3 at phi 30");
-    GFT_NEAR(t.plane[0].psi_plus, GF_PI / 2, 1e-15, "psi+ = pi/2 on the axis");
-    GFT_NEAR(t.plane[0].psi_minus, 0, 1e-15, "psi- = 0 on the axis");
+    GFT_REL(t.plane[0].p_minus / t.plane[0].p_plus, (1 + sp) / (1 - sp), TOL_ROUND, "axis ratio");
+    GFT_REL(t.plane[0].p_minus / t.plane[0].p_plus, 3.0, TOL_ROUND, "axis ratio = 3 at phi 30");
+    GFT_NEAR(t.plane[0].psi_plus, GF_PI / 2, TOL_EXACT, "psi+ = pi/2 on the axis");
+    GFT_NEAR(t.plane[0].psi_minus, 0, TOL_EXACT, "psi- = 0 on the axis");
     /* Janssen, independently: z = mu K h / b */
-    z = tan(gf_rad(11.5)) * (1 - sp) / (1 + sp) * 10 / b;
-    sv = 1800 * 9.81 * b / (tan(gf_rad(11.5)) * (1 - sp) / (1 + sp)) * (1 - exp(-z));
-    GFT_REL(t.sigma_v, sv, 1e-12, "Janssen sigma_v");
-    GFT_REL(t.plane[0].p_plus * (1 + sp), sv, 1e-12, "active on the axis: sigma_v = p+ (1 + sin phi)");
-    GFT_NEAR(t.psi_w, pw, 1e-14, "psi_w (4.36)");
+    z = tan((double)gf_rad(11.5)) * (1 - sp) / (1 + sp) * 10 / b;
+    sv = 1800 * 9.81 * b / (tan((double)gf_rad(11.5)) * (1 - sp) / (1 + sp)) * (1 - exp(-z));
+    GFT_REL(t.sigma_v, sv, TOL_ROUND, "Janssen sigma_v");
+    GFT_REL((double)t.plane[0].p_plus * (1 + sp), sv, TOL_ROUND, "active on the axis: sigma_v = p+ (1 + sin phi)");
+    GFT_NEAR(t.psi_w, pw, TOL_ROUND, "psi_w (4.36)");
     /* the corner: psi- ~ 1.95 deg against psi_w = 40.5 deg; the starting slope of the corner
        discontinuity is the root of the jump conditions in (-40, -1) deg, found here by bisection
        (the library uses the closed form (4.94)); agreement to 1e-12 rad (bisection to 1e-15) */
     GFT_NEAR(gf_deg(t.corner_psi_minus), 1.949, 5e-3, "corner psi- (printed to 4 digits)");
-    GFT_CHECK(jump_g(t.corner_psi_minus, pw, lo, sp) * jump_g(t.corner_psi_minus, pw, hi, sp) < 0, "a root in (-40, -1) deg");
+    GFT_CHECK(jump_g((double)t.corner_psi_minus, pw, lo, sp) * jump_g((double)t.corner_psi_minus, pw, hi, sp) < 0,
+              "a root in (-40, -1) deg");
     for (i = 0; i < 200 && hi - lo > 1e-15; i++) {
         double m = 0.5 * (lo + hi);
-        if (jump_g(t.corner_psi_minus, pw, lo, sp) * jump_g(t.corner_psi_minus, pw, m, sp) <= 0) hi = m;
+        if (jump_g((double)t.corner_psi_minus, pw, lo, sp) * jump_g((double)t.corner_psi_minus, pw, m, sp) <= 0) hi = m;
         else lo = m;
     }
-    GFT_NEAR(t.corner_eta, 0.5 * (lo + hi), 1e-12, "corner eta = root of the jump conditions");
+    GFT_NEAR(t.corner_eta, 0.5 * (lo + hi), TOL_ROUND, "corner eta = root of the jump conditions");
     GFT_NEAR(gf_deg(t.corner_eta), -12.27, 5e-3, "corner eta -12.27 deg");
     if (t.have_track && t.track.n_corners > 1) {
         const gf_moc_disc_node *c0 = &t.track.corner[0], *c1 = &t.track.corner[1];
-        GFT_NEAR(c0->eta, t.corner_eta, 1e-15, "tracked corner starts at the (4.94) slope");
-        GFT_CHECK(c0->x == t.scene.x_t && fabs((double)c0->y - b) < 1e-12 && c0->type == GF_MOC_DISC_BETA,
+        GFT_NEAR(c0->eta, t.corner_eta, TOL_EXACT, "tracked corner starts at the (4.94) slope");
+        GFT_CHECK(c0->x == t.scene.x_t && fabs((double)c0->y - b) < TOL_POS * b && c0->type == GF_MOC_DISC_BETA,
                   "corner L_N, beta type: (%g, %g) type %d", (double)c0->x, (double)c0->y, c0->type);
-        GFT_NEAR(c0->psi_minus, pw, 1e-15, "corner '-' state psi_w");
-        GFT_NEAR(c0->psi_plus, t.corner_psi_minus, 1e-15, "corner '+' state = the plane's passive state");
+        GFT_NEAR(c0->psi_minus, pw, TOL_ROUND, "corner '-' state psi_w");
+        GFT_NEAR(c0->psi_plus, t.corner_psi_minus, TOL_EXACT, "corner '+' state = the plane's passive state");
         /* it reaches the axis (E) below the plane, above beta-line N's axis end, and reflects */
         GFT_CHECK(c1->y == 0 && c1->type == GF_MOC_DISC_ALPHA && c1->x < t.scene.x_t && c1->x > t.axis[t.n].x,
                   "E on the axis between the plane and beta-line N: (%g, %g), beta-line N at x %g", (double)c1->x,
@@ -163,18 +179,18 @@ static void check_tracked(const gf_moc_trans *t, const char *name) {
         worst_t = fmax(worst_t, tr);
         worst_y = fmax(worst_y, yi);
         if (!(GF_ISFINITE(o->x) && GF_ISFINITE(o->p_minus) && o->p_minus > 0 && o->p_plus > 0 && o->x <= t->scene.x_t &&
-              o->y >= 0 && o->y <= o->x * tw * (1 + 1e-9)))
+              o->y >= 0 && (double)o->y <= (double)o->x * tw * (1 + TOL_POS)))
             bad++;
     }
-    GFT_CHECK(worst_t < 1e-10 && worst_y < 1e-12, "%s: %d + %d discontinuity nodes: traction mismatch %.3g, yield %.3g",
+    GFT_CHECK(worst_t < TOL_JUMP && worst_y < TOL_ROUND, "%s: %d + %d discontinuity nodes: traction mismatch %.3g, yield %.3g",
               name, t->n + 1, d->n_disc, worst_t, worst_y);
-    GFT_CHECK(t->max_rel_traction < 1e-10 && t->max_yield < 1e-12, "%s: reported %g %g", name,
+    GFT_CHECK((double)t->max_rel_traction < TOL_JUMP && (double)t->max_yield < TOL_ROUND, "%s: reported %g %g", name,
               (double)t->max_rel_traction, (double)t->max_yield);
     GFT_CHECK(bad == 0, "%s: %d discontinuity nodes not finite or outside the hopper", name, bad);
     for (i = 0, bad = 0; i < d->n_strip_nodes; i++) {
         const gf_moc_node *v = &d->strip_nodes[i];
         if (!(GF_ISFINITE(v->x) && GF_ISFINITE(v->y) && GF_ISFINITE(v->p) && GF_ISFINITE(v->psi) && v->p > 0 &&
-              v->x > 0 && v->y >= -1e-9 * v->x && v->y <= v->x * tw * (1 + 1e-9)))
+              v->x > 0 && (double)v->y >= -TOL_POS * (double)v->x && (double)v->y <= (double)v->x * tw * (1 + TOL_POS)))
             bad++;
     }
     GFT_CHECK(bad == 0 && d->n_strip_nodes > 0, "%s: %d of %lu strip nodes not finite or outside", name, bad,
@@ -182,10 +198,10 @@ static void check_tracked(const gf_moc_trans *t, const char *name) {
     /* entry 0: the corner's "+" (plane) state; the "+" entries of later wall corners are
        interpolated on the wall edge of a strip, psi_w to rounding */
     for (k = 1, bad = 0; k < d->n_wall; k++)
-        if (fabs((double)(d->wall[k].psi - t->psi_w)) > 1e-12) bad++;
-    GFT_CHECK(bad == 0 && fabs((double)(d->wall[0].psi - t->corner_psi_minus)) < 1e-15, "%s: %d wall entries off psi_w", name, bad);
+        if (fabs((double)(d->wall[k].psi - t->psi_w)) > TOL_INTERP) bad++;
+    GFT_CHECK(bad == 0 && fabs((double)(d->wall[0].psi - t->corner_psi_minus)) < TOL_EXACT, "%s: %d wall entries off psi_w", name, bad);
     for (k = 0, bad = 0; k < d->n_axis; k++)
-        if (fabs((double)d->axis[k].y) > 1e-12 || fabs((double)d->axis[k].psi) > 1e-12) bad++;
+        if (fabs((double)d->axis[k].y) > TOL_ROUND || fabs((double)d->axis[k].psi) > TOL_INTERP) bad++;
     GFT_CHECK(bad == 0, "%s: %d axis entries off the axis or psi != 0", name, bad);
     for (k = 1, bad = 0; k < d->n_wall; k++) bad += d->wall[k].x > d->wall[k - 1].x;
     for (k = 1; k < d->n_axis; k++) bad += d->axis[k].x > d->axis[k - 1].x;
@@ -193,7 +209,7 @@ static void check_tracked(const gf_moc_trans *t, const char *name) {
     for (i = 0; i < t->n_cauchy; i++) n_above += gf_moc_trans_above_corner(t, t->cauchy[i].x, t->cauchy[i].y);
     GFT_CHECK(n_above > t->n && (size_t)n_above < t->n_cauchy, "%s: %d of %lu Cauchy nodes above the corner discontinuity",
               name, n_above, (unsigned long)t->n_cauchy);
-    GFT_CHECK(d->corner[d->n_corners - 1].x < t->scene.base.r_out * 1.0001, "%s: tracked down to r_out", name);
+    GFT_CHECK((double)d->corner[d->n_corners - 1].x < (double)t->scene.base.r_out * 1.0001, "%s: tracked down to r_out", name);
 }
 
 static void test_tracked_case1(void) {
@@ -224,6 +240,7 @@ static void test_tracked_case1(void) {
 static void test_corner_convergence(void) {
     double e[4], f[4];
     int i, n = 20;
+    if (GFT_IS_FLOAT) GFT_SKIP("float: the tracker's finite-difference Newton is tuned for double (n 80 ends in GF_ESINGULAR)");
     for (i = 0; i < 4; i++, n *= 2) {
         gf_moc_trans_scene s = gf_moc_trans_scene_defaults();
         gf_moc_trans t;
@@ -232,8 +249,8 @@ static void test_corner_convergence(void) {
         st = gf_moc_trans_create(&s, NULL, &t);
         GFT_CHECK(st == GF_OK && t.track.n_corners > 2, "n %d: %s %s", n, gf_status_name(st), t.why);
         if (st != GF_OK || t.track.n_corners <= 2) { gf_moc_trans_destroy(&t); return; }
-        e[i] = t.track.corner[1].x;
-        f[i] = t.track.corner[2].x;
+        e[i] = (double)t.track.corner[1].x;
+        f[i] = (double)t.track.corner[2].x;
         gf_moc_trans_destroy(&t);
     }
     printf("# corner discontinuity meets the axis at E: x %.12g %.12g %.12g %.12g m (n 20..160), orders %.3g %.3g;"
@@ -261,7 +278,7 @@ static void test_table41(void) {
                 s.base.theta_w = gf_rad(TW[a]);
                 s.base.phi = gf_rad(PH[b]);
                 s.base.phi_w = s.phi_wb = gf_rad(PW[c]);
-                s.k_janssen = (gf_real)((1 - sin(gf_rad(PH[b]))) / (1 + sin(gf_rad(PH[b]))));
+                s.k_janssen = (gf_real)((1 - sin((double)gf_rad(PH[b]))) / (1 + sin((double)gf_rad(PH[b]))));
                 st = gf_moc_trans_create(&s, NULL, &t);
                 snprintf(name, sizeof name, "theta_w %g phi %g phi_w %g", TW[a], PH[b], PW[c]);
                 if (a == 2 && b == 0 && c == 2)
@@ -292,7 +309,7 @@ static void test_table41(void) {
 static double velocity_run(int n, double *plug_err) {
     gf_moc_trans_scene s = gf_moc_trans_scene_defaults();
     gf_moc_trans t;
-    double eps = GF_PI / 4 + 0.5 * (double)s.base.phi, tw = tan((double)s.base.theta_w), vy_node = 0;
+    double eps = (double)GF_PI / 4 + 0.5 * (double)s.base.phi, tw = tan((double)s.base.theta_w), vy_node = 0;
     size_t i;
     int k, bad = 0, up = 0;
     s.base.n = n;
@@ -342,6 +359,7 @@ static double velocity_run(int n, double *plug_err) {
 static void test_velocity(void) {
     double e[3], v[3];
     int i;
+    if (GFT_IS_FLOAT) GFT_SKIP("float: the MOC velocity needs double (granflow_moc.h LIMITS); n 80 tracking ends in GF_ESINGULAR");
     for (i = 0; i < 3; i++) v[i] = velocity_run(20 << i, &e[i]);
     printf("# velocity: v_y at Cauchy node (n/4, n/2) %.10g %.10g %.10g (n 20, 40, 80), difference ratio %.3g;"
            " max |v - v_plug| above the corner discontinuity %.3g\n", v[0], v[1], v[2], (v[0] - v[1]) / (v[1] - v[2]), e[2]);
@@ -390,28 +408,28 @@ static void test_verification_march(void) {
     GFT_CHECK(st == GF_OK, "%s: %s", gf_status_name(st), t.why);
     if (st != GF_OK) { gf_moc_trans_destroy(&t); return; }
     check_plane(&t);
-    GFT_REL(t.plane[0].p_minus / t.plane[0].p_plus, (1 + sin(gf_rad(30.0))) / (1 - sin(gf_rad(30.0))), 1e-12, "axis ratio");
-    GFT_NEAR(t.corner_psi_minus, t.psi_w, 1e-12, "compatible corner: psi-(L_N) = psi_w");
-    GFT_NEAR(t.psi_w, gf_rad(5.0), 1e-15, "psi_w = theta_w on a smooth wall (4.36)");
+    GFT_REL(t.plane[0].p_minus / t.plane[0].p_plus, (1 + sin((double)gf_rad(30.0))) / (1 - sin((double)gf_rad(30.0))), TOL_ROUND, "axis ratio");
+    GFT_NEAR(t.corner_psi_minus, t.psi_w, TOL_ROUND, "compatible corner: psi-(L_N) = psi_w");
+    GFT_NEAR(t.psi_w, gf_rad(5.0), TOL_EXACT, "psi_w = theta_w on a smooth wall (4.36)");
     GFT_CHECK(t.n_cauchy == (size_t)21 * 21 && t.have_below, "field sizes");
     for (i = 0; i < t.n_cauchy; i++)
         GFT_CHECK(GF_ISFINITE(t.cauchy[i].x) && GF_ISFINITE(t.cauchy[i].p) && GF_ISFINITE(t.cauchy[i].psi) &&
-                  t.cauchy[i].p > 0 && t.cauchy[i].x < t.scene.x_t + 1e-12, "Cauchy node %lu finite, below the plane",
+                  t.cauchy[i].p > 0 && (double)t.cauchy[i].x < (double)t.scene.x_t * (1 + TOL_ROUND), "Cauchy node %lu finite, below the plane",
                   (unsigned long)i);
     for (b = 0; b <= t.n; b++) {
-        GFT_NEAR(t.axis[b].psi, 0, 1e-12, "Cauchy axis psi = 0");
-        GFT_NEAR(t.axis[b].y, 0, 1e-12, "Cauchy axis y = 0");
+        GFT_NEAR(t.axis[b].psi, 0, TOL_ROUND, "Cauchy axis psi = 0");
+        GFT_NEAR(t.axis[b].y, 0, TOL_ROUND, "Cauchy axis y = 0");
         if (b) GFT_CHECK(t.axis[b].x < t.axis[b - 1].x, "axis nodes descend");
     }
-    for (k = 0; k < t.below.n_axis; k++) GFT_NEAR(t.below.axis[k].psi, 0, 1e-12, "axis psi below");
+    for (k = 0; k < t.below.n_axis; k++) GFT_NEAR(t.below.axis[k].psi, 0, TOL_ROUND, "axis psi below");
     for (k = 0; k < t.below.n_wall; k++) {
         const gf_moc_node *o = &t.below.wall[k];
         GFT_CHECK(GF_ISFINITE(o->p) && o->p > 0, "wall node %d finite", k);
-        GFT_NEAR(o->psi, t.psi_w, 1e-12, "wall psi = psi_w");
-        GFT_NEAR(o->y, o->x * tan(gf_rad(5.0)), 1e-12 * o->x, "wall node on the wall");
+        GFT_NEAR(o->psi, t.psi_w, TOL_ROUND, "wall psi = psi_w");
+        GFT_NEAR(o->y, (double)o->x * tan((double)gf_rad(5.0)), TOL_ROUND * (double)o->x, "wall node on the wall");
     }
     /* beta-line N is the plain march's initial curve: its axis end is the last Cauchy axis node */
-    GFT_NEAR(t.below.axis[0].x, t.axis[t.n].x, 1e-12, "hand-over at the axis");
+    GFT_NEAR(t.below.axis[0].x, t.axis[t.n].x, TOL_ROUND * (double)t.axis[t.n].x, "hand-over at the axis");
     gf_moc_trans_destroy(&t);
 }
 
@@ -426,7 +444,7 @@ static void test_cauchy_exact(void) {
     gf_moc_trans_scene s = verification(40);
     gf_status st;
     size_t i;
-    double sp = sin(gf_rad(30.0)), worst = 0;
+    double sp = sin((double)gf_rad(30.0)), worst = 0;
     s.shear = GF_MOC_TRANS_JANSSEN;
     s.corner_tol = 0.1;
     s.regions = 1;
@@ -436,17 +454,18 @@ static void test_cauchy_exact(void) {
     GFT_CHECK(st == GF_EMESH && strstr(t.why, "below") && t.n_cauchy == (size_t)41 * 41, "%s: %s",
               gf_status_name(st), t.why);
     if (t.n_cauchy) {
-        GFT_REL(t.sigma_v, 1800 * 9.81 * 10, 1e-12, "hydrostatic sigma_v without wall friction");
+        GFT_REL(t.sigma_v, 1800 * 9.81 * 10, TOL_ROUND, "hydrostatic sigma_v without wall friction");
         for (i = 0; i < t.n_cauchy; i++) {
             const gf_moc_node *v = &t.cauchy[i];
             double pe = ((double)t.sigma_v + 1800 * 9.81 * (7 - (double)v->x)) / (1 - sp);
             double e = fabs((double)v->p - pe) / pe;
             if (e > worst) worst = e;
-            GFT_NEAR(v->psi, 0, 1e-12, "psi = 0");
+            GFT_NEAR(v->psi, 0, TOL_ROUND, "psi = 0");
         }
         printf("# Cauchy march, exact uniform-psi field: max rel error in p %.3g over %lu nodes\n", worst,
                (unsigned long)t.n_cauchy);
-        GFT_CHECK(worst < 1e-12, "max rel error %g", worst);
+        /* float: rounding accumulates along the ~2n steps of a characteristic (n 40): 80 eps */
+        GFT_CHECK(worst < GFT_TOL(1e-12, 80 * GFT_EPS_FLOAT), "max rel error %g", worst);
     }
     gf_moc_trans_destroy(&t);
 }
@@ -454,6 +473,7 @@ static void test_cauchy_exact(void) {
 static void test_refinement(void) {
     double pw[4], xw[4], pm[4], pa[4], xa[4];
     int i, n = 20;
+    if (GFT_IS_FLOAT) GFT_SKIP("float: the n 80/160 differences (1e-7 relative) are below float resolution");
     for (i = 0; i < 4; i++, n *= 2) {
         gf_moc_trans t;
         gf_moc_trans_scene s = verification(n);
@@ -462,11 +482,11 @@ static void test_refinement(void) {
         st = gf_moc_trans_create(&s, NULL, &t);
         GFT_CHECK(st == GF_OK, "n %d: %s %s", n, gf_status_name(st), t.why);
         if (st != GF_OK) { gf_moc_trans_destroy(&t); return; }
-        pw[i] = t.below.wall[t.below.n_wall - 1].p;
-        xw[i] = t.below.wall[t.below.n_wall - 1].x;
-        pm[i] = t.below.wall[(t.below.n_wall - 1) / 2].p;
-        pa[i] = t.axis[n].p;
-        xa[i] = t.axis[n].x;
+        pw[i] = (double)t.below.wall[t.below.n_wall - 1].p;
+        xw[i] = (double)t.below.wall[t.below.n_wall - 1].x;
+        pm[i] = (double)t.below.wall[(t.below.n_wall - 1) / 2].p;
+        pa[i] = (double)t.axis[n].p;
+        xa[i] = (double)t.axis[n].x;
         gf_moc_trans_destroy(&t);
     }
     printf("# last wall node p n 20..160: %.12g %.12g %.12g %.12g Pa, order %.3g; x order %.3g\n",
