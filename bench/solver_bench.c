@@ -262,6 +262,20 @@ static void reps_start(gfio_reps *tf, gfio_reps *ts) {
     gfio_reps_init(ts, 1, 5, 0.0);
 }
 
+/* The medians, the sizes and the residual of x into r; then the row is written. */
+static void finish_row(row *r, const gfio_reps *tf, const gfio_reps *ts, double profile,
+                       double bandwidth, const gf_fem_matrix *A0, const double *x, const double *b,
+                       const char *library) {
+    r->repeats = tf->n;
+    r->factor_s = tf->n ? gfio_reps_median(tf) : -1;
+    r->solve_s = ts->n ? gfio_reps_median(ts) : -1;
+    r->profile = profile;
+    r->bandwidth = bandwidth;
+    r->rel_residual = rel_residual(A0, x, b);
+    snprintf(r->library, sizeof r->library, "%s", library);
+    emit(r);
+}
+
 /* A run whose estimated flop count exceeds the budget is skipped, and said so. */
 static int over_budget(int n, const char *ord, const char *storage, double est, double budget) {
     if (est <= budget) return 0;
@@ -317,14 +331,7 @@ static void run_granflow(const silo *s, const gf_fem_pattern *p, int storage, co
         gfio_reps_add(&tf, t_f);
         r.flops = info.flops;
     }
-    r.repeats = tf.n;
-    r.factor_s = tf.n ? gfio_reps_median(&tf) : -1;
-    r.solve_s = ts.n ? gfio_reps_median(&ts) : -1;
-    r.profile = (double)A.profile;
-    r.bandwidth = (double)p->bandwidth;
-    r.rel_residual = rel_residual(A0, x, b);
-    snprintf(r.library, sizeof r.library, "granflow_fem.h");
-    emit(&r);
+    finish_row(&r, &tf, &ts, (double)A.profile, (double)p->bandwidth, A0, x, b, "granflow_fem.h");
     gf_fem_matrix_destroy(&A);
     free(x);
 }
@@ -384,14 +391,7 @@ static void run_dgbtrf(const silo *s, const gf_fem_pattern *p, const peer *pe, c
         gf_fem_matrix_factor(&A, &fi);
         r.flops = fi.flops;
     }
-    r.repeats = tf.n;
-    r.factor_s = tf.n ? gfio_reps_median(&tf) : -1;
-    r.solve_s = ts.n ? gfio_reps_median(&ts) : -1;
-    r.profile = (double)A.profile;
-    r.bandwidth = (double)p->bandwidth;
-    r.rel_residual = rel_residual(A0, x, b);
-    snprintf(r.library, sizeof r.library, "%s", pe->library);
-    emit(&r);
+    finish_row(&r, &tf, &ts, (double)A.profile, (double)p->bandwidth, A0, x, b, pe->library);
     gf_fem_matrix_destroy(&A);
     free(x);
     free(ipiv);
@@ -444,23 +444,19 @@ static void run_umfpack(const silo *s, const char *ord, const gf_fem_matrix *A0,
         umfpack_di_free_symbolic(&sym);
         umfpack_di_free_numeric(&num);
     }
-    r.repeats = tf.n;
-    r.factor_s = tf.n ? gfio_reps_median(&tf) : -1;
-    r.solve_s = ts.n ? gfio_reps_median(&ts) : -1;
-    r.bandwidth = -1;
-    r.rel_residual = rel_residual(A0, x, b);
     {
+        char lib[512];
         void *addr;
         int (*fn)(int, int, const int *, const int *, const double *, void **, const double *,
                   double *) = umfpack_di_symbolic;
         memcpy(&addr, &fn, sizeof addr);
 #if defined(GF_HAVE_DLMOPEN) || defined(GF_HAVE_OPENBLAS)
-        library_of(&addr, sizeof addr, r.library, sizeof r.library);
+        library_of(&addr, sizeof addr, lib, sizeof lib);
 #else
-        snprintf(r.library, sizeof r.library, "libumfpack");
+        snprintf(lib, sizeof lib, "libumfpack");
 #endif
+        finish_row(&r, &tf, &ts, r.profile, -1, A0, x, b, lib);
     }
-    emit(&r);
     free(rp);
     free(Ap);
     free(col);
