@@ -211,6 +211,36 @@ static void test_moc_max_nodes(void) {
     GFT_CHECK(f.live == 0, "leak %ld", f.live);
 }
 
+/* fuzz_rsf (issue 8, this session's deterministic short run): gf_rsf_create with a subnormal
+   theta_w (4.9e-324 double, 1.4e-45 float; phi 1.4 rad) crawled through 200 scan integrations
+   of cfg.steps DOPRI5 steps each (0.2 s natively, over the 5 s hang limit under ASan) and then
+   said GF_ENOCONV. A subnormal theta_w is refused at once: GF_EINVAL naming theta_w. The
+   smallest normal value still solves. */
+static void test_rsf_subnormal_theta_w(void) {
+    gf_rsf_params p;
+    gf_rsf r;
+    gf_status st;
+    clock_t t0 = clock();
+    double sec;
+#ifdef GRANFLOW_REAL_FLOAT
+    gf_real sub = GF_R(1.4e-45), normal = GF_R(1.17549435e-38);
+#else
+    gf_real sub = 4.9406564584124654e-324, normal = 2.2250738585072014e-308;
+#endif
+    p.theta_w = sub;
+    p.phi = GF_R(1.4);
+    p.phi_w = GF_R(0.0);
+    st = gf_rsf_create(&p, NULL, NULL, &r);
+    sec = (double)(clock() - t0) / CLOCKS_PER_SEC;
+    GFT_CHECK(st == GF_EINVAL && strstr(r.why, "theta_w"), "subnormal: %s %s", gf_status_name(st), r.why);
+    GFT_CHECK(sec < 0.05, "refusal took %.3f s", sec);
+    gf_rsf_destroy(&r);
+    p.theta_w = normal;
+    st = gf_rsf_create(&p, NULL, NULL, &r);
+    GFT_CHECK(st == GF_OK, "smallest normal theta_w: %s %s", gf_status_name(st), r.why);
+    gf_rsf_destroy(&r);
+}
+
 int main(void) {
     (void)gft_rand; /* gf_test.h helpers this file does not need */
     GFT_RUN(test_solve2_overflowing_solution);
@@ -219,5 +249,6 @@ int main(void) {
     GFT_RUN(test_banded_column_pointer);
     GFT_RUN(test_q4_nonfinite_results);
     GFT_RUN(test_moc_max_nodes);
+    GFT_RUN(test_rsf_subnormal_theta_w);
     return gft_summary("test_hardening");
 }
