@@ -55,15 +55,21 @@ static void usage(FILE *f) {
             "                       Janssen active state above (bin half-width r-top tan theta_w,\n"
             "                       fill --h-bin M above the plane, default 10, K = (1-sin phi)/\n"
             "                       (1+sin phi), bin wall friction = phi-w), the jump to the passive\n"
-            "                       state below, Cauchy march, plain march of --regions K (default 2);\n"
-            "                       --shear janssen|compatible (wall shear of the plane: Janssen's, or\n"
-            "                       the one the hopper wall state needs). Janssen shear leaves an\n"
-            "                       untracked discontinuity at the wall corner: refused, exit 2, after\n"
-            "                       writing discontinuity.csv (one row per plane node). Data line:\n"
-            "                       n, x_t_m, b_m, sigma_v_Pa, tau_w_Pa, p_ratio_axis,\n"
-            "                       corner_psi_minus_deg, psi_w_deg, corner_eta_deg, cauchy_nodes,\n"
-            "                       wall_nodes, axis_nodes, max_rel_traction, status, seconds; --out:\n"
-            "                       discontinuity.csv, wall.csv, axis.csv, mesh.svg, stress.svg\n");
+            "                       state below, Cauchy march; the beta-type discontinuity leaving\n"
+            "                       the wall corner is tracked with its reflections down to --r-out\n"
+            "                       (the thesis cases); --shear janssen|compatible (wall shear of\n"
+            "                       the plane: Janssen's, or the one the hopper wall state needs:\n"
+            "                       then no corner discontinuity, plain march of --regions K,\n"
+            "                       default 2). Data line: n, x_t_m, b_m, sigma_v_Pa, tau_w_Pa,\n"
+            "                       p_ratio_axis, corner_psi_minus_deg, psi_w_deg, corner_eta_deg,\n"
+            "                       cauchy_nodes, wall_nodes, axis_nodes, max_rel_traction, status,\n"
+            "                       seconds, discontinuity_nodes, corners, x_E_m (where the corner\n"
+            "                       discontinuity meets the axis); --out (adds the velocity):\n"
+            "                       discontinuity.csv (x_m,y_m,eta_rad,p_plus_Pa,psi_plus_rad,\n"
+            "                       p_minus_Pa,psi_minus_rad, then line: 0 = the plane, 1 = the corner\n"
+            "                       discontinuity, 2 = its reflection at the axis, ...; type: plane,\n"
+            "                       alpha or beta), wall.csv, axis.csv, mesh.svg, stress.svg,\n"
+            "                       velocity.svg (Figs 4.25-4.27)\n");
     fprintf(f,
             "  --help               this text\n"
             "Columns of the data line: n, nodes, regions, max_rel_err_p, max_abs_err_psi (rad),\n"
@@ -930,7 +936,7 @@ static int run_transition(const options *o) {
                     const gf_moc_node *v = &t.cauchy[q];
                     double vx, vy, sp;
                     if (!trans_shown(&t, v)) continue;
-                    if (pass == 1) { disc_cross(&s, v, (double)ts.base.phi, 0.003 * xmax); continue; }
+                    if (pass == 1) { disc_cross(&s, v, (double)ts.base.phi, 0.006 * xmax); continue; }
                     trans_vxy(v, eps, &vx, &vy);
                     sp = hypot(vx, vy) * hypot((double)v->x, (double)v->y);
                     if (!vp) { if (sp > vmax) vmax = sp; continue; }
@@ -950,7 +956,7 @@ static int run_transition(const options *o) {
                         }
                         for (c = 0; c < sp->cols; c += step) {
                             double vx, vy, spd;
-                            if (pass == 1) { disc_cross(&s, &row[c], (double)ts.base.phi, 0.003 * xmax); continue; }
+                            if (pass == 1) { disc_cross(&s, &row[c], (double)ts.base.phi, 0.006 * xmax); continue; }
                             trans_vxy(&row[c], eps, &vx, &vy);
                             spd = hypot(vx, vy) * hypot((double)row[c].x, (double)row[c].y);
                             if (!vp) { if (spd > vmax) vmax = spd; continue; }
