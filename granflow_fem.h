@@ -4534,11 +4534,8 @@ GFDEF gf_status gf_fem_discharge_create(const gf_fem_static *s,
     memset(d, 0, sizeof(*d));
     st = gf_fem_discharge_workspace_size(s, par, cfg, &bytes, d->why);
     if (st != GF_OK) return st;
-    buf = gf_alloc(alloc, bytes);
-    if (!buf) {
-        gf__why(d->why, "allocation of %lu bytes failed", (unsigned long)bytes);
-        return GF_ENOMEM;
-    }
+    st = gf__create_buffer(alloc, bytes, d->why, &buf);
+    if (st != GF_OK) return st;
     st = gf_fem_discharge_init(s, par, cfg, buf, bytes, d);
     d->mem_ = buf;
     if (alloc) d->alloc_ = *alloc;
@@ -4552,10 +4549,8 @@ GFDEF gf_status gf_fem_discharge_create(const gf_fem_static *s,
 }
 
 GFDEF void gf_fem_discharge_destroy(gf_fem_discharge *d) {
-    gf_allocator a;
     if (!d) return;
-    a = d->alloc_;
-    if (d->mem_) gf_free(&a, d->mem_);
+    gf__release_buffer(&d->alloc_, &d->mem_);
     memset(d, 0, sizeof(*d));
 }
 
