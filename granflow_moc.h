@@ -698,7 +698,11 @@ GFDEF void gf_moc_disc_tractions(gf_real p, gf_real psi, gf_real phi, gf_real et
    1e-12; E (where the corner discontinuity meets the axis) x = 6.26725698, .26725596, .26725578,
    .26725574 m for n 20, 40, 80, 160: order 2.5, 2.4; the next wall point order ~1.5; 2.3-2.7
    Newton iterations per discontinuity node; n 80: 0.05 s, n 160: 0.4 s (-O2, 2609 / 5746
-   tracked nodes). Table 4.1 x n 20/40/80: 26 of 27 cases tracked to r_out (78 runs), the case
+   tracked nodes). Cost (bench/moc_disc_bench, median processor time): 1.2x (n 10) to 15x (n 80)
+   the plain march of the radial field over the same hopper (r 7 to 1 m): the strips carry 211k
+   nodes at n 80 against the plain march's 26k (n + 1 nodes per strip row, from the discontinuity
+   to the boundary; 2609 rows in the 8 strips, the steps along a discontinuity growing from the
+   corner start and limited by the P_I control). Table 4.1 x n 20/40/80: 26 of 27 cases tracked to r_out (78 runs), the case
    above GF_EDOMAIN. Velocity: the Cauchy node (n/4, n/2) converges at first order (difference
    ratio 1.99, n 20-40-80). Verification scene (theta_w 5, phi 30, phi_w = phi_wb 0 deg, x_t 7 m,
    h_bin 10 m, COMPATIBLE, regions 1), n 20-40-80-160 (nested nodes): the last wall node's p
