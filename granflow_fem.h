@@ -780,6 +780,13 @@ typedef struct gf_fem_discharge_params {
 /* Table 5.2 viscosity 1000 Pa s, ramp 0.2 s, settle 0.1 s, outlet opening. */
 GFDEF gf_fem_discharge_params gf_fem_discharge_params_defaults(void);
 
+/* Probe 0 ("the hopper wall just below the transition", Figs 5.12-5.13) is the mean normal
+   pressure over this fraction of the hopper wall length below the transition, not the nodal
+   value of the node next to the transition corner: that node collects the corner's force
+   concentration of the static state (measured, build/silo --discharge default mesh: 220 kPa
+   there vs 159 kPa at the next node) and hid the rise on opening (see MEASURED). */
+#define GF_FEM_PROBE_SEGMENT GF_R(0.1)
+
 /* Wall friction models. */
 #define GF_FEM_FRICTION_EXACT 0  /* Coulomb with stick/slip/open states (default) */
 #define GF_FEM_FRICTION_SMOOTH 1 /* regularised sign v_t/sqrt(v_t^2 + smooth_v^2), no adhesion */
@@ -854,9 +861,15 @@ typedef struct gf_fem_discharge {
     gf_real *wall_sigma_t;       /* upward friction on the material (Pa) */
     gf_real *wall_vt;            /* tangential velocity (up the wall +) (m/s) */
     int *wall_state;             /* GF_FEM_WALL_SLIP / STICK / TENSION (= open) */
-    int probe_wall[2];           /* wall indices: hopper wall just below the transition, and
-                                    the hopper wall node next to the outlet (-1: none) */
-    gf_real probe_sigma_n[2];    /* their sigma_n (Pa) */
+    int probe_wall[2];           /* wall indices: the hopper wall node just below the transition
+                                    (the top of probe 0's segment), and the hopper wall node
+                                    next to the outlet (-1: none) */
+    int probe_nodes[2];          /* wall nodes in each probe: probe 0 is the segment of the
+                                    hopper wall within GF_FEM_PROBE_SEGMENT of the hopper wall
+                                    length below the transition (at least one node), probe 1
+                                    one node */
+    gf_real probe_sigma_n[2];    /* sigma_n (Pa): probe 0 the segment's mean (sum of the nodal
+                                    normal forces / sum of their lengths), probe 1 the node's */
     gf_real outlet_flow;         /* int_outlet -v_y dx over the half mesh (m^2/s); the full
                                     symmetric silo discharges twice this */
     gf_real top_flow;            /* inflow through the top surface (m^2/s, half mesh) */
@@ -872,6 +885,7 @@ typedef struct gf_fem_discharge {
     /* internal */
     int *kind_, *eq_, *wall_of_node_, *slip_sign_, *state0_, *sign0_;
     unsigned char *closed_dof_;  /* 2 nnodes: constrained while the outlet is closed */
+    unsigned char *probe_mask_;  /* nwall: 1 = in probe 0's segment */
     gf_real *nrm_, *len_, *fext_, *geo_, *hmat_, *snode_, *sig_s_it_, *d_it_, *sig_it_;
     gf_real *force_, *a_, *da_, *psi_, *hist_, *wall_fn0_, *vtmp_, *reaction0_;
     gf_real fscale_, h_matrix_;
@@ -2440,13 +2454,10 @@ GFDEF gf_status gf_fem_rcm_alloc(const gf_fem_rcm_desc *d, const gf_allocator *a
         if (rep) gf__rcm_check(d, rep->why);
         return st;
     }
-    buf = gf_alloc(alloc, bytes);
-    if (!buf) {
-        if (rep) gf__why(rep->why, "rcm: allocation of %lu bytes failed", (unsigned long)bytes);
-        return GF_ENOMEM;
-    }
+    st = gf__create_buffer(alloc, bytes, rep ? rep->why : NULL, &buf);
+    if (st != GF_OK) return st;
     st = gf_fem_rcm(d, buf, bytes, new_of_old, rep);
-    gf_free(alloc, buf);
+    gf__release_buffer(alloc, &buf);
     return st;
 }
 
@@ -4223,6 +4234,7 @@ GF__PRIVATE gf_status gf__fem_dis_layout(gf_fem_discharge *d, unsigned char *bas
     GF__DIS_CARVE(eq_, int, 2 * nn);
     GF__DIS_CARVE(wall_of_node_, int, nn);
     GF__DIS_CARVE(closed_dof_, unsigned char, 2 * nn);
+    GF__DIS_CARVE(probe_mask_, unsigned char, (size_t)nw + 1);
     GF__DIS_CARVE(wall_node, int, (size_t)nw + 1);
     GF__DIS_CARVE(wall_sigma_n, gf_real, (size_t)nw + 1);
     GF__DIS_CARVE(wall_sigma_t, gf_real, (size_t)nw + 1);
@@ -4337,8 +4349,16 @@ GF__PRIVATE void gf__fem_dis_outputs(gf_fem_discharge *d) {
         d->wall_sigma_t[w] = rt / l;
         d->wall_vt[w] = t[0] * d->v[2 * n] + t[1] * d->v[2 * n + 1];
     }
-    for (k = 0; k < 2; k++)
-        d->probe_sigma_n[k] = d->probe_wall[k] >= 0 ? d->wall_sigma_n[d->probe_wall[k]] : GF_R(0.0);
+    d->probe_sigma_n[1] = d->probe_wall[1] >= 0 ? d->wall_sigma_n[d->probe_wall[1]] : GF_R(0.0);
+    { /* probe 0: the segment's normal force over its length */
+        gf_real fsum = GF_R(0.0), lsum = GF_R(0.0);
+        for (w = 0; w < d->nwall; w++)
+            if (d->probe_mask_[w]) {
+                fsum += d->wall_sigma_n[w] * d->len_[d->wall_node[w]];
+                lsum += d->len_[d->wall_node[w]];
+            }
+        d->probe_sigma_n[0] = lsum > GF_R(0.0) ? fsum / lsum : GF_R(0.0);
+    }
     for (k = 0; k < m->nedges; k++) {
         int a = m->edge[2 * k], b = m->edge[2 * k + 1];
         /* flux out through the edge a -> b (material on the left, outward normal (dy, -dx)/l) */
@@ -4377,6 +4397,42 @@ GF__PRIVATE void gf__fem_dis_flags(gf_fem_discharge *d) {
             gf_ds_tangent(d->sigma_s + 3 * g, p->E, p->poisson, p->phi, p->dilatancy,
                           d->hmat_ + 9 * g);
     }
+}
+
+/* Probe 0's segment: the hopper wall nodes (transition and outlet corners excluded) within
+   GF_FEM_PROBE_SEGMENT x the hopper wall length (transition corner to outlet corner) of the
+   transition corner, and always probe_wall[0], the top one. Without a transition corner node
+   (no bin wall) only probe_wall[0]. */
+GF__PRIVATE void gf__fem_dis_probe_segment(gf_fem_discharge *d) {
+    const gf_fem_mesh *m = d->mesh;
+    int w, tr = -1, oc = -1;
+    gf_real len = GF_R(0.0);
+    for (w = 0; w < d->nwall; w++) {
+        unsigned tg = m->tag[d->wall_node[w]];
+        d->probe_mask_[w] = 0;
+        if ((tg & GF_FEM_TAG_HOPPER_WALL) && (tg & GF_FEM_TAG_BIN_WALL)) tr = d->wall_node[w];
+        if ((tg & GF_FEM_TAG_HOPPER_WALL) && (tg & GF_FEM_TAG_OUTLET)) oc = d->wall_node[w];
+    }
+    if (d->probe_wall[0] < 0) return;
+    if (tr >= 0 && oc >= 0)
+        len = GF_SQRT((m->x[tr] - m->x[oc]) * (m->x[tr] - m->x[oc]) +
+                      (m->y[tr] - m->y[oc]) * (m->y[tr] - m->y[oc]));
+    for (w = 0; w < d->nwall; w++) {
+        int n = d->wall_node[w];
+        unsigned tg = m->tag[n];
+        gf_real dx, dy;
+        if (!(tg & GF_FEM_TAG_HOPPER_WALL) || (tg & (GF_FEM_TAG_BIN_WALL | GF_FEM_TAG_OUTLET)))
+            continue;
+        if (w != d->probe_wall[0]) {
+            if (tr < 0 || oc < 0) continue;
+            dx = m->x[n] - m->x[tr];
+            dy = m->y[n] - m->y[tr];
+            if (GF_SQRT(dx * dx + dy * dy) > GF_FEM_PROBE_SEGMENT * len) continue;
+        }
+        d->probe_mask_[w] = 1;
+        d->probe_nodes[0]++;
+    }
+    d->probe_nodes[1] = d->probe_wall[1] >= 0;
 }
 
 GFDEF gf_status gf_fem_discharge_init(const gf_fem_static *s, const gf_fem_discharge_params *par,
@@ -4501,6 +4557,7 @@ GFDEF gf_status gf_fem_discharge_init(const gf_fem_static *s, const gf_fem_disch
     }
     /* probes: the hopper wall node just below the transition, and the one next to the outlet */
     d->probe_wall[0] = d->probe_wall[1] = -1;
+    d->probe_nodes[0] = d->probe_nodes[1] = 0;
     for (w = 0; w < nw; w++) {
         unsigned tg = m->tag[d->wall_node[w]];
         gf_real y = m->y[d->wall_node[w]];
@@ -4515,6 +4572,7 @@ GFDEF gf_status gf_fem_discharge_init(const gf_fem_static *s, const gf_fem_disch
             ylo = y;
         }
     }
+    gf__fem_dis_probe_segment(d);
     d->t = -par->settle_time;
     d->at_rest_ = 1;
     gf__fem_dis_flags(d);

@@ -51,10 +51,13 @@ GFIO_FN void silo_dis_usage(FILE *f) {
             "  elements,dofs,steps,newton_iterations,max_wall_sigma_n_Pa,outlet_flow_m2_s,seconds,\n"
             "  factorizations,cutbacks,contact_passes,top_inflow_m2_s,sigma_n_transition_Pa,\n"
             "  sigma_n_outlet_Pa,sigma_n_transition_static_Pa,sigma_n_outlet_static_Pa,\n"
-            "  plastic_points,residual,unsettled_steps\n"
+            "  plastic_points,residual,unsettled_steps,sigma_n_transition_max_Pa,\n"
+            "  transition_max_over_static\n"
             "  flows are over the half mesh (the symmetric silo discharges twice), means over the\n"
             "  last 10%% of the steps (the plastic flow is noisy step to step); the probes are the\n"
-            "  hopper wall node just below the transition and the one next to the outlet, at t-end;\n"
+            "  hopper wall just below the transition (mean over the top 10%% of the hopper wall\n"
+            "  length: the node next to the corner carries the static corner force) and the\n"
+            "  hopper wall node next to the outlet, at t-end (_max: largest after the opening);\n"
             "  max_wall_sigma_n_Pa = the largest wall pressure over the whole run.\n"
             "discharge --out DIR: wall_t.csv (t_s,y_m,x_m,sigma_n_Pa,sigma_t_Pa,v_t_m_s,state at\n"
             "  the static start and the snapshot times), probes.csv (t_s,sigma_n_transition_Pa,\n"
@@ -114,6 +117,7 @@ typedef struct silo_dis_result {
     int elements, dofs, nwall, steps, iterations, factorizations, cutbacks, passes, plastic;
     int unsettled;
     double max_sigma_n, outlet_flow, top_flow, p_tr, p_out, p_tr0, p_out0, residual, seconds;
+    double p_tr_max; /* largest transition probe pressure after the opening */
     /* histories (only with record != 0) */
     int nrow, caprow;
     double *row; /* nrow x 5: t, p_tr, p_out, q, top */
@@ -293,6 +297,7 @@ GFIO_FN int silo_dis_run(const gf_fem_silo_geometry *geo_in, const gf_fem_static
                         gf_status_string(st), d.why);
                 goto done;
             }
+            if ((double)d.probe_sigma_n[0] > r->p_tr_max) r->p_tr_max = (double)d.probe_sigma_n[0];
             for (w = 0; w < d.nwall; w++)
                 if ((double)d.wall_sigma_n[w] > r->max_sigma_n)
                     r->max_sigma_n = (double)d.wall_sigma_n[w];
@@ -350,7 +355,8 @@ GFIO_FN void silo_dis_header(FILE *f) {
     fprintf(f, "elements,dofs,steps,newton_iterations,max_wall_sigma_n_Pa,outlet_flow_m2_s,seconds,"
                "factorizations,cutbacks,contact_passes,top_inflow_m2_s,sigma_n_transition_Pa,"
                "sigma_n_outlet_Pa,sigma_n_transition_static_Pa,sigma_n_outlet_static_Pa,"
-               "plastic_points,residual,unsettled_steps\n");
+               "plastic_points,residual,unsettled_steps,sigma_n_transition_max_Pa,"
+               "transition_max_over_static\n");
 }
 
 GFIO_FN void silo_dis_line(FILE *f, const silo_dis_result *r) {
@@ -366,7 +372,10 @@ GFIO_FN void silo_dis_line(FILE *f, const silo_dis_result *r) {
     gfio_csv_num(f, r->p_out0);
     fprintf(f, ",%d", r->plastic);
     gfio_csv_num(f, r->residual);
-    fprintf(f, ",%d\n", r->unsettled);
+    fprintf(f, ",%d", r->unsettled);
+    gfio_csv_num(f, r->p_tr_max);
+    gfio_csv_num(f, r->p_tr0 > 0 ? r->p_tr_max / r->p_tr0 : 0);
+    fputc('\n', f);
 }
 
 /* Panel: wall pressure (kPa) vs height at the snapshot times (Figs 5.9-5.11); the static start

@@ -356,7 +356,7 @@ static void test_mesh_refinement(void) {
    (finer mesh) and the top inflow was 30-70% short of the outflow. The mass balance (top
    inflow vs outflow) is printed. */
 static void test_steady_flow_and_ramp(void) {
-    double q[2][2], pt[2], top[2], ratio_min = 2, x_worst = 0;
+    double q[2][2], pt[2], top[2], ratio_min = 2, x_worst = 0, mean_ratio[2] = {0, 0};
     int r, axis_bad = 0;
     for (r = 0; r < 2; r++) {
         gf_fem_silo_geometry g = geo(6);
@@ -381,13 +381,20 @@ static void test_steady_flow_and_ramp(void) {
         }
         pt[r] = top[r] = 0;
         for (win = 0; win < 2; win++) {
-            double sum = 0;
+            double sum = 0, vmean[64];
+            int n, nout = 0, iaxis = 0;
+            for (n = 0; n < 64; n++) vmean[n] = 0;
             for (k = 0; k < 100; k++) {
                 double ratio;
                 gf_status st = gf_fem_discharge_step(&sc.d, 1e-3);
                 GFT_CHECK(st == GF_OK, "%s", sc.d.why);
                 if (st != GF_OK) break;
                 sum += (double)sc.d.outlet_flow;
+                for (n = 0, nout = 0; n < sc.d.mesh->nnodes && nout < 64; n++)
+                    if (sc.d.mesh->tag[n] & GF_FEM_TAG_OUTLET) {
+                        if (sc.d.mesh->tag[n] & GF_FEM_TAG_AXIS) iaxis = nout;
+                        vmean[nout++] += hypot((double)sc.d.v[2 * n], (double)sc.d.v[2 * n + 1]);
+                    }
                 if (win == 1) {
                     pt[r] += (double)sc.d.probe_sigma_n[0] / 100;
                     top[r] += (double)sc.d.top_flow / 100;
@@ -395,7 +402,6 @@ static void test_steady_flow_and_ramp(void) {
                 ratio = (double)sc.d.axis_outlet_speed / (double)sc.d.max_outlet_speed;
                 if (ratio < 0.999) axis_bad++;
                 if (ratio < ratio_min) {
-                    int n;
                     ratio_min = ratio;
                     for (n = 0; n < sc.d.mesh->nnodes; n++) {
                         double vx = (double)sc.d.v[2 * n], vy = (double)sc.d.v[2 * n + 1];
@@ -406,6 +412,12 @@ static void test_steady_flow_and_ramp(void) {
                 }
             }
             q[r][win] = sum / 100;
+            if (win == 1) { /* window-mean |v|: axis node over the fastest other outlet node */
+                double vfast = 0;
+                for (n = 0; n < nout; n++)
+                    if (n != iaxis && vmean[n] > vfast) vfast = vmean[n];
+                mean_ratio[r] = vfast > 0 ? vmean[iaxis] / vfast : 0;
+            }
         }
         GFT_CHECK(q[r][0] > 0 && q[r][1] > 0, "outflow %g, %g not positive", q[r][0], q[r][1]);
         GFT_CHECK(fabs(q[r][1] - q[r][0]) <= 0.05 * q[r][1],
@@ -422,15 +434,19 @@ static void test_steady_flow_and_ramp(void) {
               "not ramp-independent within 5%%: %.4f (ramp 0.1 s) vs %.4f m^2/s (ramp 0.2 s)",
               q[0][1], q[1][1]);
     printf("#   ramp 0.1 vs 0.2 s: %.4f vs %.4f m^2/s (%.1f%%); axis/fastest outlet speed: worst "
-           "%.4f (fastest node at x = %.3f m), %d of 400 steps below 0.999\n",
+           "%.4f (fastest node at x = %.3f m), %d of 400 steps below 0.999; [0.7, 0.8] s mean "
+           "|v| axis/fastest other outlet node %.5f (ramp 0.1), %.5f (ramp 0.2)\n",
            q[0][1], q[1][1], 100 * fabs(q[0][1] - q[1][1]) / q[1][1], ratio_min, x_worst,
-           axis_bad);
-    /* Measured, not reached on this mesh (6 elements across): the node next to the axis is up
-       to ~2% faster than the axis node (printed above); without the convective stress term it
-       is not (granflow_fem.h DISCHARGE manual); kept visible, not loosened. */
+           axis_bad, mean_ratio[0], mean_ratio[1]);
+    /* Not reached, and not a property this model guarantees (granflow_fem.h DISCHARGE manual,
+       "Axis fastest"): the flow is viscosity-controlled (Q mu ~ const for mu >= 1000 Pa s) and
+       in the viscous regime (mu = 1e4) the outlet maximum is off the axis by 10%, with or
+       without the convective term; at Table 5.2's mu the profile is flat within ~1% near the
+       axis and which node leads flips with the mesh (nx 6 / 9 / 12), the ramp and the
+       convective discretisation. Kept visible, not loosened. */
     if (axis_bad && !gft_case_checks_failed) /* a failed check above is not hidden */
-        GFT_SKIP("NOT REACHED (known limit): axis fastest at every step: no (%d of 400 steps; "
-                 "worst axis/fastest %.4f, fastest node x = %.3f m)",
+        GFT_SKIP("NOT REACHED (model limit, see the DISCHARGE manual): axis fastest at every "
+                 "step: no (%d of 400 steps; worst axis/fastest %.4f, fastest node x = %.3f m)",
                  axis_bad, ratio_min, x_worst);
 }
 
@@ -481,6 +497,79 @@ static void test_wall_friction_ordering(void) {
     }
     printf("#   transition pressure max/static on opening: %.3f, %.3f, %.3f\n", rise[0], rise[1],
            rise[2]);
+}
+
+/* The transition probe (issue 7: "the hopper wall just below the transition"; B) on a hopper
+   with finer rows (4 x (12 + 24) Q4): the wall node next to the transition corner carries the
+   corner's force concentration of the static state (measured 166 kPa vs 92 kPa at the node
+   below) and does not rise on opening at all (its max over [0, 0.5] s is the static value),
+   while the wall pressure just below the transition does (sec. 5.7, Figs 5.12-5.13). Probe 0
+   is therefore the mean over the top GF_FEM_PROBE_SEGMENT of the hopper wall: checked here
+   against its definition (sum of nodal normal forces / sum of lengths, recomputed from the
+   wall arrays: an identity, to rounding 1e-12) and for the rise over [0, 0.5] s. */
+static void test_transition_probe_segment(void) {
+    gf_fem_silo_geometry g = geo(4);
+    gf_fem_static_params p = gf_fem_static_params_defaults();
+    gf_fem_discharge_params dp = gf_fem_discharge_params_defaults();
+    gf_fem_discharge_config dc;
+    scene sc;
+    double p0, pmax, node0, nodemax, worst = 0, len = 0, sn_next;
+    int w, tr = -1, oc = -1, top, nseg = 0;
+    memset(&dc, 0, sizeof dc);
+    g.nh = 24; /* dp.settle_time: the default 0.1 s */
+    if (!scene_make(&sc, &g, &p, &dp, &dc)) {
+        scene_free(&sc);
+        return;
+    }
+    gf_fem_discharge_run(&sc.d, 0);
+    for (w = 0; w < sc.d.nwall; w++) {
+        unsigned t = sc.m.tag[sc.d.wall_node[w]];
+        if ((t & GF_FEM_TAG_HOPPER_WALL) && (t & GF_FEM_TAG_BIN_WALL)) tr = sc.d.wall_node[w];
+        if ((t & GF_FEM_TAG_HOPPER_WALL) && (t & GF_FEM_TAG_OUTLET)) oc = sc.d.wall_node[w];
+    }
+    top = sc.d.probe_wall[0];
+    GFT_CHECK(tr >= 0 && oc >= 0 && top > 0, "transition %d, outlet corner %d, probe %d", tr, oc, top);
+    if (tr < 0 || oc < 0 || top <= 0) {
+        scene_free(&sc);
+        return;
+    }
+    len = hypot((double)(sc.m.x[tr] - sc.m.x[oc]), (double)(sc.m.y[tr] - sc.m.y[oc]));
+    sn_next = (double)sc.d.wall_sigma_n[top - 1]; /* wall list upward: the node below */
+    node0 = nodemax = (double)sc.d.wall_sigma_n[top];
+    p0 = pmax = (double)sc.d.probe_sigma_n[0];
+    GFT_CHECK(node0 > 1.5 * sn_next, "no corner concentration at the node below the transition "
+                                     "(%g vs %g Pa below it): the scene lost its point", node0, sn_next);
+    while (sc.d.t < 0.5 - 1e-9) {
+        double f = 0, l = 0;
+        gf_status st = gf_fem_discharge_step(&sc.d, 1e-3);
+        GFT_CHECK(st == GF_OK, "%s", sc.d.why);
+        if (st != GF_OK) break;
+        nseg = 0;
+        for (w = 0; w < sc.d.nwall; w++) {
+            int n = sc.d.wall_node[w];
+            unsigned t = sc.m.tag[n];
+            if (!(t & GF_FEM_TAG_HOPPER_WALL) || (t & (GF_FEM_TAG_BIN_WALL | GF_FEM_TAG_OUTLET)))
+                continue;
+            if (w != top && hypot((double)(sc.m.x[n] - sc.m.x[tr]), (double)(sc.m.y[n] - sc.m.y[tr])) >
+                                0.1 * len)
+                continue;
+            f += (double)(sc.d.wall_sigma_n[w] * sc.d.len_[n]);
+            l += (double)sc.d.len_[n];
+            nseg++;
+        }
+        if (fabs(f / l - (double)sc.d.probe_sigma_n[0]) > worst)
+            worst = fabs(f / l - (double)sc.d.probe_sigma_n[0]);
+        if ((double)sc.d.probe_sigma_n[0] > pmax) pmax = (double)sc.d.probe_sigma_n[0];
+        if ((double)sc.d.wall_sigma_n[top] > nodemax) nodemax = (double)sc.d.wall_sigma_n[top];
+    }
+    GFT_CHECK(nseg >= 2 && nseg == sc.d.probe_nodes[0], "segment of %d nodes (solver: %d)", nseg,
+              sc.d.probe_nodes[0]);
+    GFT_CHECK(worst <= 1e-12 * p0, "probe 0 is not the segment mean: off by %g Pa", worst);
+    GFT_CHECK(pmax > p0, "transition probe does not rise on opening: %g -> max %g Pa", p0, pmax);
+    printf("#   transition probe (%d nodes, top 10%% of the hopper wall): max/static over [0, 0.5] s "
+           "%.3f; the corner node alone %.3f (static %.0f Pa vs %.0f at the node below)\n",
+           nseg, pmax / p0, nodemax / node0, node0, sn_next);
+    scene_free(&sc);
 }
 
 /* Cross-check with the radial stress field (sec. 4.5.2): a wedge-hopper-only mesh (a 0.1 m bin
@@ -743,6 +832,7 @@ int main(void) {
     GFT_RUN(test_dt_first_order);
     GFT_RUN(test_mesh_refinement);
     GFT_RUN(test_wall_friction_ordering);
+    GFT_RUN(test_transition_probe_segment);
     GFT_RUN(test_moc_cross_check);
     GFT_RUN(test_robustness_sweep);
     GFT_RUN(test_smooth_friction_in_flow);
