@@ -1248,6 +1248,11 @@ typedef struct gf__rsf_phys {
 #else
 #define GF__RSF_MIN_NORMAL GF_R(2.2250738585072014e-308) /* DBL_MIN */
 #endif
+#ifdef GRANFLOW_REAL_FLOAT
+#define GF__RSF_MIN_NORMAL GF_R(1.17549435e-38) /* FLT_MIN */
+#else
+#define GF__RSF_MIN_NORMAL GF_R(2.2250738585072014e-308) /* DBL_MIN */
+#endif
 GF__PRIVATE gf_status gf__rsf_params_check(const gf_rsf_params *par, gf__rsf_phys *c,
                                            char *why) {
     const gf_real half_pi = GF_PI / GF_R(2.0);
@@ -1258,6 +1263,13 @@ GF__PRIVATE gf_status gf__rsf_params_check(const gf_rsf_params *par, gf__rsf_phy
     if (!GF_ISFINITE(par->theta_w) || !(par->theta_w > GF_R(0.0)) ||
         !(par->theta_w < half_pi)) {
         gf__why(why, "theta_w = %g rad must be finite and in (0, pi/2)", (double)par->theta_w);
+        return GF_EINVAL;
+    }
+    /* a subnormal theta_w (fuzz_rsf, issue 8): the steps theta_w/N lose their precision and the
+       scan crawled through 200 x cfg.steps DOPRI5 steps (0.2 s natively, > 5 s under ASan) */
+    if (!(par->theta_w >= GF__RSF_MIN_NORMAL)) {
+        gf__why(why, "theta_w = %g rad is subnormal (below %g)", (double)par->theta_w,
+                (double)GF__RSF_MIN_NORMAL);
         return GF_EINVAL;
     }
     /* a subnormal theta_w (fuzz_rsf, issue 8): the steps theta_w/N lose their precision and the
@@ -1564,6 +1576,10 @@ GF__PRIVATE int gf__rsf_scan_edges(const gf__rsf_phys *c, const gf__rsf_num *nm,
     gf_real ratio = GF_LOG(nm->scan_gamma_max / nm->scan_gamma_min);
     gf_real gp = GF_R(0.0), fp = GF_R(0.0);
     int k, prev_ok = -1; /* -1: no previous point, 0: previous without value, 1: with value */
+    /* the bisections of all edges together spend at most scan_points integrations (one more
+       scan's worth): at tiny theta_w and phi (1e-30) rounding makes the admissible set flip at
+       dozens of scan points and 60 bisections per edge cost 3549 integrations (fuzz_rsf) */
+    int budget = nm->scan_points;
     for (k = 0; k < nm->scan_points; ++k) {
         gf_real g = nm->scan_gamma_min *
                     GF_EXP(ratio * (gf_real)k / (gf_real)(nm->scan_points - 1));
@@ -1573,7 +1589,7 @@ GF__PRIVATE int gf__rsf_scan_edges(const gf__rsf_phys *c, const gf__rsf_num *nm,
             /* an edge: bad end `lo` (no value), good end `hi` with residual fh */
             gf_real lo = ok ? gp : g, hi = ok ? g : gp, fh = ok ? F : fp;
             int it;
-            for (it = 0; it < 60; ++it) {
+            for (it = 0; it < 60 && budget > 0; ++it, --budget) {
                 gf_real mid = GF_R(0.5) * (lo + hi), fm = GF_R(0.0);
                 if (!(GF_FABS(hi - lo) > GF_R(4.0) * GF_REAL_EPSILON * GF_FABS(hi))) break;
                 if (gf__rsf_residual(c, nm, mid, &rsf->integrations, &fm) != GF_OK) {

@@ -241,6 +241,33 @@ static void test_rsf_subnormal_theta_w(void) {
     gf_rsf_destroy(&r);
 }
 
+/* fuzz_rsf (issue 8, deterministic short run): theta_w = phi = 1.9e-300 rad: the edge search of
+   gf_rsf's scan bisected every edge of the admissible set 60 times, and at such tiny angles
+   rounding makes that set flip at dozens of the 200 scan points: 3549 integrations (1e-30:
+   0.43 s natively, over 5 s in the ASan fuzz build) before GF_ENOSOLUTION. The edge search now
+   spends at most one scan's worth (scan_points integrations) in all: 0.08 s. The status is the
+   same; the time bound (CPU s, plain build only: sanitizers are 3-10x slower) is 0.25 s. */
+static void test_rsf_tiny_angles_edge_search(void) {
+    gf_rsf_params p;
+    gf_rsf r;
+    gf_status st;
+    clock_t t0 = clock();
+    double sec;
+    p.theta_w = GF_R(1e-30);
+    p.phi = GF_R(1e-30);
+    p.phi_w = GF_R(0.0);
+    st = gf_rsf_create(&p, NULL, NULL, &r);
+    sec = (double)(clock() - t0) / CLOCKS_PER_SEC;
+    GFT_CHECK(st == GF_ENOSOLUTION, "status %s %s", gf_status_name(st), r.why);
+    gf_rsf_destroy(&r);
+    printf("# theta_w = phi = 1e-30: %s in %.3f s\n", gf_status_name(st), sec);
+#if !defined(__SANITIZE_ADDRESS__) && !defined(__OPTIMIZE__)
+    (void)sec; /* -O0: no time bound */
+#elif !defined(__SANITIZE_ADDRESS__)
+    GFT_CHECK(sec < 0.25, "%.3f CPU s (before the fix 0.43 s)", sec);
+#endif
+}
+
 int main(void) {
     (void)gft_rand; /* gf_test.h helpers this file does not need */
     GFT_RUN(test_solve2_overflowing_solution);
@@ -250,5 +277,6 @@ int main(void) {
     GFT_RUN(test_q4_nonfinite_results);
     GFT_RUN(test_moc_max_nodes);
     GFT_RUN(test_rsf_subnormal_theta_w);
+    GFT_RUN(test_rsf_tiny_angles_edge_search);
     return gft_summary("test_hardening");
 }
