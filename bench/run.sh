@@ -25,7 +25,7 @@ for src in bench/*.c; do
   [ -f "$src" ] || continue
   name=$(basename "$src" .c)
   args=$(quick_args "$name")
-  echo "== $name --out-dir $OUT $args"
+  echo "== $name --out-dir $OUT${args:+ $args}"
   t0=$(now)
   if [ -x /usr/bin/time ]; then
     /usr/bin/time -f "%U %S" -o $OUT/.cpu.tmp ./build/$name --out-dir $OUT $args; rc=$?
@@ -35,7 +35,7 @@ for src in bench/*.c; do
   fi
   t1=$(now)
   [ $rc = 0 ] || status=1
-  echo "$name,$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.1f", b - a }'),$cpu,$rc,--out-dir $OUT $args" >> $OUT/bench_times.csv.tmp
+  echo "$name,$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.1f", b - a }'),$cpu,$rc,--out-dir $OUT${args:+ $args}" >> $OUT/bench_times.csv.tmp
 done
 mv $OUT/bench_times.csv.tmp $OUT/bench_times.csv
 sh bench/report.sh $OUT || status=1
