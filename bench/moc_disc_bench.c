@@ -229,19 +229,23 @@ int main(int argc, char **argv) {
             fprintf(md, "- %s: observed order of D (least squares over N = 10..%d): %.2f; tracking costs up to "
                         "%.1f x the plain march of the same domain\n", nm, maxn, -(m * sxy - sx * sy) / (m * sxx - sx * sx), rt);
     }
-    { /* left: error of D vs time; right: the cost of tracking, seconds vs N, tracker and the
-         plain march of the same domain */
+    { /* left: error of D (transition: of E) vs time; right: the cost of tracking, seconds vs N,
+         tracker and the plain march of the same domain */
         gfio_svg s;
-        gfio_series sr[4];
-        double x[4][64], y[4][64], yp[2][64], np[2][64];
-        static const char *const lab[4] = {"case 1: tracker", "case 2: tracker", "case 1: plain march",
-                                           "case 2: plain march"};
+        gfio_series sr[6];
+        double x[3][64], y[3][64], yp[3][64], np[3][64];
+        static const char *const scn[3] = {"case1_psiA5", "case2_psiA5", "transition_case1"};
+        static const char *const lab[6] = {"case 1: tracker", "case 2: tracker", "transition: tracker",
+                                           "case 1: plain march", "case 2: plain march",
+                                           "transition: plain march"};
+        static const char *const lab_err[3] = {"case 1, psi_A 5 deg (D)", "case 2, psi_A 5 deg (D)",
+                                               "transition, case 1 (E)"};
         int k;
         memset(sr, 0, sizeof sr);
-        for (k = 0; k < 2; k++) {
+        for (k = 0; k < 3; k++) {
             int m = 0;
-            for (i = 0; i < nrow; i++)
-                if (!strcmp(rows[i].scene, k ? "case2_psiA5" : "case1_psiA5")) {
+            for (i = 0; i < nrow && m < 64; i++)
+                if (!strcmp(rows[i].scene, scn[k])) {
                     x[k][m] = rows[i].t_track;
                     y[k][m] = rows[i].err_D;
                     np[k][m] = rows[i].n;
@@ -250,21 +254,21 @@ int main(int argc, char **argv) {
             sr[k].n = m;
             sr[k].x = x[k];
             sr[k].y = y[k];
-            sr[k].label = k ? "case 2, psi_A 5 deg" : "case 1, psi_A 5 deg";
+            sr[k].label = lab_err[k];
             sr[k].color = 1 + k;
         }
         gfio_svg_open(&s, svgf, 1200, 520);
-        gfio_svg_loglog(&s, 0, 0, 600, 520, 2, sr, 0, "discontinuity tracker: error of D vs time",
-                        "log10 processor seconds", "log10 |D - D_ref| (m)");
-        for (k = 0; k < 4; k++) {
-            sr[k].n = sr[k % 2].n;
-            sr[k].x = np[k % 2];
-            sr[k].y = k < 2 ? x[k] : yp[k % 2];
+        gfio_svg_loglog(&s, 0, 0, 600, 520, 3, sr, 0, "discontinuity tracker: error vs time",
+                        "log10 processor seconds", "log10 |D - D_ref|, |E - E_ref| (m)");
+        for (k = 0; k < 6; k++) {
+            sr[k].n = sr[k % 3].n;
+            sr[k].x = np[k % 3];
+            sr[k].y = k < 3 ? x[k] : yp[k % 3];
             sr[k].label = lab[k];
-            sr[k].dashed = k >= 2;
-            sr[k].color = 1 + k % 2;
+            sr[k].dashed = k >= 3;
+            sr[k].color = 1 + k % 3;
         }
-        gfio_svg_loglog(&s, 600, 0, 600, 520, 4, sr, 1, "cost of tracking: tracker vs plain march (psi_A 0)",
+        gfio_svg_loglog(&s, 600, 0, 600, 520, 6, sr, 1, "cost of tracking: tracker vs plain march",
                         "log10 N", "log10 median processor seconds");
         gfio_svg_close(&s);
     }

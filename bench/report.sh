@@ -85,6 +85,7 @@ headlines() {
         if ((k in ev) && (a in ev)) printf "| MOC case %d, velocity at N = 160 | max rel. error %s (second-order scheme), %s (thesis first-order scheme) | moc_bench |\n", c, g3(ev[k]), g3(ev[a])
       } }' "$f"
   f=$OUT/moc_disc_bench.md
+  [ -f "$f" ] && sed -n 's/^- transition_case1 (the wall-corner discontinuity.*observed order \([0-9.]*\) (least squares over N = \([0-9.]*\)).*/| MOC transition scene (case 1, Janssen plane): point E where the wall-corner discontinuity meets the axis, N = \2 | observed order \1 | moc_disc_bench (`build\/moc_disc_bench`) |/p' "$f"
   [ -f "$f" ] && sed -n 's/^- \(case[12]\)_psiA5: observed order of D (least squares over N = \([0-9.]*\)): \([0-9.]*\); tracking costs up to \([0-9.]*\) x .*/| MOC discontinuity, \1, psi_A 5 deg: wall point D, N = \2 | observed order \3; tracking costs up to \4 x the plain march of the same domain | moc_disc_bench (`build\/moc_disc_bench`) |/p' "$f"
   f=$OUT/solver.csv
   [ -f "$f" ] && awk -F, "$AWKLIB"'
