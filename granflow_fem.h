@@ -723,20 +723,59 @@ GFDEF gf_status gf_fem_static_section_centroids(const gf_fem_static *s, int j, g
      sec. 6 warns. Plastic flow with Bbar and s_xy = 0 at the axis nodes of the convective
      projection (6 x (16 + 24) Q4, mu_w 0.25, dt 1e-3): steady (window means over [0.6, 0.7]
      / [0.7, 0.8] s 0.3175/0.3090 m^2/s at ramp 0.1 s, 0.3035/0.3025 at ramp 0.2 s),
-     ramp-independent within 2.2%, transition probe means 4.5e4 / 5.6e4 Pa; the per-step
-     velocity change stays ~4e-3..8e-3 (lightly damped elastic waves of the bin, averaging out
-     over 0.1 s). NOT reached: the axis node is not the fastest outlet node at every step (the
-     node at x = 0.042 m is up to 2.1% faster in 211 of 400 steps; without the convective
-     stress term v.grad sigma it is the fastest at every step, so the nodal projection of
-     sigma_s (area-weighted element means, one-sided at the outlet) is the suspect; forcing
-     s_yy = s_xy = 0 at the open outlet nodes made it worse). mu_w 0.25 and 0.4 hopper wall
-     pressure at t = 0.5 s differ by only 0.2% (55662 vs 55533 Pa): the ordering holds but
-     is marginal on this mesh. Higher mu_w lowers the hopper wall pressure statically and
-     during and after the transient; the pressure below the transition rises 1.1-1.4x on
-     opening in the test scene (not in build/silo --discharge's default b = 2 m, 8 m bin,
-     712 Q4 scene: max/static 1.000 over [0, 0.3] s); near the outlet it drops to 36-45% of
-     static there in [0.6, 2] s, with the outflow 0.262 -> 0.293 m^2/s over [0.4, 2] s (0.2 s
-     means; still rising ~1% per 0.1 s at 2 s) and the top inflow within 3% of it.
+     ramp-independent within 2.2%, transition probe means 9.2e4 / 6.1e4 Pa (3-node segment);
+     the per-step velocity change stays ~4e-3..8e-3 (lightly damped elastic waves of the bin,
+     averaging out over 0.1 s).
+   - Axis fastest (issue 7 "the axis velocity the largest"): holds for the [0.7, 0.8] s window
+     means (axis / fastest other outlet node 1.0010 at ramp 0.1 s, 1.0133 at ramp 0.2 s) but
+     NOT at every step, and it is not a property this model guarantees. Per step over
+     [0.6, 0.8] s (worst |v_axis| / max |v_outlet|, steps below 0.999 of 200; experiments on
+     a copy of this section, mu_w 0.25, dt 1e-3):
+       this code, ramp 0.1 / 0.2 s                      0.979 (138) / 0.995 (73)
+       no convective term (v.grad sigma, Mc)            1.000 (0)
+       element-wise grad sigma_s (least-squares bilinear fit of the element's 9 Gauss values:
+       no projection, nothing one-sided)                0.979
+       corner-extrapolated nodal projection             0.977; no s_xy = 0 on the axis 0.973
+       no convective term in the outlet row only        0.992
+       upwind (DG-type inflow-face jump) transport      1.000 (0) / 0.968 (ramp 0.2)
+       dt 5e-4                                          0.983 (400 of 400)
+       mesh nx 6 / 9 / 12 (rows 16+24 scaled)           0.979 / 1.000 / 0.996 (ramp 0.1);
+                                                        upwind nx 9, ramp 0.2: 0.980
+     so neither the one-sided projection, the outlet row, the time step nor the mesh is the
+     cause and the excess does not vanish monotonically with h. The time-mean outlet profile
+     is flat near the axis (nx 12: 1.614, 1.614, 1.604 m/s at x = 0, 0.021, 0.042 m), so the
+     node that leads at a given step is set by the discretisation and the elastic waves. Why
+     the model does not guarantee it: the discharge is viscosity controlled (outflow 0.653,
+     0.313, 0.032 m^2/s at mu = 300, 1000, 1e4 Pa s: Q mu about constant from 1000 on) and in
+     the viscous regime (mu = 1e4) the time-mean outlet maximum is off the axis: at
+     x = 0.167 m, 9.7% above the axis with the convective term, at x = 0.083 m, 0.7% without.
+     The curvature of the outlet profile at the axis changes sign with mu; at Table 5.2's mu
+     it is close to zero. (The viscous stress is 25-40% of sigma_s in the outlet-row axis
+     elements.) Reproduce with build/silo --discharge --half-width 1 --bin-height 6 --nx 6
+     --ny 16 --nh 24 --settle 0 --ramp 0.1 --t-end 0.8 [--viscosity MU]: the columns
+     outlet_axis_speed_m_s, outlet_other_max_speed_m_s (means over [0.72, 0.8] s: 1.507,
+     1.503 m/s) and min_axis_over_max_outlet_speed (0.994).
+   - Mesh refinement of the steady wall pressure: on the elastic-viscous steady state with the
+     open outlet (test_mesh_refinement, nx = 2, 4, 8, ny = nh = 3 nx) the mid-hopper wall
+     pressure is 75128, 75764, 75431 Pa: the change halves (636, 333 Pa), observed order 0.93
+     (first order). On the plastic flow it does not settle on affordable meshes: [0.7, 0.8] s
+     means at mid-hopper 68631, 65929, 94544 Pa for nx = 6, 9, 12 (rows 16+24 scaled), ramp
+     0.1 s (the flowing wall pressure varies 1.5-2.7x from node to node near the transition).
+   - Wall friction: higher mu_w lowers the hopper wall pressure statically and during and after
+     the transient (test scene); mu_w 0.25 and 0.4 at t = 0.5 s differ by only 0.2% (55662 vs
+     55533 Pa): the ordering holds but is marginal on that mesh.
+   - Transition probe (probe 0, GF_FEM_PROBE_SEGMENT): the wall node next to the transition
+     corner carries the static corner force concentration (build/silo --discharge default
+     b = 2 m, 8 m bin, 712 Q4: 220 kPa vs 159 kPa at the node below it; test scene with 24
+     hopper rows: 166 vs 92 kPa) and hardly rises on opening (max/static 1.000 over
+     [0, 0.3] s, 1.105 over [0, 0.6] s), while the wall below it rises 1.5-2.7x. The segment
+     mean over the top 10% of the hopper wall rises on opening: build/silo --discharge --mu-w
+     0.1 / 0.25 / 0.4 (t-end 2 s): max/static 1.660 / 1.731 / 2.597 (static 215, 168, 125
+     kPa; 1.20 / 1.21 / 1.35 already by t = 0.3 s); build/silo_study (b = 1 m, 1-node
+     segment): 1.195 / 1.120 / 1.221; the tests' scenes 1.09-1.37 and 1.013 (24 hopper rows).
+     Near the outlet the pressure drops to 36-45% of static in [0.6, 2] s (default scene,
+     mu_w 0.25), with the outflow 0.262 -> 0.293 m^2/s over [0.4, 2] s (0.2 s means; still
+     rising ~1% per 0.1 s at 2 s) and the top inflow within 3% of it.
    - Cost: the residual evaluation (stress update at 9 Gauss points) is 60-70% of the time, the
      linear solver 8-12% (banded/skyline; dense 30-50%).
 

@@ -52,7 +52,9 @@ GFIO_FN void silo_dis_usage(FILE *f) {
             "  factorizations,cutbacks,contact_passes,top_inflow_m2_s,sigma_n_transition_Pa,\n"
             "  sigma_n_outlet_Pa,sigma_n_transition_static_Pa,sigma_n_outlet_static_Pa,\n"
             "  plastic_points,residual,unsettled_steps,sigma_n_transition_max_Pa,\n"
-            "  transition_max_over_static\n"
+            "  transition_max_over_static,outlet_axis_speed_m_s,outlet_other_max_speed_m_s,\n"
+            "  min_axis_over_max_outlet_speed (outlet speeds: means over the last 10%%, the\n"
+            "  largest over the outlet nodes off the axis; the ratio: smallest per step)\n"
             "  flows are over the half mesh (the symmetric silo discharges twice), means over the\n"
             "  last 10%% of the steps (the plastic flow is noisy step to step); the probes are the\n"
             "  hopper wall just below the transition (mean over the top 10%% of the hopper wall\n"
@@ -107,7 +109,7 @@ GFIO_FN int silo_dis_parse(int argc, char **argv, int *i, silo_dis_opts *o) {
 /* The discharge default of the hopper rows (see the usage text). */
 GFIO_FN void silo_dis_geometry(gf_fem_silo_geometry *g) {
     if (g->nh == 0 && g->hopper_angle > 0 && g->outlet_half_width > 0) {
-        double hh = (double)((g->half_width - g->outlet_half_width) / tan((double)g->hopper_angle));
+        double hh = (double)(g->half_width - g->outlet_half_width) / tan((double)g->hopper_angle);
         double n = ceil((double)g->nx * hh / (2.0 * (double)g->outlet_half_width));
         g->nh = n < 1 ? 1 : n > 20000 ? 20000 : (int)n;
     }
@@ -118,6 +120,9 @@ typedef struct silo_dis_result {
     int unsettled;
     double max_sigma_n, outlet_flow, top_flow, p_tr, p_out, p_tr0, p_out0, residual, seconds;
     double p_tr_max; /* largest transition probe pressure after the opening */
+    /* outlet speeds over the last 10% of the steps: mean |v| of the axis node, the largest
+       mean |v| of the other outlet nodes, the smallest per-step |v_axis| / max |v_outlet| */
+    double v_axis, v_other, axis_ratio_min;
     /* histories (only with record != 0) */
     int nrow, caprow;
     double *row; /* nrow x 5: t, p_tr, p_out, q, top */
@@ -219,7 +224,7 @@ GFIO_FN int silo_dis_run(const gf_fem_silo_geometry *geo_in, const gf_fem_static
     gf_fem_discharge d;
     gf_status st;
     FILE *wall_csv = NULL, *probes = NULL, *flow = NULL;
-    double t0 = gfio_seconds(), next_snap, qsum = 0, tsum = 0;
+    double t0 = gfio_seconds(), next_snap, qsum = 0, tsum = 0, *vout = NULL;
     int rc = 1, w, nstep, tail, k, total;
     memset(r, 0, sizeof *r);
     silo_dis_geometry(&geo);
@@ -248,6 +253,12 @@ GFIO_FN int silo_dis_run(const gf_fem_silo_geometry *geo_in, const gf_fem_static
     r->nwall = d.nwall;
     r->p_tr0 = (double)d.probe_sigma_n[0];
     r->p_out0 = (double)d.probe_sigma_n[1];
+    vout = (double *)calloc((size_t)m.nnodes, sizeof(double)); /* tail sums of |v| */
+    if (!vout) {
+        fprintf(stderr, "error: out of memory\n");
+        goto done;
+    }
+    r->axis_ratio_min = 1;
     nstep = (int)ceil(o->t_end / (double)d.cfg.dt - 1e-9);
     total = nstep;
     tail = nstep / 10 > 0 ? nstep / 10 : 1;
@@ -302,8 +313,15 @@ GFIO_FN int silo_dis_run(const gf_fem_silo_geometry *geo_in, const gf_fem_static
                 if ((double)d.wall_sigma_n[w] > r->max_sigma_n)
                     r->max_sigma_n = (double)d.wall_sigma_n[w];
             if (k > nstep - tail) {
+                int n;
                 qsum += (double)d.outlet_flow;
                 tsum += (double)d.top_flow;
+                for (n = 0; n < m.nnodes; n++)
+                    if (m.tag[n] & GF_FEM_TAG_OUTLET)
+                        vout[n] += sqrt((double)(d.v[2 * n] * d.v[2 * n] + d.v[2 * n + 1] * d.v[2 * n + 1]));
+                if (d.max_outlet_speed > 0 &&
+                    (double)(d.axis_outlet_speed / d.max_outlet_speed) < r->axis_ratio_min)
+                    r->axis_ratio_min = (double)(d.axis_outlet_speed / d.max_outlet_speed);
             }
         }
         if (record && (k % o->probe_every == 0 || k == nstep) && r->nrow < r->caprow) {
@@ -335,11 +353,19 @@ GFIO_FN int silo_dis_run(const gf_fem_silo_geometry *geo_in, const gf_fem_static
     r->unsettled = d.unsettled_steps;
     r->outlet_flow = qsum / tail;
     r->top_flow = tsum / tail;
+    for (w = 0; w < m.nnodes; w++) {
+        if (!(m.tag[w] & GF_FEM_TAG_OUTLET)) continue;
+        if (m.tag[w] & GF_FEM_TAG_AXIS)
+            r->v_axis = vout[w] / tail;
+        else if (vout[w] / tail > r->v_other)
+            r->v_other = vout[w] / tail;
+    }
     r->p_tr = (double)d.probe_sigma_n[0];
     r->p_out = (double)d.probe_sigma_n[1];
     r->residual = (double)d.residual;
     rc = 0;
 done:
+    free(vout);
     r->seconds = gfio_seconds() - t0;
     if (wall_csv && gfio_close(wall_csv)) rc = 1;
     if (probes && gfio_close(probes)) rc = 1;
@@ -356,7 +382,8 @@ GFIO_FN void silo_dis_header(FILE *f) {
                "factorizations,cutbacks,contact_passes,top_inflow_m2_s,sigma_n_transition_Pa,"
                "sigma_n_outlet_Pa,sigma_n_transition_static_Pa,sigma_n_outlet_static_Pa,"
                "plastic_points,residual,unsettled_steps,sigma_n_transition_max_Pa,"
-               "transition_max_over_static\n");
+               "transition_max_over_static,outlet_axis_speed_m_s,outlet_other_max_speed_m_s,"
+               "min_axis_over_max_outlet_speed\n");
 }
 
 GFIO_FN void silo_dis_line(FILE *f, const silo_dis_result *r) {
@@ -375,6 +402,9 @@ GFIO_FN void silo_dis_line(FILE *f, const silo_dis_result *r) {
     fprintf(f, ",%d", r->unsettled);
     gfio_csv_num(f, r->p_tr_max);
     gfio_csv_num(f, r->p_tr0 > 0 ? r->p_tr_max / r->p_tr0 : 0);
+    gfio_csv_num(f, r->v_axis);
+    gfio_csv_num(f, r->v_other);
+    gfio_csv_num(f, r->axis_ratio_min);
     fputc('\n', f);
 }
 
