@@ -80,20 +80,10 @@ static double nodes_of(const gf_moc *m, int conf) {
 
 /* callgrind instruction count of one `--only` run, -1 when unavailable */
 static double callgrind(const char *self, const char *dir, int cas, int n, int conf) {
-    char cmd[2048], path[1200], line[256];
-    FILE *f;
-    double v = -1;
+    char cmd[2048], path[1200];
     snprintf(path, sizeof path, "%s/moc_bench.callgrind.tmp", dir);
-    snprintf(cmd, sizeof cmd, "valgrind --tool=callgrind --callgrind-out-file=%s %s --only %d:%d:%s > /dev/null 2>&1",
-             path, self, cas, n, conf_name[conf]);
-    if (system(cmd) != 0) return -1;
-    f = fopen(path, "r");
-    if (!f) return -1;
-    while (fgets(line, sizeof line, f))
-        if (strncmp(line, "summary:", 8) == 0) v = atof(line + 8);
-    fclose(f);
-    remove(path);
-    return v;
+    snprintf(cmd, sizeof cmd, "%s --only %d:%d:%s", self, cas, n, conf_name[conf]);
+    return gfio_callgrind(cmd, path);
 }
 
 static int only(const char *spec) {

@@ -69,6 +69,10 @@ headlines() {
     }
     END { for (c = 1; c <= 2; c++) for (m = 0; m < 2; m++) { k = "case" c " " (m ? "dopri5" : "rk4")
       if (k in best) printf "| radial field case %d: cheapest %s setting with all four errors <= 1e-12 | %s: error %s, %s ms per solve | rsf_bench (`build/rsf_bench`) |\n", c, (m ? "DOPRI5" : "RK4"), set[k], g3(err[k]), g3(1e3 * best[k]) } }' "$f"
+  f=$OUT/rsf_bench.md
+  [ -f "$f" ] && awk -F'|' '/^With the dense output/ { exit } NF >= 9 && $2 ~ /case[12]/ && $8 ~ /M/ {
+      gsub(/ /, "", $2); sub(/^ */, "", $4); sub(/ *$/, "", $4); sub(/^ */, "", $8); sub(/ *$/, "", $8)
+      printf "| radial field %s, %s (cheapest reaching 1e-12): instructions per solve | %s (callgrind, libm included) | rsf_bench (`valgrind --tool=callgrind build/rsf_bench --only ...`) |\n", $2, $4, $8 }' "$f"
   f=$OUT/moc_bench.csv
   [ -f "$f" ] && awk -F, "$AWKLIB"'
     NR == 1 { hdr(); next }

@@ -14,6 +14,10 @@
    (log10 error vs log10 time) and DIR/rsf_bench.md (the cheapest setting reaching 1e-12).
 
      build/rsf_bench [--out-dir DIR] [--repeats N] [--only rk4:STEPS|dopri5:RTOL] [--case 1|2]
+                     [--no-callgrind]
+
+   The note also gives the callgrind instructions per solve of each cheapest setting (where
+   valgrind is installed; --no-callgrind skips it).
 
    --only runs one setting once per repeat without the table, e.g. for
      valgrind --tool=callgrind build/rsf_bench --only dopri5:1e-12 --repeats 1 --case 1 */
@@ -177,7 +181,7 @@ static result run_setting(const bcase *c, const reference *ref, int method, int 
 
 int main(int argc, char **argv) {
     const char *out = "bench/out", *only = NULL;
-    int repeats = 5, only_case = 0, i, ci, k;
+    int repeats = 5, only_case = 0, nocg = 0, use_cg, i, ci, k;
     static const int rk4_steps[] = {8, 16, 32, 64, 128, 256, 512, 1024, 2048, 4096};
     static const double rtols[] = {1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10,
                                    1e-11, 1e-12, 1e-13, 1e-14};
@@ -190,11 +194,13 @@ int main(int argc, char **argv) {
         if (!r) r = gfio_arg_int(argc, argv, &i, "--repeats", 1, 64, &repeats);
         if (!r) r = gfio_arg_string(argc, argv, &i, "--only", &only);
         if (!r) r = gfio_arg_int(argc, argv, &i, "--case", 1, 2, &only_case);
+        if (!r) r = gfio_arg_flag(argv, i, "--no-callgrind", &nocg);
         if (r < 0) return 2;
         if (r == 0)
             return gfio_arg_other(argv[i], "usage: rsf_bench [--out-dir DIR (default bench/out)] [--repeats N (1..64, "
-                                           "default 5)]\n                 [--only rk4:STEPS|dopri5:RTOL] [--case 1|2]\n");
+                                           "default 5)]\n                 [--only rk4:STEPS|dopri5:RTOL] [--case 1|2] [--no-callgrind]\n");
     }
+    use_cg = !nocg && !only && system("valgrind --version > /dev/null 2>&1") == 0;
     ref = (reference *)malloc(2 * sizeof(reference));
     if (!ref) return 1;
     if (only) { /* one setting, for callgrind: no reference, no files */
@@ -304,9 +310,11 @@ int main(int argc, char **argv) {
                 "err_max = max of the relative error of gamma(0), |psi_bar(theta_w) - psi_bar_w|, "
                 "|tau/sigma_n - tan phi_w| and the relative error of sigma_n/(rho g r) at the wall, "
                 "against a long-double RK4 reference (16384 steps). Median processor time per "
-                "gf_rsf_create (scan + shooting + dense output), %d batches.\n\n"
-                "| case | method | setting | err_max | err_dense | median time (s) |\n"
-                "|---|---|---|---|---|---|\n",
+                "gf_rsf_create (scan + shooting + dense output), %d batches. Instructions per solve: "
+                "callgrind, `--only SETTING --repeats 3` minus `--repeats 1`, halved (libm "
+                "included; '-' without valgrind).\n\n"
+                "| case | method | setting | err_max | err_dense | median time (s) | instructions per solve |\n"
+                "|---|---|---|---|---|---|---|\n",
             repeats);
     {
         int crit;
@@ -315,8 +323,8 @@ int main(int argc, char **argv) {
             printf("\ncheapest setting with err_max <= 1e-12%s:\n",
                    crit ? " and err_dense <= 1e-12" : "");
             if (crit) fprintf(md, "\nWith the dense output too (err_dense <= 1e-12):\n\n"
-                                  "| case | method | setting | err_max | err_dense | median time (s) |\n"
-                                  "|---|---|---|---|---|---|\n");
+                                  "| case | method | setting | err_max | err_dense | median time (s) | instructions per solve |\n"
+                                  "|---|---|---|---|---|---|---|\n");
             for (ci = 0; ci < 2; ci++) {
                 int m;
                 for (m = 0; m < 2; m++) {
@@ -329,21 +337,32 @@ int main(int argc, char **argv) {
                     }
                     if (best < 0) {
                         printf("  case%d %s: none\n", ci + 1, m == 0 ? "rk4" : "dopri5");
-                        fprintf(md, "| case%d | %s | none | | | |\n", ci + 1,
+                        fprintf(md, "| case%d | %s | none | | | | |\n", ci + 1,
                                 m == 0 ? "rk4" : "dopri5");
                         continue;
                     }
                     {
                         const result *r = &all[ci][best];
-                        char setting[64];
+                        char setting[64], cmd[1200], tmp[1100], instr[32] = "-";
+                        double cnt[2] = {-1, -1};
+                        int q;
                         if (m == 0) snprintf(setting, sizeof setting, "steps %d", rk4_steps[best]);
                         else snprintf(setting, sizeof setting, "rtol %.0e", rtols[best - NRK]);
+                        snprintf(tmp, sizeof tmp, "%s/rsf_bench.callgrind.tmp", out);
+                        for (q = 0; q < 2 && use_cg && !crit; q++) { /* --repeats 1 and 3 */
+                            snprintf(cmd, sizeof cmd, "%s --only %s:%.17g --repeats %d --case %d", argv[0],
+                                     m == 0 ? "rk4" : "dopri5",
+                                     m == 0 ? (double)rk4_steps[best] : rtols[best - NRK], 1 + 2 * q, ci + 1);
+                            cnt[q] = gfio_callgrind(cmd, tmp);
+                        }
+                        if (cnt[0] > 0 && cnt[1] > cnt[0])
+                            snprintf(instr, sizeof instr, "%.3g M", (cnt[1] - cnt[0]) / 2 / 1e6);
                         printf("  case%d %-6s %-12s err_max %.3e  err_dense %.3e  %.4e s\n",
                                ci + 1, m == 0 ? "rk4" : "dopri5", setting, r->err_max,
                                r->err_dense, r->seconds);
-                        fprintf(md, "| case%d | %s | %s | %.3g | %.3g | %.3g |\n", ci + 1,
+                        fprintf(md, "| case%d | %s | %s | %.3g | %.3g | %.3g | %s |\n", ci + 1,
                                 m == 0 ? "rk4" : "dopri5", setting, r->err_max, r->err_dense,
-                                r->seconds);
+                                r->seconds, instr);
                     }
                 }
             }

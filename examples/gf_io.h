@@ -750,4 +750,29 @@ GFIO_FN void gfio_svg_loglog(gfio_svg *s, double left, double top, double w, dou
     }
 }
 
+/* Instructions executed by a shell command line under valgrind --tool=callgrind (callgrind's
+   "summary:" total, libraries included), or -1 when valgrind is missing or the run fails. The
+   callgrind output goes to tmp_path and is removed. For noise-free costs: the difference of two
+   runs doing k and 1 units of work, divided by k - 1, cancels the process start-up. */
+GFIO_FN double gfio_callgrind(const char *command, const char *tmp_path) {
+    char cmd[4096], line[256];
+    FILE *f;
+    double v = -1.0;
+    if ((size_t)snprintf(cmd, sizeof cmd,
+                         "valgrind --tool=callgrind --callgrind-out-file=%s %s > /dev/null 2>&1",
+                         tmp_path, command) >= sizeof cmd)
+        return -1.0;
+    if (system(cmd) != 0) {
+        remove(tmp_path);
+        return -1.0;
+    }
+    f = fopen(tmp_path, "r");
+    if (!f) return -1.0;
+    while (fgets(line, sizeof line, f))
+        if (strncmp(line, "summary:", 8) == 0) v = atof(line + 8);
+    fclose(f);
+    remove(tmp_path);
+    return v;
+}
+
 #endif /* GF_IO_H */
