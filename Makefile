@@ -3,7 +3,7 @@
 #   make test      the whole test suite; closes with "N passed, N failed"
 #   make examples  each examples/<name>.c to build/<name>
 #   make bench     build and run the work-precision benchmarks (writes bench/out/REPORT.md and plots;
-#                  ~11 min; BENCH_QUICK=1 make bench: ~2 min; sh bench/publish.sh: copy to docs/bench/)
+#                  ~12 min; BENCH_QUICK=1 make bench: ~4 min; sh bench/publish.sh: copy to docs/bench/)
 #   make install PREFIX=/usr/local   headers + granflow.pc
 # Needs only a C99 compiler (cc), make and libm.
 CC ?= cc

@@ -1,8 +1,8 @@
 #!/bin/sh
 # Run every benchmark built by `make bench` (build/<name> for bench/<name>.c); results go to
 # bench/out/, then bench/report.sh writes bench/out/REPORT.md. A benchmark's default arguments
-# are its full run (about 10 minutes in all on the shared 2-core build machine).
-#   BENCH_QUICK=1 make bench   a short run (about 2 minutes): --quick where a bench has it,
+# are its full run (about 11 minutes in all on the shared 2-core build machine).
+#   BENCH_QUICK=1 make bench   a short run (about 3 minutes): --quick where a bench has it,
 #                              smaller sizes elsewhere; the report says so.
 # Each bench's wall and processor time (children included: the callgrind runs) goes to
 # bench/out/bench_times.csv.
