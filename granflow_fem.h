@@ -748,7 +748,9 @@ GFDEF gf_status gf_fem_static_section_centroids(const gf_fem_static *s, int j, g
      the model does not guarantee it: the discharge is viscosity controlled (outflow 0.653,
      0.313, 0.032 m^2/s at mu = 300, 1000, 1e4 Pa s: Q mu about constant from 1000 on) and in
      the viscous regime (mu = 1e4) the time-mean outlet maximum is off the axis: at
-     x = 0.167 m, 9.7% above the axis with the convective term, at x = 0.083 m, 0.7% without.
+     x = 0.167 m, 9.7% above the axis with the convective term, at x = 0.083 m, 0.7% without;
+     it persists under refinement (fastest off-axis node / axis, [0.72, 0.8] s means: 1.100,
+     1.060, 1.070 for nx = 6, 9, 12), so it is the model's, not the mesh's.
      The curvature of the outlet profile at the axis changes sign with mu; at Table 5.2's mu
      it is close to zero. (The viscous stress is 25-40% of sigma_s in the outlet-row axis
      elements.) Reproduce with build/silo --discharge --half-width 1 --bin-height 6 --nx 6

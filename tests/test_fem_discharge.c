@@ -539,7 +539,7 @@ static void test_transition_probe_segment(void) {
     p0 = pmax = (double)sc.d.probe_sigma_n[0];
     GFT_CHECK(node0 > 1.5 * sn_next, "no corner concentration at the node below the transition "
                                      "(%g vs %g Pa below it): the scene lost its point", node0, sn_next);
-    while (sc.d.t < 0.5 - 1e-9) {
+    while ((double)sc.d.t < 0.5 - 1e-9) {
         double f = 0, l = 0;
         gf_status st = gf_fem_discharge_step(&sc.d, 1e-3);
         GFT_CHECK(st == GF_OK, "%s", sc.d.why);
