@@ -26,6 +26,10 @@ if $EXE $SCENE --probe-every 5 --snapshots 4 --out $B/out > $B/run.out 2> $B/run
   [ "$nf" = "$nd" ] && ok "data line has as many fields as the header" || nok "fields $nd vs $nf"
   q=$(sed -n 2p $B/run.out | cut -d, -f6)
   awk -v q="$q" 'BEGIN { exit !(q > 0) }' && ok "outlet flow positive ($q m^2/s)" || nok "outlet flow '$q'"
+  # the transition probe (mean over the top 10% of the hopper wall) rises on opening (sec. 5.7)
+  col=$(echo "$hdr" | tr ',' '\n' | grep -nx transition_max_over_static | cut -d: -f1)
+  rise=$(sed -n 2p $B/run.out | cut -d, -f"${col:-999}")
+  awk -v r="$rise" 'BEGIN { exit !(r > 1) }' && ok "transition probe rises on opening (max/static $rise)" || nok "transition_max_over_static '$rise'"
   [ "$(head -n 1 $B/out/probes.csv)" = "t_s,sigma_n_transition_Pa,sigma_n_outlet_Pa" ] && ok "probes.csv columns" || nok "probes.csv header '$(head -n 1 $B/out/probes.csv)'"
   np=$(($(wc -l < $B/out/probes.csv) - 1))
   [ "$np" -eq 41 ] && ok "probes.csv: a row every 5 steps plus t = 0 (41 rows)" || nok "probes.csv has $np rows"
