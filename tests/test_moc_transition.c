@@ -562,6 +562,86 @@ static void test_bad_input(void) {
     gf_moc_trans_destroy(&t);
 }
 
+/* Allocation-failure injection (issue 8): gf_moc_trans_create on the compatible path (the plain
+   march below lives in the same block) and on the tracked path, the k-th allocation failing for
+   k = 1, 2, ... until one run succeeds. Every failure: GF_ENOMEM, why names the allocation, no
+   field (n_cauchy 0, have_track/have_below 0), nothing live; destroy (twice) leaves nothing
+   leaked; the run that succeeds holds exactly one block until destroy. A loop bound of 16 fails
+   the test if the count of allocations ever grows without the loop reaching a success. */
+static void test_allocation_failures(void) {
+    int path;
+    for (path = 0; path < 2; path++) {
+        gf_moc_trans_scene s = path == 0 ? verification(8) : gf_moc_trans_scene_defaults();
+        gft_failing_alloc fa;
+        gf_allocator al;
+        gf_moc_trans t;
+        int ok = 0;
+        long k;
+        s.base.n = 8;
+        al.alloc_fn = gft_fail_alloc; al.free_fn = gft_fail_free; al.user = &fa;
+        for (k = 1; k <= 16 && !ok; k++) {
+            gf_status st;
+            fa.calls = fa.live = 0;
+            fa.fail_at = k;
+            st = gf_moc_trans_create(&s, &al, &t);
+            if (fa.calls < k) { /* k beyond the allocations made: this run succeeded */
+                GFT_CHECK(st == GF_OK && fa.live == 1, "path %d, %ld allocations: %s, %ld live (%s)", path, fa.calls,
+                          gf_status_name(st), fa.live, t.why);
+                GFT_CHECK(path == 0 ? t.have_below : t.have_track, "path %d: the field is there", path);
+                ok = 1;
+            } else {
+                GFT_CHECK(st == GF_ENOMEM && strstr(t.why, "allocation") && fa.live == 0, "path %d, allocation %ld "
+                          "fails: %s, %ld live (%s)", path, k, gf_status_name(st), fa.live, t.why);
+                GFT_CHECK(t.n_cauchy == 0 && !t.have_track && !t.have_below && !t.cauchy && !t.plane && !t.mem_,
+                          "path %d, allocation %ld fails: no field", path, k);
+            }
+            gf_moc_trans_destroy(&t);
+            gf_moc_trans_destroy(&t); /* a second destroy is a no-op */
+            GFT_CHECK(fa.live == 0, "path %d, allocation %ld: %ld blocks leaked", path, k, fa.live);
+        }
+        GFT_CHECK(ok, "path %d: a run succeeded within 16 allocations", path);
+    }
+}
+
+/* gf_moc_trans_workspace_size / gf_moc_trans_init with too small a buffer, on both paths: no
+   size below the asked one is accepted (0, 1, half, one byte short; NULL), each GF_ETOOSMALL
+   naming the sizes, no field; the asked size works also on a misaligned buffer (the 16-byte
+   alignment is inside the size). A canary after the buffer stays untouched. */
+static void test_short_buffers(void) {
+    int path;
+    for (path = 0; path < 2; path++) {
+        gf_moc_trans_scene s = path == 0 ? verification(8) : gf_moc_trans_scene_defaults();
+        gf_moc_trans t;
+        size_t bytes = 0, tries[5], i;
+        unsigned char *buf;
+        s.base.n = 8;
+        GFT_CHECK(gf_moc_trans_workspace_size(&s, &bytes) == GF_OK && bytes > 64, "path %d: size %lu", path,
+                  (unsigned long)bytes);
+        GFT_CHECK(gf_moc_trans_workspace_size(&s, NULL) == GF_EINVAL && gf_moc_trans_workspace_size(NULL, &bytes) ==
+                  GF_EINVAL, "NULL arguments to workspace_size");
+        buf = (unsigned char *)malloc(bytes + 1 + 16);
+        if (!buf) { GFT_CHECK(0, "malloc"); return; }
+        tries[0] = 0; tries[1] = 1; tries[2] = bytes / 2; tries[3] = bytes - 1; tries[4] = bytes - 32;
+        for (i = 0; i < 5; i++) {
+            memset(buf, 0xA5, bytes + 17);
+            GFT_CHECK(gf_moc_trans_init(&s, buf + 1, tries[i], &t) == GF_ETOOSMALL && strstr(t.why, "needed") &&
+                      t.n_cauchy == 0 && !t.have_track && !t.have_below, "path %d, %lu of %lu bytes: %s", path,
+                      (unsigned long)tries[i], (unsigned long)bytes, t.why);
+            GFT_CHECK(buf[1 + tries[i]] == 0xA5 && buf[bytes + 16] == 0xA5, "path %d, %lu bytes: nothing written "
+                      "past the buffer", path, (unsigned long)tries[i]);
+            gf_moc_trans_destroy(&t);
+        }
+        GFT_CHECK(gf_moc_trans_init(&s, NULL, bytes, &t) == GF_ETOOSMALL, "path %d: NULL buffer", path);
+        memset(buf, 0xA5, bytes + 17);
+        GFT_CHECK(gf_moc_trans_init(&s, buf + 1, bytes, &t) == GF_OK && (path == 0 ? t.have_below : t.have_track),
+                  "path %d: the asked size on a misaligned buffer: %s", path, t.why);
+        GFT_CHECK(buf[bytes + 1] == 0xA5, "path %d: nothing written past the asked size", path);
+        gf_moc_trans_destroy(&t);
+        GFT_CHECK(gf_moc_trans_init(&s, buf, bytes, NULL) == GF_EINVAL, "NULL result to init");
+        free(buf);
+    }
+}
+
 int main(void) {
     GFT_RUN(test_plane_jump_case1);
     GFT_RUN(test_tracked_case1);
@@ -573,5 +653,7 @@ int main(void) {
     GFT_RUN(test_cauchy_exact);
     GFT_RUN(test_refinement);
     GFT_RUN(test_bad_input);
+    GFT_RUN(test_allocation_failures);
+    GFT_RUN(test_short_buffers);
     return gft_summary("test_moc_transition");
 }
