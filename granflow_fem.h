@@ -751,8 +751,10 @@ GFDEF gf_status gf_fem_static_section_centroids(const gf_fem_static *s, int j, g
      x = 0.167 m, 9.7% above the axis with the convective term, at x = 0.083 m, 0.7% without;
      it persists under refinement (fastest off-axis node / axis, [0.72, 0.8] s means: 1.100,
      1.060, 1.070 for nx = 6, 9, 12), so it is the model's, not the mesh's.
-     The curvature of the outlet profile at the axis changes sign with mu; at Table 5.2's mu
-     it is close to zero. (The viscous stress is 25-40% of sigma_s in the outlet-row axis
+     The curvature of the outlet profile at the axis changes sign with mu, and Table 5.2's mu
+     sits next to the change: axis / fastest other outlet node ([0.72, 0.8] s means, the
+     command below) 1.017, 1.003, 0.924, 0.909 for mu = 300, 1000, 3000, 1e4 Pa s (outflow
+     0.654, 0.308, 0.120, 0.033 m^2/s). (The viscous stress is 25-40% of sigma_s in the outlet-row axis
      elements.) Reproduce with build/silo --discharge --half-width 1 --bin-height 6 --nx 6
      --ny 16 --nh 24 --settle 0 --ramp 0.1 --t-end 0.8 [--viscosity MU]: the columns
      outlet_axis_speed_m_s, outlet_other_max_speed_m_s (means over [0.72, 0.8] s: 1.507,
