@@ -745,20 +745,20 @@ GFDEF gf_status gf_fem_static_section_centroids(const gf_fem_static *s, int j, g
      cause and the excess does not vanish monotonically with h. The time-mean outlet profile
      is flat near the axis (nx 12: 1.614, 1.614, 1.604 m/s at x = 0, 0.021, 0.042 m), so the
      node that leads at a given step is set by the discretisation and the elastic waves. Why
-     the model does not guarantee it: the discharge is viscosity controlled (outflow 0.653,
-     0.313, 0.032 m^2/s at mu = 300, 1000, 1e4 Pa s: Q mu about constant from 1000 on) and in
-     the viscous regime (mu = 1e4) the time-mean outlet maximum is off the axis: at
-     x = 0.167 m, 9.7% above the axis with the convective term, at x = 0.083 m, 0.7% without;
-     it persists under refinement (fastest off-axis node / axis, [0.72, 0.8] s means: 1.100,
-     1.060, 1.070 for nx = 6, 9, 12), so it is the model's, not the mesh's.
-     The curvature of the outlet profile at the axis changes sign with mu, and Table 5.2's mu
-     sits next to the change: axis / fastest other outlet node ([0.72, 0.8] s means, the
-     command below) 1.017, 1.003, 0.924, 0.909 for mu = 300, 1000, 3000, 1e4 Pa s (outflow
-     0.654, 0.308, 0.120, 0.033 m^2/s). (The viscous stress is 25-40% of sigma_s in the outlet-row axis
-     elements.) Reproduce with build/silo --discharge --half-width 1 --bin-height 6 --nx 6
-     --ny 16 --nh 24 --settle 0 --ramp 0.1 --t-end 0.8 [--viscosity MU]: the columns
-     outlet_axis_speed_m_s, outlet_other_max_speed_m_s (means over [0.72, 0.8] s: 1.507,
-     1.503 m/s) and min_axis_over_max_outlet_speed (0.994).
+     the model does not guarantee it: the discharge is viscosity controlled and the sign of
+     the profile's curvature at the axis changes with mu, Table 5.2's mu next to the change:
+     axis / fastest other outlet node ([0.72, 0.8] s means) 1.017, 1.003, 0.924, 0.909 for
+     mu = 300, 1000, 3000, 1e4 Pa s, outflow 0.654, 0.308, 0.120, 0.033 m^2/s (Q mu about
+     constant from 1000 on). In the viscous regime (mu = 1e4) the maximum is at x = 0.167 m
+     with the convective term (at x = 0.083 m, 0.7% above the axis, without it) and persists
+     under refinement (fastest off-axis node / axis 1.100, 1.060, 1.070 for nx = 6, 9, 12):
+     the model's, not the mesh's. (The viscous stress is 25-40% of sigma_s in the axis
+     elements of the outlet rows at mu = 1000.) Reproduce: build/silo --discharge
+     --half-width 1 --bin-height 6 --nx 6 --ny 16 --nh 24 --settle 0 --ramp 0.1 --t-end 0.8
+     [--viscosity MU], columns outlet_axis_speed_m_s, outlet_other_max_speed_m_s (1.507,
+     1.503 m/s at mu 1000) and min_axis_over_max_outlet_speed (0.994). The default
+     build/silo --discharge scene (712 Q4) with --t-end 1: axis fastest at every step of
+     [0.9, 1] s (1.4366 vs 1.4323 m/s, 0.3%).
    - Mesh refinement of the steady wall pressure: on the elastic-viscous steady state with the
      open outlet (test_mesh_refinement, nx = 2, 4, 8, ny = nh = 3 nx) the mid-hopper wall
      pressure is 75128, 75764, 75431 Pa: the change halves (636, 333 Pa), observed order 0.93
