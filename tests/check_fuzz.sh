@@ -5,8 +5,12 @@
 # gf_status, outputs finite whenever the status is GF_OK. Each harness is built twice (double and
 # -DGRANFLOW_REAL_FLOAT).
 #   sh tests/check_fuzz.sh           (make test) replay every tests/fuzz/regressions/<name>/* input,
-#                                    then a short fixed-seed run (-seed=1), GF_FUZZ_BUDGET seconds
-#                                    (default 48) split over all harnesses and both real types
+#                                    then a short DETERMINISTIC run: -seed=1 and a fixed number of
+#                                    inputs per harness (-runs=N, runs_of below), so a faster or
+#                                    slower machine runs the same inputs (a time budget would not;
+#                                    same clang and sources assumed);
+#                                    N sized for ~60 s in all on the reference machine (measured:
+#                                    see runs_of). GF_FUZZ_RUNS_SCALE=k multiplies every N.
 #   sh tests/check_fuzz.sh --long    (make fuzz) FUZZ_SECONDS (default 600) per harness and type,
 #                                    corpus kept in build/tests/fuzz/corpus-<name>
 # A failing input is left in build/tests/fuzz/artifacts-<name>/: fix the bug, then copy the input
@@ -36,8 +40,16 @@ if [ $have_fuzzer = 0 ]; then
   ${CC:-cc} $SAN $B/probe2.c -o $B/probe2 >/dev/null 2>&1 && $B/probe2 && have_san=1
 fi
 
-if [ $LONG = 1 ]; then per=${FUZZ_SECONDS:-600}
-else per=$(( ${GF_FUZZ_BUDGET:-48} / (2 * count) )); [ $per -lt 2 ] && per=2; fi
+per=${FUZZ_SECONDS:-600}
+# inputs per harness and real type in the short run: ~3-5 s each on the reference machine (2
+# cores shared; -O0 + ASan/UBSan builds): measured executions/s core 19-21k, fem_linalg 3.3-5k,
+# fem_static 15-75, moc 10-50, rsf 30-81 (double) - 800 (float). A harness without an entry: 200.
+runs_of() {
+  case "$1" in
+  core) n=100000;; fem_linalg) n=8000;; fem_static) n=150;; moc) n=100;; rsf) n=400;; *) n=200;;
+  esac
+  echo $(( n * ${GF_FUZZ_RUNS_SCALE:-1} ))
+}
 
 # Build every harness x real type first, two at a time (the compiles of the instrumented headers
 # dominate the short run); a binary newer than its sources with the same command is reused.
@@ -88,12 +100,27 @@ for src in $harnesses; do
     corpus=$B/corpus-$name.$real
     [ $LONG = 0 ] && corpus=$B/corpus-$name.$real.$$ # fresh and private to this run
     mkdir -p $corpus $B/artifacts-$name.$real tests/fuzz/corpus/$name
-    seeds=tests/fuzz/corpus/$name
+    # seeds: the committed regression inputs; tests/fuzz/corpus/<name> (untracked, whatever a
+    # machine has collected) only in the long run, so the short run is the same on every clone
+    seeds=""
+    [ $LONG = 1 ] && seeds=tests/fuzz/corpus/$name
     [ -d tests/fuzz/regressions/$name ] && seeds="$seeds tests/fuzz/regressions/$name"
-    if timeout $((per + 120)) $exe -seed=1 -max_total_time=$per -timeout=5 -rss_limit_mb=2048 -max_len=1024 \
+    if [ $LONG = 1 ]; then limit="-max_total_time=$per"; tl=$((per + 120))
+    else limit="-runs=$(runs_of $name) -use_cmp=0 -reload=0 -detect_leaks=0 -entropic=0"; tl=600; fi
+    # determinism: repeated runs of fuzz_core (100000 inputs) differed in cov 313-316 / ft
+    # 1342-1406 with libFuzzer's defaults. Off here: -use_cmp (the compare-operand table),
+    # -detect_leaks (the per-input leak check counts mallocs while libFuzzer's own threads
+    # allocate), -reload (timed corpus reload), -entropic, and the rss thread (rss_limit 0; the
+    # malloc limit stays, checked per call). Measured: fem_linalg, fem_static, moc, rsf give
+    # identical corpora on repeat; fuzz_core still differed in 1 of 4 repeats (source not found;
+    # MSan clean). Leaks are still caught: ASan's exit-time leak check, the regression replays,
+    # the OOM-injection tests; `make fuzz` keeps every check on.
+    t0=$(date +%s)
+    mem="-rss_limit_mb=2048"; [ $LONG = 0 ] && mem="-rss_limit_mb=0 -malloc_limit_mb=2048"
+    if timeout $tl $exe -seed=1 $limit -timeout=5 $mem -max_len=1024 \
          -print_final_stats=1 -artifact_prefix=$B/artifacts-$name.$real/ $corpus $seeds > $exe.log 2>&1; then
       runs=$(sed -n 's/^stat::number_of_executed_units: *//p' $exe.log)
-      echo "ok - fuzz $name ($real): ${runs:-?} inputs in ${per} s (-seed=1), no crash, hang or non-finite output"
+      echo "ok - fuzz $name ($real): ${runs:-?} inputs (-seed=1 $limit) in $(( $(date +%s) - t0 )) s, no crash, hang or non-finite output"
     else
       grep -E 'ERROR|oracle|runtime error|Test unit written|SUMMARY|timeout' $exe.log | head -20
       echo "not ok - fuzz $name ($real): failure, see $exe.log and $B/artifacts-$name.$real/"

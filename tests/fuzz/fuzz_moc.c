@@ -3,7 +3,9 @@
    scheme, output flag and Richardson, tiny N, a caller-supplied initial curve), run by
    gf_moc_create or by gf_moc_workspace_size + gf_moc_init on an exact-size misaligned buffer and
    a short one. Sizes capped so one input runs well under 5 s (n <= 48, regions <= 12, r_out >=
-   r_top/1e4, n^2/theta_w <= 80^2/0.2, phi <= 1.45 rad unless >= pi/2). Oracle: see gf_fuzz.h; on GF_OK every
+   r_top/1e4, n^2/theta_w <= 80^2/0.2, phi <= 1.45 rad unless >= pi/2), or (mode bit 64) by a
+   small scene.max_nodes (<= 2e5) with theta_w not clamped: tiny theta_w must then be refused
+   promptly (GF_EINVAL naming max_nodes), not marched. Oracle: see gf_fuzz.h; on GF_OK every
    output node and error figure is finite; on failure outputs are NULL or finite. */
 #define GRANFLOW_IMPLEMENTATION
 #include "granflow_moc.h"
@@ -73,7 +75,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         if (sc.panels > 32) sc.panels = 32;
     }
     sc.richardson = (int)(gff_u8(&in) & 1u);
-    { /* run time ~ n^2 x regions, regions ~ 1/theta_w (self-similar domain down to r_out):
+    if (mode & 64u) { /* the library's own work bound instead of the clamps below */
+        sc.max_nodes = (size_t)gff_int(&in, 0, 200000);
+        if (sc.max_nodes > 200000) sc.max_nodes = 200000;
+        if (sc.max_nodes == 0) sc.max_nodes = 1; /* 0 would be the default 1e8 */
+        if (sc.phi > GF_R(1.45) && sc.phi < GF_PI / GF_R(2.0)) sc.phi = GF_R(1.45);
+    } else { /* run time ~ n^2 x regions, regions ~ 1/theta_w (self-similar domain down to r_out):
          0.001 rad at n = 80 is ~3000 regions, seconds even without sanitizers; bound n^2/theta_w
          at 80^2/0.2 (a -O0 sanitizer build then stays well under 5 s) */
         gf_real ne = (gf_real)(sc.n > 0 ? sc.n : 80), lo = ne * ne / GF_R(32000.0);
@@ -101,6 +108,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         if (gff_u8(&in) & 1u) { sc.init_va = iva; sc.init_vb = ivb; }
         if (sc.regions <= 0) sc.regions = 2;
     }
+    GFF_T("moc max_nodes %lu\n", (unsigned long)sc.max_nodes);
     GFF_T("moc mode %u tw %a phi %a phiw %a rho %a g %a nu %a rtop %a rout %a n %d start %d solver %d vel %d out %d regions %d it %d tol %a panels %d rich %d\n",
           mode, (double)sc.theta_w, (double)sc.phi, (double)sc.phi_w, (double)sc.rho, (double)sc.g,
           (double)sc.nu, (double)sc.r_top, (double)sc.r_out, sc.n, sc.start, sc.solver,
@@ -143,6 +151,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     st = gf_moc_create(&sc, NULL, &moc);
     gff_status(st, "gf_moc_create");
     check_moc(&moc, st == GF_OK);
+    if (st == GF_OK && sc.max_nodes > 0 && moc.nodes > sc.max_nodes)
+        gff_fail("%s%s: %ld nodes computed > max_nodes %g", "gf_moc_create", "", (long)moc.nodes, (double)sc.max_nodes);
     if (st == GF_OK && moc.mesh && moc.regions > 0) {
         size_t idx = 0;
         int reg = gff_int(&in, 0, moc.regions), row = gff_int(&in, 0, moc.n), node = gff_int(&in, 0, moc.n);
