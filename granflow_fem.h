@@ -736,6 +736,9 @@ GFDEF gf_status gf_fem_static_section_centroids(const gf_fem_static *s, int j, g
        element-wise grad sigma_s (least-squares bilinear fit of the element's 9 Gauss values:
        no projection, nothing one-sided)                0.979
        corner-extrapolated nodal projection             0.977; no s_xy = 0 on the axis 0.973
+       lumped L2 projection (int N sigma / int N)       0.975 (200)
+       consistent L2 projection (40 Jacobi sweeps)      0.995 (32) / 1.000 (0); nx 9, ramp 0.2:
+                                                        0.987 (102)
        no convective term in the outlet row only        0.992
        upwind (DG-type inflow-face jump) transport      1.000 (0) / 0.968 (ramp 0.2)
        dt 5e-4                                          0.983 (400 of 400)
