@@ -43,6 +43,19 @@ if $EXE $SCENE --probe-every 5 --snapshots 4 --out $B/out > $B/run.out 2> $B/run
 else
   nok "scene exits non-zero"; cat $B/run.err
 fi
+# "the axis velocity the largest" (issue 7) in the steady flow of the default (thesis) scene:
+# min_axis_over_max_outlet_speed is the smallest per-step ratio |v axis node| / max |v outlet
+# node| over the last 10% of the steps ([0.9, 1] s), so 1 means the axis node is the fastest
+# outlet node at every step of that window (no margin). ~22 CPU s.
+if $EXE --discharge --t-end 1 > $B/default.out 2> $B/default.err; then
+  hdr=$(head -n 1 $B/default.out)
+  col=$(echo "$hdr" | tr ',' '\n' | grep -nx min_axis_over_max_outlet_speed | cut -d: -f1)
+  mr=$(sed -n 2p $B/default.out | cut -d, -f"${col:-999}")
+  q=$(sed -n 2p $B/default.out | cut -d, -f6)
+  awk -v r="$mr" -v q="$q" 'BEGIN { exit !(r >= 1 && q > 0) }' && ok "default scene, t 0.9-1 s: axis outlet node fastest at every step (min ratio $mr), outflow $q m^2/s" || nok "default scene: min axis/fastest outlet speed '$mr', outflow '$q'"
+else
+  nok "default scene --t-end 1 exits non-zero"; cat $B/default.err
+fi
 $EXE --help > $B/help.out 2>&1
 miss=""
 for f in --discharge --dt --t-end --ramp --settle --viscosity --friction --smooth-v --probe-every --snapshots --no-vtk; do
