@@ -150,6 +150,43 @@ static void test_oom_moc(void) {
 }
 
 /* ---- FEM linear algebra -------------------------------------------------------------------- */
+/* ---- MOC discontinuity tracker (gf_moc_disc_create: the switch scene, psi_A = 5 deg) ------- */
+static void test_oom_moc_disc(void) {
+    gf_moc_disc_scene ds = gf_moc_disc_scene_defaults();
+    gf_moc_disc ref, d;
+    gft_failing_alloc f;
+    long k, before;
+    gf_status st;
+    ds.base.n = 16;
+    st = gf_moc_disc_create(&ds, NULL, &ref);
+    GFT_CHECK(st == GF_OK, "reference %s (%s)", gf_status_name(st), ref.why);
+    if (st != GF_OK) { gf_moc_disc_destroy(&ref); return; }
+    for (k = 1; k <= MAX_K; k++) {
+        gf_allocator a = failing(&f, k);
+        before = gft_default_mallocs;
+        st = gf_moc_disc_create(&ds, &a, &d);
+        GFT_CHECK(gft_default_mallocs == before, "k=%ld: default malloc behind the allocator", k);
+        if (f.calls < k) {
+            GFT_CHECK(st == GF_OK, "k=%ld: %s", k, gf_status_name(st));
+            GFT_CHECK(st != GF_OK || (d.n_disc == ref.n_disc && d.n_wall == ref.n_wall &&
+                                      memcmp(d.disc, ref.disc, (size_t)ref.n_disc * sizeof *ref.disc) == 0),
+                      "k=%ld: result differs", k);
+            gf_moc_disc_destroy(&d);
+            GFT_CHECK(f.live == 0, "k=%ld: %ld blocks live after destroy", k, f.live);
+            break;
+        }
+        GFT_CHECK(st == GF_ENOMEM, "k=%ld: %s, not GF_ENOMEM", k, gf_status_name(st));
+        GFT_CHECK(f.live == 0, "k=%ld: %ld blocks leaked", k, f.live);
+        GFT_CHECK(d.mem_ == NULL && d.disc == NULL && d.wall == NULL, "k=%ld: struct not cleared", k);
+        GFT_CHECK(d.why[0] != '\0', "k=%ld: why empty", k);
+        gf_moc_disc_destroy(&d); /* documented: always safe */
+        GFT_CHECK(f.live == 0, "k=%ld: destroy after failure", k);
+    }
+    GFT_CHECK(k >= 2 && k <= MAX_K, "k = %ld: no failure injected or never succeeded", k);
+    printf("#   gf_moc_disc_create: %ld allocation(s), each failure GF_ENOMEM, nothing leaked\n", k - 1);
+    gf_moc_disc_destroy(&ref);
+}
+
 static void test_oom_fem_linalg(void) {
     gft_failing_alloc f;
     long k, before;
@@ -345,6 +382,7 @@ static void test_oom_fem_static_and_discharge(void) {
 int main(void) {
     GFT_RUN(test_oom_rsf);
     GFT_RUN(test_oom_moc);
+    GFT_RUN(test_oom_moc_disc);
     GFT_RUN(test_oom_fem_linalg);
     GFT_RUN(test_oom_fem_static_and_discharge);
     (void)gft_rand;
