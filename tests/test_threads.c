@@ -1,7 +1,7 @@
 /* Reentrancy (issue 8): two threads solving different scenes at the same time give results
    bit-identical to serial runs (memcmp of every output array). Each thread runs its own radial
-   stress field, MOC march (mesh + velocity), static silo (FEM, elastic-plastic with wall
-   friction) and two discharge steps from it, several times. tests/check_tsan.sh builds this
+   stress field, MOC march (mesh + velocity), MOC discontinuity tracker (switch scene), static
+   silo (FEM, elastic-plastic with wall friction) and two discharge steps from it, several times. tests/check_tsan.sh builds this
    file with -fsanitize=thread as well.
    gf-test-ldflags: -lpthread
    gf-test-float */
@@ -15,10 +15,11 @@
 #define REPEAT 3
 
 typedef struct result {
-    gf_status st_rsf, st_moc, st_fem, st_dis;
+    gf_status st_rsf, st_moc, st_fem, st_dis, st_disc;
     gf_real gamma0;
-    size_t n_mesh, n_u, n_sigma;
-    gf_moc_node *mesh;  /* malloc'd copies of the outputs */
+    size_t n_mesh, n_u, n_sigma, n_disc;
+    gf_moc_disc_node *disc; /* malloc'd copies of the outputs */
+    gf_moc_node *mesh;
     gf_real *u, *sigma, *v; /* v: discharge velocities, n_u entries */
 } result;
 
@@ -32,6 +33,7 @@ typedef struct job {
 
 static void free_result(result *r) {
     free(r->mesh);
+    free(r->disc);
     free(r->u);
     free(r->sigma);
     free(r->v);
@@ -79,6 +81,19 @@ static void solve(int scene, result *r) {
     }
     gf_moc_destroy(&moc);
 
+    { /* the discontinuity tracker: psi_A 5 / 8 deg */
+        gf_moc_disc_scene ds = gf_moc_disc_scene_defaults();
+        gf_moc_disc dd;
+        ds.base.n = scene == 0 ? 12 : 16; /* float n 12 at 8 deg: GF_EDOMAIN (coarse mesh) */
+        if (scene == 1) ds.psi_a = gf_rad(GF_R(8.0));
+        r->st_disc = gf_moc_disc_create(&ds, NULL, &dd);
+        if (r->st_disc == GF_OK) {
+            r->n_disc = (size_t)dd.n_disc;
+            r->disc = (gf_moc_disc_node *)dup_bytes(dd.disc, r->n_disc * sizeof(gf_moc_disc_node));
+        }
+        gf_moc_disc_destroy(&dd);
+    }
+
     g.nx = 3;
     g.ny = scene == 0 ? 8 : 6;
     g.nh = 3;
@@ -109,7 +124,8 @@ static void solve(int scene, result *r) {
 
 static int same(const result *a, const result *b) {
     return a->st_rsf == b->st_rsf && a->st_moc == b->st_moc && a->st_fem == b->st_fem &&
-           a->st_dis == b->st_dis &&
+           a->st_dis == b->st_dis && a->st_disc == b->st_disc && a->n_disc == b->n_disc &&
+           (!a->disc || memcmp(a->disc, b->disc, a->n_disc * sizeof(gf_moc_disc_node)) == 0) &&
            memcmp(&a->gamma0, &b->gamma0, sizeof a->gamma0) == 0 && a->n_mesh == b->n_mesh &&
            a->n_u == b->n_u && a->n_sigma == b->n_sigma &&
            (!a->mesh || memcmp(a->mesh, b->mesh, a->n_mesh * sizeof(gf_moc_node)) == 0) &&
@@ -137,10 +153,10 @@ static void test_two_threads_bit_identical(void) {
     for (k = 0; k < 2; k++) {
         solve(k, &serial[k]);
         GFT_CHECK(serial[k].st_rsf == GF_OK && serial[k].st_moc == GF_OK && serial[k].st_fem == GF_OK &&
-                  serial[k].st_dis == GF_OK,
-                  "scene %d serial: rsf %s moc %s fem %s discharge %s", k, gf_status_name(serial[k].st_rsf),
+                  serial[k].st_dis == GF_OK && serial[k].st_disc == GF_OK && serial[k].n_disc > 0,
+                  "scene %d serial: rsf %s moc %s fem %s discharge %s disc %s", k, gf_status_name(serial[k].st_rsf),
                   gf_status_name(serial[k].st_moc), gf_status_name(serial[k].st_fem),
-                  gf_status_name(serial[k].st_dis));
+                  gf_status_name(serial[k].st_dis), gf_status_name(serial[k].st_disc));
     }
     GFT_CHECK(!same(&serial[0], &serial[1]), "the two scenes must differ (else the test is void)");
     for (k = 0; k < 2; k++) {
