@@ -2967,19 +2967,99 @@ GF__PRIVATE gf_status gf__disc_strip(gf__disc_run *run, int si, int type, const 
     return gf__disc_fail(run, GF_ENOCONV, si, run->max_rows, "the discontinuity does not reach the boundary (stalled)");
 }
 
+/* The tracker's settings, shared by the switch scene (gf_moc_disc_scene) and the transition
+   scene (gf_moc_trans_scene): defaults in this one place (manual: max_rows 16 n + 64, max_strips
+   64, step_ratio 1, corner_size 0.1/n^2, disc_tol GF__DISC_TOL). An n outside the tracker's
+   [2, 20000] (refused by the validation) gets max_rows 4: 16 n + 64 must not overflow. */
+GF__PRIVATE void gf__disc_tracker_defaults(int n, int *max_rows, int *max_strips, gf_real *step_ratio,
+                                           gf_real *corner_size, gf_real *disc_tol) {
+    if (*max_rows == 0) *max_rows = n >= 0 && n <= 20000 ? 16 * n + 64 : 4;
+    if (*max_strips == 0) *max_strips = 64;
+    if (*step_ratio == GF_R(0.0)) *step_ratio = GF_R(1.0);
+    if (*corner_size == GF_R(0.0)) *corner_size = GF_R(0.1) / ((gf_real)n * (gf_real)n);
+    if (*disc_tol == GF_R(0.0)) *disc_tol = GF__DISC_TOL;
+}
+
+/* ... and their ranges (the outputs flags differ per scene and are checked by the caller). */
+GF__PRIVATE gf_status gf__disc_tracker_validate(int max_rows, int max_strips, gf_real step_ratio, gf_real corner_size,
+                                                gf_real disc_tol, char *why) {
+    if (max_rows < 4 || max_rows > 10000000 || max_strips < 1 || max_strips > 10000) {
+        gf__why(why, "max_rows %d or max_strips %d out of range", max_rows, max_strips);
+        return GF_EINVAL;
+    }
+    if (!GF_ISFINITE(step_ratio) || !(step_ratio > GF_R(0.0)) || step_ratio > GF_R(100.0) ||
+        !GF_ISFINITE(corner_size) || !(corner_size > GF_R(0.0)) || corner_size > GF_R(1e-2) ||
+        !GF_ISFINITE(disc_tol) || !(disc_tol > GF_R(0.0)) || disc_tol > GF_R(1e-3)) {
+        gf__why(why, "step_ratio, corner_size or disc_tol out of range");
+        return GF_EINVAL;
+    }
+    return GF_OK;
+}
+
+/* The tracker's part of a workspace, shared by gf__disc_plan and gf__trans_plan: the strip pool
+   (every strip is kept, each is the next one's "+" field: 3 n + 64 rows per strip on average for
+   ceil(max_strips / 4) + 8 strips, and at least two full strips of max_rows), the discontinuity
+   nodes, corners, wall and axis profiles (every row's boundary node, the strips' corners and
+   prof_extra entries of the field above: at least prof_min), strips, a row's arc lengths.
+   Appended at *at; 0 on overflow. gf__disc_run_setup points the tracker into it. */
+typedef struct gf__disc_pool {
+    size_t pool, disc, corner, wall, axis, strips, arc, nodes;
+    int cap_disc, cap_prof;
+} gf__disc_pool;
+
+GF__PRIVATE int gf__disc_pool_plan(size_t *at, int n, int max_rows, int max_strips, size_t prof_extra, size_t prof_min,
+                                   gf__disc_pool *P) {
+    size_t n1 = (size_t)n + 1, rows = (size_t)((max_strips + 3) / 4 + 8) * (3 * (size_t)n + 64);
+    if (rows < 2 * (size_t)max_rows) rows = 2 * (size_t)max_rows;
+    if (rows > 2000000000u || prof_extra > 100000u || prof_min > 2000000000u || !gf_size_mul(rows, n1, &P->nodes))
+        return 0;
+    P->cap_disc = (int)rows + 2 * max_strips + 4;
+    P->cap_prof = (int)rows + (int)prof_extra + 4 * max_strips + 8;
+    if ((size_t)P->cap_prof < prof_min) P->cap_prof = (int)prof_min;
+    return gf__moc_add(at, P->nodes, sizeof(gf_moc_node), &P->pool) &&
+           gf__moc_add(at, (size_t)P->cap_disc, sizeof(gf_moc_disc_node), &P->disc) &&
+           gf__moc_add(at, (size_t)max_strips + 2, sizeof(gf_moc_disc_node), &P->corner) &&
+           gf__moc_add(at, (size_t)P->cap_prof, sizeof(gf_moc_node), &P->wall) &&
+           gf__moc_add(at, (size_t)P->cap_prof, sizeof(gf_moc_node), &P->axis) &&
+           gf__moc_add(at, (size_t)max_strips + 1, sizeof(gf_moc_disc_strip), &P->strips) &&
+           gf__moc_add(at, n1, sizeof(gf_real), &P->arc);
+}
+
+/* The tracker's run on the block of gf__disc_pool_plan, its settings from d->scene (defaults
+   applied); the caller sets run->target. */
+GF__PRIVATE void gf__disc_run_setup(gf__disc_run *run, gf_moc_disc *d, const gf__moc_k *k, unsigned char *base,
+                                    const gf__disc_pool *P) {
+    memset(run, 0, sizeof *run);
+    run->d = d;
+    run->k = k;
+    run->n = d->scene.base.n;
+    run->max_rows = d->scene.max_rows;
+    run->max_strips = d->scene.max_strips;
+    run->pool = (gf_moc_node *)(void *)(base + P->pool);
+    run->pool_cap = P->nodes;
+    run->cap_disc = P->cap_disc;
+    run->cap_prof = P->cap_prof;
+    run->ctol = d->scene.disc_tol;
+    run->max_iter = d->scene.base.max_iter;
+    run->arc = (gf_real *)(void *)(base + P->arc);
+    run->velocity = (d->scene.outputs & GF_MOC_DISC_OUT_VELOCITY) != 0;
+    d->disc = (gf_moc_disc_node *)(void *)(base + P->disc);
+    d->corner = (gf_moc_disc_node *)(void *)(base + P->corner);
+    d->wall = (gf_moc_node *)(void *)(base + P->wall);
+    d->axis = (gf_moc_node *)(void *)(base + P->axis);
+    d->strips = (gf_moc_disc_strip *)(void *)(base + P->strips);
+}
+
 GF__PRIVATE void gf__disc_defaults(gf_moc_disc_scene *s) {
     gf__moc_apply_defaults(&s->base);
-    if (s->max_rows == 0) s->max_rows = 16 * s->base.n + 64;
-    if (s->max_strips == 0) s->max_strips = 64;
-    if (s->step_ratio == GF_R(0.0)) s->step_ratio = GF_R(1.0);
-    if (s->corner_size == GF_R(0.0)) s->corner_size = GF_R(0.1) / ((gf_real)s->base.n * (gf_real)s->base.n);
-    if (s->disc_tol == GF_R(0.0)) s->disc_tol = GF__DISC_TOL;
+    gf__disc_tracker_defaults(s->base.n, &s->max_rows, &s->max_strips, &s->step_ratio, &s->corner_size, &s->disc_tol);
 }
 
 typedef struct gf__disc_layout {
-    size_t top, curve, rsf, pool, disc, corner, wall, axis, strips, arc, total;
-    size_t top_bytes, rsf_bytes, pool_nodes;
-    int cap_disc, cap_prof, regions;
+    size_t top, curve, rsf, total;
+    size_t top_bytes, rsf_bytes;
+    gf__disc_pool tr; /* the tracker's part */
+    int regions;
 } gf__disc_layout;
 
 /* the plain-march scene of region 0 on the top curve */
@@ -3003,7 +3083,7 @@ GF__PRIVATE gf_moc_scene gf__disc_top_scene(const gf_moc_disc_scene *s, const gf
 }
 
 GF__PRIVATE gf_status gf__disc_plan(const gf_moc_disc_scene *s, gf__disc_layout *L, char *why) {
-    size_t at = 0, n1 = (size_t)s->base.n + 1, rows;
+    size_t at = 0, n1 = (size_t)s->base.n + 1, pr = 0;
     gf_real dummy[1];
     gf_moc_scene t;
     gf_rsf_params par = gf__moc_rsf_params(&s->base);
@@ -3030,29 +3110,12 @@ GF__PRIVATE gf_status gf__disc_plan(const gf_moc_disc_scene *s, gf__disc_layout 
         gf__why(why, "radial stress field workspace: %s", gf_status_string(st));
         return st;
     }
-    /* strip nodes: every strip is kept; 3 n + 64 rows per strip on average are reserved for
-       ceil(max_strips / 4) + 8 strips, and at least two full strips (max_rows each) */
-    rows = (size_t)((s->max_strips + 3) / 4 + 8) * (3 * (size_t)s->base.n + 64);
-    if (rows < 2 * (size_t)s->max_rows) rows = 2 * (size_t)s->max_rows;
-    if (!gf_size_mul(rows, n1, &L->pool_nodes)) goto overflow;
-    if (rows > 2000000000u) goto overflow;
-    L->cap_disc = (int)rows + 2 * s->max_strips + 4;
-    L->cap_prof = (int)rows + (int)n1 + 4 * s->max_strips + 8;
-    if (regions > 1) {
-        size_t pr = (size_t)((regions + 1) / 2) * (size_t)s->base.n + 1;
-        if (pr > 2000000000u) goto overflow;
-        if ((int)pr > L->cap_prof) L->cap_prof = (int)pr;
-    }
+    /* profiles: the top curve's wall nodes and, continuous (psi_a 0), the plain march's axis */
+    if (regions > 1) pr = (size_t)((regions + 1) / 2) * (size_t)s->base.n + 1;
     if (!gf__moc_add(&at, L->top_bytes, 1, &L->top)) goto overflow;
     if (!gf__moc_add(&at, 8 * n1, sizeof(gf_real), &L->curve)) goto overflow; /* x y p psi va vb th h */
     if (!gf__moc_add(&at, L->rsf_bytes, 1, &L->rsf)) goto overflow;
-    if (!gf__moc_add(&at, L->pool_nodes, sizeof(gf_moc_node), &L->pool)) goto overflow;
-    if (!gf__moc_add(&at, (size_t)L->cap_disc, sizeof(gf_moc_disc_node), &L->disc)) goto overflow;
-    if (!gf__moc_add(&at, (size_t)s->max_strips + 2, sizeof(gf_moc_disc_node), &L->corner)) goto overflow;
-    if (!gf__moc_add(&at, (size_t)L->cap_prof, sizeof(gf_moc_node), &L->wall)) goto overflow;
-    if (!gf__moc_add(&at, (size_t)L->cap_prof, sizeof(gf_moc_node), &L->axis)) goto overflow;
-    if (!gf__moc_add(&at, (size_t)s->max_strips + 1, sizeof(gf_moc_disc_strip), &L->strips)) goto overflow;
-    if (!gf__moc_add(&at, n1, sizeof(gf_real), &L->arc)) goto overflow;
+    if (!gf__disc_pool_plan(&at, s->base.n, s->max_rows, s->max_strips, n1, pr, &L->tr)) goto overflow;
     if (!gf_size_add(at, 32, &at)) goto overflow;
     L->total = at;
     return GF_OK;
@@ -3061,14 +3124,21 @@ overflow:
     return GF_EINVAL;
 }
 
-GF__PRIVATE gf_status gf__disc_validate(const gf_moc_disc_scene *s, char *why) {
-    gf_moc_scene b = s->base;
-    gf_status st;
+/* The physics and march settings of a tracked scene's base (switch and transition scenes): the
+   plain march's validation without the fields the scene sets itself (initial curve, outputs,
+   Richardson, start; regions as given). */
+GF__PRIVATE gf_status gf__disc_validate_base(const gf_moc_scene *base, int regions, char *why) {
+    gf_moc_scene b = *base;
     b.init_x = b.init_y = b.init_p = b.init_psi = b.init_va = b.init_vb = NULL;
     b.outputs = GF_MOC_OUT_WALL;
     b.richardson = 0;
     b.start = GF_MOC_START_TOP;
-    st = gf__moc_validate(&b, why);
+    b.regions = regions;
+    return gf__moc_validate(&b, why);
+}
+
+GF__PRIVATE gf_status gf__disc_validate(const gf_moc_disc_scene *s, char *why) {
+    gf_status st = gf__disc_validate_base(&s->base, s->base.regions, why);
     if (st != GF_OK) return st;
     if (s->scene == GF_MOC_DISC_TRANSITION) {
         gf__why(why, "scene transition: run it with gf_moc_trans_create (TRANSITION SCENE)");
@@ -3090,18 +3160,11 @@ GF__PRIVATE gf_status gf__disc_validate(const gf_moc_disc_scene *s, char *why) {
         gf__why(why, "n = %d must be in [2, 20000] for the tracker", s->base.n);
         return GF_EINVAL;
     }
-    if (s->outputs < 0 || s->outputs > 3 || s->max_rows < 4 || s->max_rows > 10000000 || s->max_strips < 1 ||
-        s->max_strips > 10000) {
-        gf__why(why, "outputs %d, max_rows %d or max_strips %d out of range", s->outputs, s->max_rows, s->max_strips);
+    if (s->outputs < 0 || s->outputs > 3) {
+        gf__why(why, "outputs = %d: not a set of GF_MOC_DISC_OUT_* flags", s->outputs);
         return GF_EINVAL;
     }
-    if (!GF_ISFINITE(s->step_ratio) || !(s->step_ratio > GF_R(0.0)) || s->step_ratio > GF_R(100.0) ||
-        !GF_ISFINITE(s->corner_size) || !(s->corner_size > GF_R(0.0)) || s->corner_size > GF_R(1e-2) ||
-        !GF_ISFINITE(s->disc_tol) || !(s->disc_tol > GF_R(0.0)) || s->disc_tol > GF_R(1e-3)) {
-        gf__why(why, "step_ratio, corner_size or disc_tol out of range");
-        return GF_EINVAL;
-    }
-    return GF_OK;
+    return gf__disc_tracker_validate(s->max_rows, s->max_strips, s->step_ratio, s->corner_size, s->disc_tol, why);
 }
 
 GFDEF gf_status gf_moc_disc_workspace_size(const gf_moc_disc_scene *scene, size_t *bytes) {
@@ -3329,26 +3392,8 @@ GFDEF gf_status gf_moc_disc_init(const gf_moc_disc_scene *scene, void *buf, size
         plus.n = s.base.n;
         plus.rows = s.base.n + 1;
         d->plain_nodes = top.nodes;
-        memset(&run, 0, sizeof run);
-        run.d = d;
-        run.k = &k;
-        run.n = s.base.n;
-        run.max_rows = s.max_rows;
-        run.max_strips = s.max_strips;
-        run.pool = (gf_moc_node *)(base + L.pool);
-        run.pool_cap = L.pool_nodes;
-        run.cap_disc = L.cap_disc;
-        run.cap_prof = L.cap_prof;
+        gf__disc_run_setup(&run, d, &k, base, &L.tr);
         run.target = s.step_ratio * chord / (gf_real)s.base.n;
-        run.ctol = s.disc_tol;
-        run.max_iter = s.base.max_iter;
-        run.arc = (gf_real *)(base + L.arc);
-        run.velocity = (s.outputs & GF_MOC_DISC_OUT_VELOCITY) != 0;
-        d->disc = (gf_moc_disc_node *)(base + L.disc);
-        d->corner = (gf_moc_disc_node *)(base + L.corner);
-        d->wall = (gf_moc_node *)(base + L.wall);
-        d->axis = (gf_moc_node *)(base + L.axis);
-        d->strips = (gf_moc_disc_strip *)(base + L.strips);
         d->mesh = top.mesh;
         d->n_mesh = top.n_mesh;
         for (i = 0; i < top.n_wall; i++) gf__disc_prof(&run, 1, -GF_R(1.0), &top.wall[i]);
@@ -3513,25 +3558,14 @@ GF__PRIVATE void gf__trans_defaults(gf_moc_trans_scene *s) {
     if (s->corner_tol == GF_R(0.0)) s->corner_tol = GF_R(1e-9);
 #endif
     gf__moc_apply_defaults(&s->base);
-    if (s->max_rows == 0) s->max_rows = 16 * s->base.n + 64;
-    if (s->max_strips == 0) s->max_strips = 64;
-    if (s->step_ratio == GF_R(0.0)) s->step_ratio = GF_R(1.0);
-    if (s->corner_size == GF_R(0.0)) s->corner_size = GF_R(0.1) / ((gf_real)s->base.n * (gf_real)s->base.n);
-    if (s->disc_tol == GF_R(0.0)) s->disc_tol = GF__DISC_TOL;
+    gf__disc_tracker_defaults(s->base.n, &s->max_rows, &s->max_strips, &s->step_ratio, &s->corner_size, &s->disc_tol);
 }
 
 GF__PRIVATE gf_status gf__trans_validate(const gf_moc_trans_scene *s, char *why) {
-    gf_moc_scene b = s->base;
-    gf_status st;
-    b.init_x = b.init_y = b.init_p = b.init_psi = b.init_va = b.init_vb = NULL;
-    b.outputs = GF_MOC_OUT_WALL;
-    b.richardson = 0;
-    b.start = GF_MOC_START_TOP;
-    b.regions = 1;
-    st = gf__moc_validate(&b, why);
+    gf_status st = gf__disc_validate_base(&s->base, 1, why); /* base.regions unused: own `regions` */
     if (st != GF_OK) return st;
-    if (b.n < 2 || b.n > 20000) {
-        gf__why(why, "n = %d must be in [2, 20000] (the Cauchy mesh has (n+1)^2 nodes)", b.n);
+    if (s->base.n < 2 || s->base.n > 20000) {
+        gf__why(why, "n = %d must be in [2, 20000] (the Cauchy mesh has (n+1)^2 nodes)", s->base.n);
         return GF_EINVAL;
     }
     if (gf__moc_bad(s->x_t) || !(s->x_t > GF_R(0.0))) {
@@ -3562,18 +3596,11 @@ GF__PRIVATE gf_status gf__trans_validate(const gf_moc_trans_scene *s, char *why)
         gf__why(why, "corner_tol = %g must be in (0, 0.1]", (double)s->corner_tol);
         return GF_EINVAL;
     }
-    if ((s->outputs & ~GF_MOC_TRANS_OUT_VELOCITY) != 0 || s->max_rows < 4 || s->max_rows > 10000000 ||
-        s->max_strips < 1 || s->max_strips > 10000) {
-        gf__why(why, "outputs %d, max_rows %d or max_strips %d out of range", s->outputs, s->max_rows, s->max_strips);
+    if ((s->outputs & ~GF_MOC_TRANS_OUT_VELOCITY) != 0) {
+        gf__why(why, "outputs = %d: not a set of GF_MOC_TRANS_OUT_* flags", s->outputs);
         return GF_EINVAL;
     }
-    if (!GF_ISFINITE(s->step_ratio) || !(s->step_ratio > GF_R(0.0)) || s->step_ratio > GF_R(100.0) ||
-        !GF_ISFINITE(s->corner_size) || !(s->corner_size > GF_R(0.0)) || s->corner_size > GF_R(1e-2) ||
-        !GF_ISFINITE(s->disc_tol) || !(s->disc_tol > GF_R(0.0)) || s->disc_tol > GF_R(1e-3)) {
-        gf__why(why, "step_ratio, corner_size or disc_tol out of range");
-        return GF_EINVAL;
-    }
-    return GF_OK;
+    return gf__disc_tracker_validate(s->max_rows, s->max_strips, s->step_ratio, s->corner_size, s->disc_tol, why);
 }
 
 GF__PRIVATE void gf__trans_out(const gf__moc_wn *w, gf_moc_node *o) {
@@ -3614,9 +3641,10 @@ GF__PRIVATE void gf__trans_check(const gf_moc_disc_node *o, gf_real phi, gf_real
    plain march below (compatible corner) or the tracker's strips, discontinuity nodes, corners,
    profiles (as gf__disc_plan sizes them). */
 typedef struct gf__trans_layout {
-    size_t plane, w, cauchy, axis, curve, below, pool, disc, corner, wall, taxis, strips, arc, total;
-    size_t below_bytes, pool_nodes;
-    int cap_disc, cap_prof, tracked;
+    size_t plane, w, cauchy, axis, curve, below, total;
+    size_t below_bytes;
+    gf__disc_pool tr; /* the tracker's part */
+    int tracked;
 } gf__trans_layout;
 
 /* the plain-march scene below beta-line N (compatible corner) on the curve arrays */
@@ -3634,7 +3662,7 @@ GF__PRIVATE gf_moc_scene gf__trans_below_scene(const gf_moc_trans_scene *s, cons
 }
 
 GF__PRIVATE gf_status gf__trans_plan(const gf_moc_trans_scene *s, gf__trans_layout *L, char *why) {
-    size_t at = 0, n1 = (size_t)s->base.n + 1, nn = n1 * n1, rows;
+    size_t at = 0, n1 = (size_t)s->base.n + 1, nn = n1 * n1;
     gf_moc_disc_node o;
     gf_real b = s->x_t * GF_TAN(s->base.theta_w);
     gf_status st;
@@ -3659,21 +3687,8 @@ GF__PRIVATE gf_status gf__trans_plan(const gf_moc_trans_scene *s, gf__trans_layo
             return st;
         }
         if (!gf__moc_add(&at, L->below_bytes, 1, &L->below)) goto overflow;
-    } else {
-        /* as gf__disc_plan: 3 n + 64 rows per strip on average for ceil(max_strips / 4) + 8
-           strips, at least two full strips */
-        rows = (size_t)((s->max_strips + 3) / 4 + 8) * (3 * (size_t)s->base.n + 64);
-        if (rows < 2 * (size_t)s->max_rows) rows = 2 * (size_t)s->max_rows;
-        if (rows > 2000000000u || !gf_size_mul(rows, n1, &L->pool_nodes)) goto overflow;
-        L->cap_disc = (int)rows + 2 * s->max_strips + 4;
-        L->cap_prof = (int)rows + 2 * (int)n1 + 4 * s->max_strips + 8; /* + the Cauchy axis */
-        if (!gf__moc_add(&at, L->pool_nodes, sizeof(gf_moc_node), &L->pool)) goto overflow;
-        if (!gf__moc_add(&at, (size_t)L->cap_disc, sizeof(gf_moc_disc_node), &L->disc)) goto overflow;
-        if (!gf__moc_add(&at, (size_t)s->max_strips + 2, sizeof(gf_moc_disc_node), &L->corner)) goto overflow;
-        if (!gf__moc_add(&at, (size_t)L->cap_prof, sizeof(gf_moc_node), &L->wall)) goto overflow;
-        if (!gf__moc_add(&at, (size_t)L->cap_prof, sizeof(gf_moc_node), &L->taxis)) goto overflow;
-        if (!gf__moc_add(&at, (size_t)s->max_strips + 1, sizeof(gf_moc_disc_strip), &L->strips)) goto overflow;
-        if (!gf__moc_add(&at, n1, sizeof(gf_real), &L->arc)) goto overflow;
+    } else if (!gf__disc_pool_plan(&at, s->base.n, s->max_rows, s->max_strips, 2 * n1, 0, &L->tr)) {
+        goto overflow; /* profiles: + the Cauchy axis and the corner's "+" entries */
     }
     if (!gf_size_add(at, 32, &at)) goto overflow;
     L->total = at;
@@ -3777,11 +3792,6 @@ GF__PRIVATE gf_status gf__trans_track(gf_moc_trans *t, const gf__moc_k *k, unsig
     d->scene.disc_tol = s->disc_tol;
     d->n = n;
     d->psi_w = t->psi_w;
-    d->disc = (gf_moc_disc_node *)(void *)(base + L->disc);
-    d->corner = (gf_moc_disc_node *)(void *)(base + L->corner);
-    d->wall = (gf_moc_node *)(void *)(base + L->wall);
-    d->axis = (gf_moc_node *)(void *)(base + L->taxis);
-    d->strips = (gf_moc_disc_strip *)(void *)(base + L->strips);
     memset(&plus, 0, sizeof plus);
     plus.nd = t->cauchy;
     plus.eps = k->eps;
@@ -3790,24 +3800,11 @@ GF__PRIVATE gf_status gf__trans_track(gf_moc_trans *t, const gf__moc_k *k, unsig
     plus.rows = n + 1;
     plus.hb = n - 1;
     plus.hc = 2 * n - 1;
-    memset(&run, 0, sizeof run);
-    run.d = d;
-    run.k = k;
-    run.n = n;
-    run.max_rows = s->max_rows;
-    run.max_strips = s->max_strips;
-    run.pool = (gf_moc_node *)(void *)(base + L->pool);
-    run.pool_cap = L->pool_nodes;
-    run.cap_disc = L->cap_disc;
-    run.cap_prof = L->cap_prof;
+    gf__disc_run_setup(&run, d, k, base, &L->tr);
     /* the target step along a discontinuity is the plane spacing b/n at the corner's radius
        (gf__disc_strip scales it by r_corner / r_top) */
     rc = GF_SQRT(s->x_t * s->x_t + t->b * t->b);
     run.target = s->step_ratio * (t->b / (gf_real)n) * s->base.r_top / rc;
-    run.ctol = s->disc_tol;
-    run.max_iter = s->base.max_iter;
-    run.arc = (gf_real *)(void *)(base + L->arc);
-    run.velocity = (s->outputs & GF_MOC_TRANS_OUT_VELOCITY) != 0;
     /* profiles: the Cauchy axis (truncated below E by the first reflection), the corner's "+" */
     for (b = 0; b <= n; b++) gf__disc_prof(&run, 0, -GF_R(1.0), &t->axis[b]);
     a = t->cauchy[gf_moc_trans_index(n, n, n)];

@@ -537,6 +537,19 @@ static void test_bad_input(void) {
     s = verification(20); s.base.theta_w = gf_rad(15.0);
     GFT_CHECK(gf_moc_trans_create(&s, NULL, &t) == GF_EMESH && t.fail_b > 0 && t.n_cauchy == 0, "theta_w 15: %s", t.why);
     gf_moc_trans_destroy(&t);
+    /* n far outside [2, 20000] with the tracker's defaults: the default max_rows 16 n + 64 was
+       computed before the validation and overflowed int (UBSan, fuzz_moc_trans regression
+       huge-n-default-max-rows-overflow); now EINVAL naming n, in both scenes */
+    {
+        gf_moc_disc_scene ds = gf_moc_disc_scene_defaults();
+        size_t bytes = 0;
+        s = gf_moc_trans_scene_defaults();
+        s.base.n = 2000000000;
+        GFT_CHECK(gf_moc_trans_workspace_size(&s, &bytes) == GF_EINVAL, "trans: n 2e9 refused");
+        GFT_CHECK(gf_moc_trans_create(&s, NULL, &t) == GF_EINVAL && strstr(t.why, "n ="), "trans: n 2e9: %s", t.why);
+        ds.base.n = 2000000000;
+        GFT_CHECK(gf_moc_disc_workspace_size(&ds, &bytes) == GF_EINVAL, "disc: n 2e9 refused");
+    }
     /* allocator failure: one block (the Cauchy mesh and the march below or the tracker) */
     for (fa.fail_at = 1; fa.fail_at <= 2; fa.fail_at++) {
         gf_status st;
