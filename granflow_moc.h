@@ -2853,8 +2853,12 @@ GF__PRIVATE gf_status gf__disc_strip(gf__disc_run *run, int si, int type, const 
         if (st == GF_OK || st == GF_EDOMAIN) {
             gf_real out = rg.wall ? -s.y : (s.y * k->ctw - s.x * k->stw);
             int normal_ok = st == GF_OK;
-            /* past the boundary, or so close that the last step would be degenerate */
-            if (st == GF_EDOMAIN || out > GF_R(-0.3) * target) {
+            /* past the boundary, or so close that the last step would be degenerate: within 0.3 of
+               the target step or of twice this node's step, the smaller (a step_ratio far above
+               the steps the P_I control reaches sent every node into the three-unknown corner
+               solve: max_iter wasted Newton iterations a node, fuzz_moc_trans step_ratio 71) */
+            gf_real near = GF_R(2.0) * GF_SQRT((s.x - xd) * (s.x - xd) + (s.y - yd) * (s.y - yd));
+            if (st == GF_EDOMAIN || out > GF_R(-0.3) * (near < target ? near : target)) {
                 gf__disc_state h = s;
                 int it2 = 0;
                 /* start from the sigma that puts R on the boundary along the previous direction,

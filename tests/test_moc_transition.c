@@ -616,6 +616,28 @@ static void test_allocation_failures(void) {
     }
 }
 
+/* A step_ratio far above what the P_I step control reaches (case 1, n 6, step_ratio 71, as in
+   the fuzz_moc_trans regression large-step-ratio-corner-solve-every-node): the "close to the
+   boundary" test compared with 0.3 x the target step alone, so every node also ran the
+   three-unknown corner solve to max_iter: 30.7 Newton iterations per discontinuity node (4231 /
+   138) against 3.0 at the default step_ratio (475 / 156). Bound 8 per node: above the default
+   run's mean 3.0 with room, far below the bug's 30.7. The field must still reach r_out. */
+static void test_large_step_ratio(void) {
+    gf_moc_trans_scene s = gf_moc_trans_scene_defaults();
+    gf_moc_trans t;
+    gf_status st;
+    double per;
+    s.base.n = 6;
+    s.step_ratio = 71;
+    st = gf_moc_trans_create(&s, NULL, &t);
+    per = t.track.n_disc > 0 ? (double)t.track.disc_iterations / (double)t.track.n_disc : 1e9;
+    GFT_CHECK(st == GF_OK && t.have_track, "step_ratio 71: %s (%s)", gf_status_name(st), t.why);
+    GFT_CHECK(per < 8.0, "step_ratio 71: %.1f Newton iterations per discontinuity node (%ld / %d)", per,
+              t.track.disc_iterations, t.track.n_disc);
+    printf("# step_ratio 71, n 6: %d discontinuity nodes, %.2f iterations each\n", t.track.n_disc, per);
+    gf_moc_trans_destroy(&t);
+}
+
 /* gf_moc_trans_workspace_size / gf_moc_trans_init with too small a buffer, on both paths: no
    size below the asked one is accepted (0, 1, half, one byte short; NULL), each GF_ETOOSMALL
    naming the sizes, no field; the asked size works also on a misaligned buffer (the 16-byte
@@ -668,5 +690,6 @@ int main(void) {
     GFT_RUN(test_bad_input);
     GFT_RUN(test_allocation_failures);
     GFT_RUN(test_short_buffers);
+    GFT_RUN(test_large_step_ratio);
     return gft_summary("test_moc_transition");
 }
