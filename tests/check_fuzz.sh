@@ -43,10 +43,11 @@ fi
 per=${FUZZ_SECONDS:-600}
 # inputs per harness and real type in the short run: ~3-5 s each on the reference machine (2
 # cores shared; -O0 + ASan/UBSan builds): measured executions/s core 19-21k, fem_linalg 3.3-5k,
-# fem_static 15-75, moc 10-50, rsf 30-81 (double) - 800 (float). A harness without an entry: 200.
+# fem_static 15-75, moc 10-50, rsf 30-81 (double) - 800 (float), moc_disc ~450, moc_trans ~200.
+# A harness without an entry: 200. Measured total of the short fuzz runs: 39-53 s wall.
 runs_of() {
   case "$1" in
-  core) n=100000;; fem_linalg) n=8000;; fem_static) n=150;; moc) n=100;; rsf) n=400;; *) n=200;;
+  core) n=100000;; fem_linalg) n=8000;; fem_static) n=150;; moc) n=100;; rsf) n=400;; moc_disc) n=2000;; moc_trans) n=1000;; *) n=200;;
   esac
   echo $(( n * ${GF_FUZZ_RUNS_SCALE:-1} ))
 }
