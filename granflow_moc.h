@@ -686,10 +686,19 @@ GFDEF void gf_moc_disc_tractions(gf_real p, gf_real psi, gf_real phi, gf_real et
    destroy is then a no-op) or gf_moc_trans_create (one block from the allocator): the Cauchy
    mesh, about (n+1)^2 x 150 bytes, plus the plain march of 2n (case (a)) or the tracker's strip
    pool (as gf_moc_disc: 24 (3n + 64)(n + 1) nodes by default; case (b)).
-   LIMITS: Table 4.1 theta_w 30, phi 20, phi_w 14.5 deg (psi_w 60.8 deg > eps = 55 deg): the
-   "-" alpha-lines turn towards the axis, and a row of strip 0 (discontinuity to wall) leaves
-   the hopper before the corner discontinuity reaches the axis: GF_EDOMAIN (strip 0, "interior
-   node"), no field below. Passive state below; cohesionless; the float build compiles but the
+   LIMITS: Table 4.1 theta_w 30, phi 20, phi_w 14.5 deg has no field of this layout: GF_EDOMAIN
+   (strip 0, "interior node"), no field below. psi_w = 60.8 deg > eps = 55 deg, and on the "-"
+   side psi runs from psi- ~ 52.7 deg at the discontinuity near the axis to psi_w at the wall, so
+   the "-" alpha-lines (slope tan(psi - eps)) leave the discontinuity slightly outwards and turn
+   towards the axis where psi passes eps. Measured at n 20 / 40 / 80: the last strip-0 row that
+   reaches the wall leaves the discontinuity at (6.436, 0.343) / (6.421, 0.274) / (6.422, 0.277) m
+   and meets the wall only at x = 0.147 / 0.033 / 0.039 m (the apex, far below r_out = 1 m); the
+   next row, from (6.395, 0.157) / (6.401, 0.181) / (6.412, 0.231) m, crosses the axis at x =
+   0.59 / 0.44 / 0.15 m before any wall: the corner discontinuity stops 0.16-0.23 m short of E.
+   Rows from the discontinuity to the wall cannot cover the "-" region next to E; a field needs
+   rows that end on the outlet r = r_out (they stay inside the hopper above it) or on the axis
+   (psi = 0 there against psi ~ 57-60 deg: a further discontinuity) - a different region layout,
+   not built. Passive state below; cohesionless; the float build compiles but the
    tracker's finite-difference Newton is tuned for double (as gf_moc_disc).
    MEASURED (tests/test_moc_transition.c, tests/check_trans_sweep.sh): plane jump mismatch (4.75)
    <= 3.3e-16, yield <= 1.4e-16; p-/p+ on the axis = 3 to 3e-16 (phi 30 deg). Case 1 (n 20-160):
