@@ -1248,11 +1248,6 @@ typedef struct gf__rsf_phys {
 #else
 #define GF__RSF_MIN_NORMAL GF_R(2.2250738585072014e-308) /* DBL_MIN */
 #endif
-#ifdef GRANFLOW_REAL_FLOAT
-#define GF__RSF_MIN_NORMAL GF_R(1.17549435e-38) /* FLT_MIN */
-#else
-#define GF__RSF_MIN_NORMAL GF_R(2.2250738585072014e-308) /* DBL_MIN */
-#endif
 GF__PRIVATE gf_status gf__rsf_params_check(const gf_rsf_params *par, gf__rsf_phys *c,
                                            char *why) {
     const gf_real half_pi = GF_PI / GF_R(2.0);
@@ -1263,13 +1258,6 @@ GF__PRIVATE gf_status gf__rsf_params_check(const gf_rsf_params *par, gf__rsf_phy
     if (!GF_ISFINITE(par->theta_w) || !(par->theta_w > GF_R(0.0)) ||
         !(par->theta_w < half_pi)) {
         gf__why(why, "theta_w = %g rad must be finite and in (0, pi/2)", (double)par->theta_w);
-        return GF_EINVAL;
-    }
-    /* a subnormal theta_w (fuzz_rsf, issue 8): the steps theta_w/N lose their precision and the
-       scan crawled through 200 x cfg.steps DOPRI5 steps (0.2 s natively, > 5 s under ASan) */
-    if (!(par->theta_w >= GF__RSF_MIN_NORMAL)) {
-        gf__why(why, "theta_w = %g rad is subnormal (below %g)", (double)par->theta_w,
-                (double)GF__RSF_MIN_NORMAL);
         return GF_EINVAL;
     }
     /* a subnormal theta_w (fuzz_rsf, issue 8): the steps theta_w/N lose their precision and the
