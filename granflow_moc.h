@@ -3485,8 +3485,8 @@ GFDEF gf_moc_trans_scene gf_moc_trans_scene_defaults(void) {
 }
 
 GFDEF size_t gf_moc_trans_index(int n, int a, int b) {
-    (void)n;
-    return (size_t)b * (size_t)b + (size_t)(a + b);
+    (void)n; /* size_t arithmetic: no int overflow whatever a and b (valid: -b <= a <= b <= n) */
+    return (size_t)b * (size_t)b + (size_t)a + (size_t)b;
 }
 
 /* (4.36): psi_w = theta_w + (phi_w + asin(sin phi_w / sin phi)) / 2 */

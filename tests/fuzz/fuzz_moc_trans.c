@@ -172,10 +172,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     st = gf_moc_trans_create(&sc, NULL, &t);
     gff_status(st, "gf_moc_trans_create");
     check_trans(&t, st == GF_OK);
-    if (st == GF_OK && t.n_cauchy > 0) {
+    { /* on any status: the struct as left (a partial track, or nothing) */
         gf_real x = gff_real(&in, -1, 10), y = gff_real(&in, -1, 10);
-        int side = gf_moc_trans_above_corner(&t, x, y);
+        int side = gf_moc_trans_above_corner(&t, x, y), a = (int)(int32_t)gff_u32(&in), b = (int)(int32_t)gff_u32(&in);
         if (side != 0 && side != 1) gff_fail("%s%s: gf_moc_trans_above_corner returned %ld (%g)", "gf_moc_trans", "", (long)side, 0.0);
+        (void)gf_moc_trans_index(t.n, a, b); /* any ints (UBSan: no overflow) */
+        (void)gf_moc_trans_above_corner(NULL, x, y);
+    }
+    if (st == GF_OK && t.n_cauchy > 0) {
         if (gf_moc_trans_index(t.n, t.n, t.n) + 1 != t.n_cauchy)
             gff_fail("%s%s: index of the corner node %ld is not the last of the Cauchy mesh (%g)", "gf_moc_trans_index", "",
                      (long)gf_moc_trans_index(t.n, t.n, t.n), (double)t.n_cauchy);
