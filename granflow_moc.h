@@ -2800,6 +2800,12 @@ GF__PRIVATE gf_status gf__disc_strip(gf__disc_run *run, int si, int type, const 
         cc = GF_COS(ch);
         sc = GF_SIN(ch);
         L = (x0 * stb - y0 * ctb) / (sc * ctb - cc * stb); /* chord to the boundary */
+        /* the row family along the boundary (phi_w = phi: psi_w - eps = theta_w, the wall is an
+           alpha-line; fuzz_moc_trans wall-is-a-characteristic) gives no chord: L = inf, or far
+           longer than the corner's distance from the apex (the chord of a corner row is of the
+           order of delta) */
+        if (!(GF_FABS(L) <= r_corner))
+            return gf__disc_fail(run, GF_EDOMAIN, si, 0, "corner row: its family runs along the boundary, no chord");
         for (c = 0; c <= m; c++) {
             gf_real f = (gf_real)c / (gf_real)m;
             nodes[c] = gf__disc_mk(x0 + f * L * cc, y0 + f * L * sc, cs->pm, cs->psim);

@@ -638,6 +638,34 @@ static void test_large_step_ratio(void) {
     gf_moc_trans_destroy(&t);
 }
 
+/* phi_w = phi makes the hopper wall an alpha-line (psi_w - eps = theta_w): the corner row of
+   strip 0 runs along the wall and has no chord to it. The scene of the fuzz_moc_trans regression
+   wall-is-a-characteristic (phi = phi_w = nu 10.4 deg, phi_wb 6.6 deg, x_t = h_bin 11.37 m,
+   K 0.227, n 8) made the chord's denominator exactly 0: wall[2] = (inf, inf) after the status.
+   Now GF_EDOMAIN naming the corner row, and whatever is exposed is finite. */
+static void test_wall_characteristic(void) {
+    gf_moc_trans_scene s = gf_moc_trans_scene_defaults();
+    gf_moc_trans t;
+    gf_status st;
+    int i, bad = 0;
+    s.base.phi = (gf_real)0x1.74a7db0e4174bp-3;
+    s.base.phi_w = s.base.phi;
+    s.base.nu = s.base.phi;
+    s.x_t = (gf_real)0x1.6bebebebebebfp+3;
+    s.h_bin = s.x_t;
+    s.k_janssen = (gf_real)0x1.d1d1d1d1d1d1dp-3;
+    s.phi_wb = (gf_real)0x1.d0101581d0101p-4;
+    s.base.n = 8;
+    st = gf_moc_trans_create(&s, NULL, &t);
+    for (i = 0; i < t.track.n_wall; i++) bad += !(isfinite((double)t.track.wall[i].x) && isfinite((double)t.track.wall[i].y));
+    for (i = 0; i < t.track.n_axis; i++) bad += !(isfinite((double)t.track.axis[i].x) && isfinite((double)t.track.axis[i].y));
+    for (i = 0; i < t.track.n_disc; i++) bad += !(isfinite((double)t.track.disc[i].x) && isfinite((double)t.track.disc[i].y));
+    GFT_CHECK(bad == 0, "phi_w = phi: %d non-finite entries exposed (%s)", bad, t.why);
+    if (!GFT_IS_FLOAT)
+        GFT_CHECK(st == GF_EDOMAIN && strstr(t.why, "corner row"), "phi_w = phi: %s (%s)", gf_status_name(st), t.why);
+    gf_moc_trans_destroy(&t);
+}
+
 /* gf_moc_trans_workspace_size / gf_moc_trans_init with too small a buffer, on both paths: no
    size below the asked one is accepted (0, 1, half, one byte short; NULL), each GF_ETOOSMALL
    naming the sizes, no field; the asked size works also on a misaligned buffer (the 16-byte
@@ -691,5 +719,6 @@ int main(void) {
     GFT_RUN(test_allocation_failures);
     GFT_RUN(test_short_buffers);
     GFT_RUN(test_large_step_ratio);
+    GFT_RUN(test_wall_characteristic);
     return gft_summary("test_moc_transition");
 }
