@@ -964,7 +964,13 @@ GFDEF void gf_fem_discharge_destroy(gf_fem_discharge *d);
    Returns GF_OK, or GF_ENOCONV / GF_ESINGULAR (why names the step, the equation or the
    residual) with the state of the last accepted step kept; never NaN/Inf. */
 GFDEF gf_status gf_fem_discharge_step(gf_fem_discharge *d, gf_real h);
-/* Steps of cfg.dt until t_end (the last one shortened to land on it). */
+/* Steps of cfg.dt until t_end, landing exactly on the opening t = 0 and on t_end: the step
+   that lands is the remainder r if r <= (1 + GF_FEM_DIS_MIN_LAST) dt (so a remainder below
+   GF_FEM_DIS_MIN_LAST dt is absorbed into the last full step, never taken as a sliver step of
+   its own), else dt; t_end counts as reached within 1e-9 dt + 64 eps (|t| + |t_end|) (the
+   rounding of t accumulated over the steps: in float 50 steps of 2e-3 s end 6e-8 s short of
+   0.1 s, and that sliver step diverged). */
+#define GF_FEM_DIS_MIN_LAST GF_R(0.01)
 GFDEF gf_status gf_fem_discharge_run(gf_fem_discharge *d, gf_real t_end);
 
 
@@ -5332,7 +5338,9 @@ GFDEF gf_status gf_fem_discharge_step(gf_fem_discharge *d, gf_real h) {
     cur = h;
     while (remaining > GF_R(0.0)) {
         gf_real hh = cur < remaining ? cur : remaining;
-        if (remaining - hh <= GF_R(1e-9) * h) hh = remaining;
+        /* absorb a rounding remainder (no sliver sub-step: in float, h - sum of the halved
+           sub-steps leaves ~2^-29 s of h = 0.1 s, and that sub-step diverged) */
+        if (remaining - hh <= (GF_R(1e-9) + GF_R(64.0) * GF_REAL_EPSILON) * h) hh = remaining;
         st = gf__fem_dis_try(d, hh, dmat);
         if (st == GF_OK) {
             remaining -= hh;
@@ -5359,9 +5367,25 @@ GFDEF gf_status gf_fem_discharge_run(gf_fem_discharge *d, gf_real t_end) {
         gf__why(d->why, "t_end must be finite");
         return GF_EINVAL;
     }
-    while (d->t < t_end - GF_R(1e-9) * d->cfg.dt) {
-        gf_real h = t_end - d->t;
-        if (h > d->cfg.dt) h = d->cfg.dt;
+    /* no hang: at most 1e9 steps, and each one advances t (dt above the rounding of t) */
+    if (!((t_end - d->t) / d->cfg.dt <= GF_R(1e9)) ||
+        !(d->cfg.dt > GF_R(4.0) * GF_REAL_EPSILON * (GF_FABS(d->t) + GF_FABS(t_end)))) {
+        gf__why(d->why, "t_end %g: more than 1e9 steps of dt %g from t %g, or dt below its "
+                "rounding", (double)t_end, (double)d->cfg.dt, (double)d->t);
+        return GF_EINVAL;
+    }
+    for (;;) {
+        /* the next landmark: the opening t = 0 (gf_fem_discharge_step never crosses it), then
+           t_end; h = dt, except that the step which lands on it absorbs a remainder below
+           GF_FEM_DIS_MIN_LAST dt (no sliver step: t accumulated in float falls short of a
+           landmark by rounding, 6e-8 s after 50 steps of 2e-3 s, and such a step diverged:
+           M/h amplifies the rounding of a) */
+        gf_real target = (!d->opened && d->t < GF_R(0.0) && t_end > GF_R(0.0)) ? GF_R(0.0) : t_end;
+        gf_real r = target - d->t, h = d->cfg.dt;
+        gf_real round_t = GF_R(1e-9) * d->cfg.dt +
+                          GF_R(64.0) * GF_REAL_EPSILON * (GF_FABS(d->t) + GF_FABS(t_end));
+        if (target == t_end && !(r > round_t)) break; /* at t_end up to the rounding of t */
+        if (r <= (GF_R(1.0) + GF_FEM_DIS_MIN_LAST) * d->cfg.dt) h = r;
         st = gf_fem_discharge_step(d, h);
         if (st != GF_OK) return st;
     }

@@ -302,14 +302,17 @@ static void test_dt_first_order(void) {
             return;
         }
         st = gf_fem_discharge_run(&sc.d, 0.1);
-        if (GFT_IS_FLOAT && st != GF_OK && (double)sc.d.t > 0.1 - 1e-6) {
-            /* float: t accumulated in float leaves a remnant last step (6e-8 s at dt 2e-3) that
-               diverges: a DISCHARGE issue reported to its owner; the probes are at t_end */
-            printf("#   float: dt %g: the remnant last step failed at t = %.9g: %s\n", dts[k],
-                   (double)sc.d.t, sc.d.why);
-            st = GF_OK;
-        }
         GFT_CHECK(st == GF_OK, "dt %g: %s", dts[k], sc.d.why);
+        /* no sliver step: t accumulated in float falls short of t_end by rounding (6e-8 s at
+           dt 2e-3 before the fix, a last step that diverged); the run absorbs a remainder
+           below GF_FEM_DIS_MIN_LAST dt into the last step, so exactly 0.1 / dt steps of
+           (1 +- 1e-3) dt (1e-3: 0.1 / dt = 25..200 additions of float rounding 6e-8 each,
+           relative to dt) */
+        GFT_CHECK(sc.d.steps == (int)(0.1 / dts[k] + 0.5), "dt %g: %d steps, expected %d", dts[k],
+                  sc.d.steps, (int)(0.1 / dts[k] + 0.5));
+        GFT_CHECK(fabs((double)sc.d.h_last - dts[k]) <= GFT_TOL(1e-9, 1e-3) * dts[k],
+                  "dt %g: last step %.9g", dts[k], (double)sc.d.h_last);
+        GFT_CHECK(fabs((double)sc.d.t - 0.1) <= GFT_TOL(1e-12, 8 * GFT_EPS_FLOAT), "dt %g: t %.9g", dts[k], (double)sc.d.t);
         for (j = 0; j < 2; j++) pr[k][j] = (double)sc.d.probe_sigma_n[j];
         scene_free(&sc);
     }
@@ -711,6 +714,10 @@ static void test_robustness_sweep(void) {
             scene_free(&sc);
         }
     printf("#   robustness: %d of 16 runs completed, %d stopped with a status\n", ok, fail);
+    /* measured 16 of 16 in double and float; in float mu_w 0.25, dt 0.1 used to stop with
+       GF_ENOCONV on a sliver sub-step of 2^-29 s (h minus the sum of its halved sub-steps,
+       float rounding) that gf_fem_discharge_step now absorbs */
+    GFT_CHECK(fail == 0, "%d of 16 runs stopped with a status (measured 0 in double and float)", fail);
 }
 
 /* The regularised friction (sign(v_t) ~ v_t / sqrt(v_t^2 + eps^2)) in flow: it runs (also at
@@ -862,6 +869,11 @@ static void test_bad_input(void) {
     GFT_CHECK(gf_fem_discharge_step(&d, 0) == GF_EINVAL, "h = 0");
     GFT_CHECK(gf_fem_discharge_step(&d, (gf_real)NAN) == GF_EINVAL, "h NaN");
     GFT_CHECK(gf_fem_discharge_step(&d, 1e-3) == GF_OK, "a step: %s", d.why);
+    /* run bounds (no hang): more than 1e9 steps of dt, and dt below the rounding of t_end */
+    GFT_CHECK(gf_fem_discharge_run(&d, (gf_real)1e7) == GF_EINVAL && d.why[0], "1e10 steps");
+    GFT_CHECK(gf_fem_discharge_run(&d, (gf_real)1e30) == GF_EINVAL, "t_end 1e30");
+    GFT_CHECK(gf_fem_discharge_run(&d, (gf_real)INFINITY) == GF_EINVAL, "t_end Inf");
+    GFT_CHECK(d.steps == 1, "a refused run stepped (%d steps)", d.steps);
     gf_fem_discharge_destroy(&d);
     gf_fem_static_destroy(&s);
     gf_fem_mesh_destroy(&m);
