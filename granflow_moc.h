@@ -686,6 +686,11 @@ GFDEF void gf_moc_disc_tractions(gf_real p, gf_real psi, gf_real phi, gf_real et
    destroy is then a no-op) or gf_moc_trans_create (one block from the allocator): the Cauchy
    mesh, about (n+1)^2 x 150 bytes, plus the plain march of 2n (case (a)) or the tracker's strip
    pool (as gf_moc_disc: 24 (3n + 64)(n + 1) nodes by default; case (b)).
+   HARDENING (issue 8): tests/fuzz/fuzz_moc_trans.c decodes every scene field (NaN, Inf, huge,
+   tiny, out-of-range ints, every output bit, both shears; n <= 12 runs, huge n / max_rows /
+   max_strips sizes only; create, or ask-then-fill on exact and 1-byte-short misaligned buffers),
+   inputs that found bugs in tests/fuzz/regressions/moc_trans/; test_moc_transition fails the
+   k-th allocation for every k (both paths) and offers short, NULL and misaligned buffers.
    LIMITS: Table 4.1 theta_w 30, phi 20, phi_w 14.5 deg has no field of this layout: GF_EDOMAIN
    (strip 0, "interior node"), no field below. psi_w = 60.8 deg > eps = 55 deg, and on the "-"
    side psi runs from psi- ~ 52.7 deg at the discontinuity near the axis to psi_w at the wall, so
