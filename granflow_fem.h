@@ -848,8 +848,14 @@ GFDEF gf_fem_discharge_params gf_fem_discharge_params_defaults(void);
      dt           1e-3 s: the step gf_fem_discharge_run uses
      dt_min       dt / 1024: the smallest cut-back step; below it the step fails with a status
      max_iter     300 modified NR iterations per contact pass
-     rtol         1e-6 (float 1e-4): ||Psi||_inf <= rtol ||p||_inf (p = gravity nodal forces)
-     vtol, vabs   1e-6, 1e-12 m/s (float 1e-4, 1e-7): ||da||_2 <= vtol ||a||_2 + vabs sqrt(n)
+     rtol         1e-6 (float 10 sqrt(eps) = 3.45e-3): ||Psi||_inf <= rtol ||p||_inf (p = gravity
+                  nodal forces). Float: the Newton floor in plastic flow is 5.8e-4 .. 1.1e-3 of
+                  the load (measured, tests/test_fem_discharge.c); the former 1e-4 stopped the
+                  flow with GF_ENOCONV; 10 sqrt(eps) is 3x above the floor. Elastic problems reach
+                  1e-4 in float: set it for a tighter rest (the default leaves ~7.5e-5 m/s)
+     vtol, vabs   1e-6, 1e-12 m/s (float 1e-4, 100 eps = 1.19e-5 m/s): ||da||_2 <= vtol ||a||_2
+                  + vabs sqrt(n). Float vabs: the velocity-correction floor at rest is ~1e-5
+                  m/s (the former 1e-7 did not converge to the elastic steady state)
      anderson     5 (depth of the Anderson mixing; negative = plain modified NR)
      max_passes   10 stick/slip passes per step
      friction     GF_FEM_FRICTION_EXACT
@@ -4190,10 +4196,10 @@ GF__PRIVATE gf_status gf__fem_dis_config_resolve(const gf_fem_discharge_config *
     if (c.dt == GF_R(0.0)) c.dt = GF_R(1e-3);
     if (c.dt_min == GF_R(0.0)) c.dt_min = c.dt / GF_R(1024.0);
     if (c.max_iter == 0) c.max_iter = 300;
-#ifdef GRANFLOW_REAL_FLOAT
-    if (c.rtol == GF_R(0.0)) c.rtol = GF_R(1e-4);
+#ifdef GRANFLOW_REAL_FLOAT /* precision-aware (see the defaults table in the manual) */
+    if (c.rtol == GF_R(0.0)) c.rtol = GF_R(10.0) * GF_SQRT(GF_REAL_EPSILON); /* 3.45e-3 */
     if (c.vtol == GF_R(0.0)) c.vtol = GF_R(1e-4);
-    if (c.vabs == GF_R(0.0)) c.vabs = GF_R(1e-7);
+    if (c.vabs == GF_R(0.0)) c.vabs = GF_R(100.0) * GF_REAL_EPSILON; /* 1.19e-5 m/s */
     if (c.yield_tol == GF_R(0.0)) c.yield_tol = GF_R(1e-4);
 #else
     if (c.rtol == GF_R(0.0)) c.rtol = GF_R(1e-6);

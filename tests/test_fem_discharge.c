@@ -10,14 +10,13 @@
    the friction law), the order of backward Euler (first), or the physics the thesis reports
    (sec. 5.7: directions only); the MOC cross-check reports a ratio without a threshold.
 
-   gf-test-float (issue 8): tests/run.sh also runs this file with GRANFLOW_REAL_FLOAT (11 s CPU
-   measured). Float numerics, stated where used: scene_make sets vabs 1e-5 m/s (the float default
-   1e-7 is below the velocity-correction floor at rest: mesh refinement's steady states did not
-   converge); the MOC cross-check runs at rtol 1e-3 (the float Newton floor in flow is 5.8e-4 ..
-   1.1e-3 of the load, above the default ftol = 10 * 1e-4); dt order at rtol = vtol 1e-5 (1e-10
-   is below float rounding); the probe-mean identity to 4 eps. Skipped in float, with the
-   measured numbers: the closed-outlet rest (the float static start is balanced only to its
-   float residual, so it creeps), the ramp independence (5% not met at a float-reachable rtol). */
+   gf-test-float (issue 8): tests/run.sh also runs this file with GRANFLOW_REAL_FLOAT (10 s CPU
+   measured). Every check runs in float at the solver's float defaults (rtol 10 sqrt(eps) =
+   3.45e-3 above the float Newton floor in flow, 5.8e-4 .. 1.1e-3 of the load; vabs 100 eps m/s),
+   except, stated where used: dt order at rtol = vtol 1e-5 (1e-10 is below float rounding), mesh
+   refinement at rtol 1e-4 (the elastic problem reaches it; the default leaves 7.5e-5 m/s at
+   rest), the closed outlet's full path at the default rtol (1e-12 is below float rounding), the
+   probe-mean identity to 4 eps, the step count of a run to 1e-3 dt. */
 #define GRANFLOW_IMPLEMENTATION
 #include "../granflow_fem.h"
 #include "gf_test.h"
@@ -56,12 +55,6 @@ static int scene_make(scene *sc, const gf_fem_silo_geometry *g, const gf_fem_sta
     st = gf_fem_static_solve(&sc->s);
     GFT_CHECK(st == GF_OK, "static solve: %s", sc->s.why);
     if (st != GF_OK) return 0;
-#ifdef GRANFLOW_REAL_FLOAT
-    gf_fem_discharge_config fc; /* float: vabs 1e-5 m/s unless the test sets it (see the top) */
-    if (dc) fc = *dc; else memset(&fc, 0, sizeof fc);
-    if (fc.vabs == 0) fc.vabs = (gf_real)1e-5;
-    dc = &fc;
-#endif
     st = gf_fem_discharge_create(&sc->s, dp, dc, NULL, &sc->d);
     GFT_CHECK(st == GF_OK, "discharge create: %s", sc->d.why);
     if (st != GF_OK) return 0;
@@ -122,17 +115,18 @@ static void test_closed_outlet_stays_static(void) {
     gf_fem_discharge_params dp = gf_fem_discharge_params_defaults();
     gf_fem_discharge_config dc;
     int variant;
-    double fv = 0, fs = 0, fr = 0; /* float: variant 0's speed, stress change, static residual */
     dp.keep_closed = 1;
     for (variant = 0; variant < 3; variant++) {
         scene sc;
         double smax = 0, dmax = 0, v;
         int i, k;
-        if (GFT_IS_FLOAT && variant == 1) continue; /* rtol 1e-12 is below float rounding */
         memset(&dc, 0, sizeof dc);
         if (variant == 1) {
             dc.noskip = GF_FEM_NOSKIP_REST;
-            dc.rtol = 1e-12;
+            /* float: the default rtol 3.45e-3 (1e-12 is below float rounding); the float static
+               start's residual (6.3e-4 of the load, static rtol 1e-3) is within it, so this
+               checks the full path (A assembled) keeps the state but forces no iteration */
+            dc.rtol = (gf_real)GFT_TOL(1e-12, 0.0);
         }
         if (variant == 2) dc.friction = GF_FEM_FRICTION_SMOOTH;
         if (!scene_make(&sc, &g, &p, &dp, &dc)) {
@@ -150,11 +144,7 @@ static void test_closed_outlet_stays_static(void) {
             if (df > dmax) dmax = df;
         }
         v = max_speed(&sc.d);
-        if (variant < 2 && GFT_IS_FLOAT) {
-            fv = v;
-            fs = dmax / smax;
-            fr = (double)sc.s.residual;
-        } else if (variant < 2) {
+        if (variant < 2) {
             GFT_CHECK(v <= 1e-8, "variant %d: speed %g m/s > 1e-8", variant, v);
             GFT_CHECK(dmax <= 1e-8 * smax, "variant %d: stress change %g of %g", variant, dmax, smax);
             if (variant == 1) GFT_CHECK(sc.d.factorizations >= 1, "full path did not assemble A");
@@ -165,10 +155,6 @@ static void test_closed_outlet_stays_static(void) {
         }
         scene_free(&sc);
     }
-    if (GFT_IS_FLOAT)
-        GFT_SKIP("float: the static start is balanced only to its float residual %.2g of the load "
-                 "(static rtol 1e-3), so the closed silo creeps: %.3g m/s after 0.06 s (> 1e-8), "
-                 "stress change %.2g (> 1e-8); the regularised-creep check ran", fr, fv, fs);
 }
 
 /* Momentum balance after each step, recomputed here from the element routines of the static
@@ -358,6 +344,9 @@ static void test_mesh_refinement(void) {
         dp.settle_time = 0;
         dp.ramp_time = 0.1;
         dc.dt = 0.05;
+        /* float: rtol 1e-4, which this elastic problem reaches; the float default 3.45e-3 (set
+           by the Newton floor in plastic flow) leaves 7.5e-5 m/s at rest (measured) */
+        dc.rtol = (gf_real)GFT_TOL(0.0, 1e-4);
         if (!scene_make(&sc, &g, &p, &dp, &dc)) {
             scene_free(&sc);
             return;
@@ -393,11 +382,9 @@ static void test_mesh_refinement(void) {
 static void test_steady_flow_and_ramp(void) {
     double q[2][2], pt[2], top[2], ratio_min = 2, x_worst = 0, mean_ratio[2] = {0, 0};
     int r, axis_bad = 0;
-    if (GFT_IS_FLOAT)
-        GFT_SKIP("float: at the default rtol (1e-4) the flow stops with GF_ENOCONV at t = 0.6 s "
-                 "(residual 1.1e-3 of the load: the float Newton floor); at rtol 1e-3 it runs but "
-                 "the window means differ by 6.7%% between the ramps (> the 5%% checked): the "
-                 "float floor moves the steady flow by more than the property (measured)");
+    /* float: runs at the float default rtol 3.45e-3 (with the old 1e-4 the flow stopped with
+       GF_ENOCONV at t = 0.6 s, residual 1.1e-3 of the load); measured window means 0.3125 /
+       0.3084 (ramp 0.1 s), 0.3062 / 0.3166 (ramp 0.2 s), ramps within 2.6% */
     for (r = 0; r < 2; r++) {
         gf_fem_silo_geometry g = geo(6);
         gf_fem_static_params p = gf_fem_static_params_defaults();
@@ -634,9 +621,6 @@ static void test_moc_cross_check(void) {
     int w, k = 0;
     memset(&dc, 0, sizeof dc);
     memset(&rc, 0, sizeof rc);
-    /* float: the Newton floor in flow (5.8e-4 of the load at t = 0.4 s) is above the default
-       ftol (10 x 1e-4): rtol 1e-3 (double: the default) */
-    dc.rtol = (gf_real)GFT_TOL(0.0, 1e-3);
     g.half_width = 1;
     g.bin_height = 0.1;
     g.nx = 6;
