@@ -3556,14 +3556,33 @@ GFDEF gf_status gf_moc_trans_plane_point(const gf_moc_trans_scene *s, gf_real y,
         gf__why(why, "y = %g outside the plane [0, b = %g]", (double)y, (double)b);
         return GF_EINVAL;
     }
+    /* the scene is used as given (no validation here): refuse what would not be finite */
+    if (!GF_ISFINITE(s->x_t) || !(s->x_t > GF_R(0.0)) || !GF_ISFINITE(b) || !(b > GF_R(0.0))) {
+        gf__why(why, "x_t = %g, b = x_t tan theta_w = %g: both must be finite and > 0", (double)s->x_t, (double)b);
+        return GF_EINVAL;
+    }
     sv = gf__trans_sigma_v(s, b);
     tw = gf__trans_tau_w(s, sv);
     S = -sv;
     T = tw * y / b;
+    if (!GF_ISFINITE(sv) || !(sv > GF_R(0.0)) || !GF_ISFINITE(T)) {
+        gf__why(why, "plane traction sigma_v = %g, sigma_xy = %g: not finite and > 0 (rho, g, h_bin, k_janssen, "
+                "phi_wb)", (double)sv, (double)T);
+        return GF_EINVAL;
+    }
     o->x = s->x_t;
     o->y = y;
     o->type = GF_MOC_DISC_BETA; /* not a characteristic discontinuity: a prescribed plane */
     st = gf__trans_jump(S, T, s->base.phi, o);
+    if (st == GF_OK && !(GF_ISFINITE(o->p_minus) && GF_ISFINITE(o->psi_minus) && GF_ISFINITE(o->psi_plus))) {
+        gf__why(why, "plane point y = %g: the yield states overflow (sigma_v = %g)", (double)y, (double)sv);
+        memset(o, 0, sizeof *o);
+        return GF_EDOMAIN;
+    }
+    if (st != GF_OK && !GF_ISFINITE(S * S)) { /* the Mohr circle's S^2 overflows gf_real */
+        gf__why(why, "plane point y = %g: sigma_v = %g overflows the jump (4.73)-(4.77)", (double)y, (double)sv);
+        return GF_EDOMAIN;
+    }
     if (st != GF_OK) {
         gf__why(why, "plane point y = %g: |T/S| = %g > tan phi: no yield state carries the traction",
                 (double)y, (double)GF_FABS(T / S));

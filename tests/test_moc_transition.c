@@ -533,6 +533,12 @@ static void test_bad_input(void) {
     GFT_CHECK(gf_moc_trans_plane_point(&s, -0.1, &o, why) == GF_EINVAL && strstr(why, "outside"), "y < 0: %s", why);
     GFT_CHECK(gf_moc_trans_plane_point(&s, 100, &o, why) == GF_EINVAL, "y > b");
     GFT_CHECK(gf_moc_trans_plane_point(NULL, 0, &o, why) == GF_EINVAL, "NULL scene");
+    /* gf_moc_trans_plane_point uses the scene as given: an infinite x_t gave GF_OK with x = inf,
+       an overflowing sigma_v^2 the misleading "|T/S| > tan phi" */
+    s = gf_moc_trans_scene_defaults(); s.x_t = (gf_real)INFINITY;
+    GFT_CHECK(gf_moc_trans_plane_point(&s, 1, &o, why) == GF_EINVAL && strstr(why, "x_t"), "x_t inf: %s", why);
+    s = gf_moc_trans_scene_defaults(); s.base.rho = (gf_real)(GFT_IS_FLOAT ? 1e30 : 1e300);
+    GFT_CHECK(gf_moc_trans_plane_point(&s, 1, &o, why) == GF_EDOMAIN && strstr(why, "overflows"), "rho huge: %s", why);
     /* beta-lines crossing in the Cauchy march: a status naming the node, no field */
     s = verification(20); s.base.theta_w = gf_rad(15.0);
     GFT_CHECK(gf_moc_trans_create(&s, NULL, &t) == GF_EMESH && t.fail_b > 0 && t.n_cauchy == 0, "theta_w 15: %s", t.why);
