@@ -1,7 +1,9 @@
 /* Reentrancy (issue 8): two threads solving different scenes at the same time give results
    bit-identical to serial runs (memcmp of every output array). Each thread runs its own radial
    stress field, MOC march (mesh + velocity), MOC discontinuity tracker (switch scene), static
-   silo (FEM, elastic-plastic with wall friction) and two discharge steps from it, several times. tests/check_tsan.sh builds this
+   silo (FEM, elastic-plastic with wall friction) and two discharge steps from it, and the MOC
+   transition scene (gf_moc_trans: scene 0 thesis case 1 with the tracked corner discontinuity,
+   scene 1 the compatible 5 deg verification scene with the plain march below), several times. tests/check_tsan.sh builds this
    file with -fsanitize=thread as well.
    gf-test-ldflags: -lpthread
    gf-test-float */
@@ -15,9 +17,12 @@
 #define REPEAT 3
 
 typedef struct result {
-    gf_status st_rsf, st_moc, st_fem, st_dis, st_disc;
+    gf_status st_rsf, st_moc, st_fem, st_dis, st_disc, st_trans;
     gf_real gamma0;
-    size_t n_mesh, n_u, n_sigma, n_disc;
+    size_t n_mesh, n_u, n_sigma, n_disc, n_cauchy, n_plane, n_track;
+    int have_track, have_below;
+    gf_moc_node *cauchy;      /* transition scene: Cauchy field, plane, tracked discontinuity */
+    gf_moc_disc_node *plane, *track;
     gf_moc_disc_node *disc; /* malloc'd copies of the outputs */
     gf_moc_node *mesh;
     gf_real *u, *sigma, *v; /* v: discharge velocities, n_u entries */
@@ -37,6 +42,9 @@ static void free_result(result *r) {
     free(r->u);
     free(r->sigma);
     free(r->v);
+    free(r->cauchy);
+    free(r->plane);
+    free(r->track);
     memset(r, 0, sizeof *r);
 }
 
@@ -94,6 +102,33 @@ static void solve(int scene, result *r) {
         gf_moc_disc_destroy(&dd);
     }
 
+    { /* the transition scene: case 1 (tracked corner) / compatible 5 deg (march below) */
+        gf_moc_trans_scene ts = gf_moc_trans_scene_defaults();
+        gf_moc_trans tr;
+        ts.base.n = 10;
+        if (scene == 1) {
+            ts.base.theta_w = gf_rad(GF_R(5.0));
+            ts.base.phi_w = GF_R(0.0);
+            ts.phi_wb = GF_R(0.0);
+            ts.shear = GF_MOC_TRANS_COMPATIBLE;
+            ts.base.n = 12;
+        }
+        r->st_trans = gf_moc_trans_create(&ts, NULL, &tr);
+        if (r->st_trans == GF_OK) {
+            r->n_cauchy = tr.n_cauchy;
+            r->n_plane = (size_t)tr.n + 1;
+            r->have_track = tr.have_track;
+            r->have_below = tr.have_below;
+            r->cauchy = (gf_moc_node *)dup_bytes(tr.cauchy, r->n_cauchy * sizeof(gf_moc_node));
+            r->plane = (gf_moc_disc_node *)dup_bytes(tr.plane, r->n_plane * sizeof(gf_moc_disc_node));
+            if (tr.have_track) {
+                r->n_track = (size_t)tr.track.n_disc;
+                r->track = (gf_moc_disc_node *)dup_bytes(tr.track.disc, r->n_track * sizeof(gf_moc_disc_node));
+            }
+        }
+        gf_moc_trans_destroy(&tr);
+    }
+
     g.nx = 3;
     g.ny = scene == 0 ? 8 : 6;
     g.nh = 3;
@@ -131,7 +166,13 @@ static int same(const result *a, const result *b) {
            (!a->mesh || memcmp(a->mesh, b->mesh, a->n_mesh * sizeof(gf_moc_node)) == 0) &&
            (!a->u || memcmp(a->u, b->u, a->n_u * sizeof(gf_real)) == 0) &&
            (!a->sigma || memcmp(a->sigma, b->sigma, a->n_sigma * sizeof(gf_real)) == 0) &&
-           (!a->v || (b->v && memcmp(a->v, b->v, a->n_u * sizeof(gf_real)) == 0));
+           (!a->v || (b->v && memcmp(a->v, b->v, a->n_u * sizeof(gf_real)) == 0)) &&
+           a->st_trans == b->st_trans && a->n_cauchy == b->n_cauchy && a->n_plane == b->n_plane &&
+           a->n_track == b->n_track && a->have_track == b->have_track &&
+           a->have_below == b->have_below &&
+           (!a->cauchy || (b->cauchy && memcmp(a->cauchy, b->cauchy, a->n_cauchy * sizeof(gf_moc_node)) == 0)) &&
+           (!a->plane || (b->plane && memcmp(a->plane, b->plane, a->n_plane * sizeof(gf_moc_disc_node)) == 0)) &&
+           (!a->track || (b->track && memcmp(a->track, b->track, a->n_track * sizeof(gf_moc_disc_node)) == 0));
 }
 
 static void *run_job(void *arg) {
@@ -153,10 +194,13 @@ static void test_two_threads_bit_identical(void) {
     for (k = 0; k < 2; k++) {
         solve(k, &serial[k]);
         GFT_CHECK(serial[k].st_rsf == GF_OK && serial[k].st_moc == GF_OK && serial[k].st_fem == GF_OK &&
-                  serial[k].st_dis == GF_OK && serial[k].st_disc == GF_OK && serial[k].n_disc > 0,
-                  "scene %d serial: rsf %s moc %s fem %s discharge %s disc %s", k, gf_status_name(serial[k].st_rsf),
+                  serial[k].st_dis == GF_OK && serial[k].st_disc == GF_OK && serial[k].n_disc > 0 &&
+                  serial[k].st_trans == GF_OK && serial[k].n_cauchy > 0 &&
+                  (k == 0 ? serial[k].have_track && serial[k].n_track > 0 : serial[k].have_below),
+                  "scene %d serial: rsf %s moc %s fem %s discharge %s disc %s trans %s", k, gf_status_name(serial[k].st_rsf),
                   gf_status_name(serial[k].st_moc), gf_status_name(serial[k].st_fem),
-                  gf_status_name(serial[k].st_dis), gf_status_name(serial[k].st_disc));
+                  gf_status_name(serial[k].st_dis), gf_status_name(serial[k].st_disc),
+                  gf_status_name(serial[k].st_trans));
     }
     GFT_CHECK(!same(&serial[0], &serial[1]), "the two scenes must differ (else the test is void)");
     for (k = 0; k < 2; k++) {
