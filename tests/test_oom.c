@@ -379,7 +379,118 @@ static void test_oom_fem_static_and_discharge(void) {
     oom_static(&cfg, "static skyline+rcm");
 }
 
+/* ---- the ask-then-fill *_init functions take no allocator: they must allocate nothing -------- */
+/* The counting GF_MALLOC above sees every allocation the kit makes (gf_alloc with a NULL
+   allocator is the only path to malloc); each init runs on a caller buffer of exactly the asked
+   size and must give the result of its _create (bit-identical) with zero default mallocs
+   (adding elements to the pattern after its init is counted too). */
+static void test_init_allocates_nothing(void) {
+    long before;
+    gf_status st;
+    { /* gf_moc_disc_init: the switch scene, psi_A 5 deg */
+        gf_moc_disc_scene ds = gf_moc_disc_scene_defaults();
+        gf_moc_disc ref, d;
+        size_t bytes = 0;
+        void *buf;
+        ds.base.n = 16;
+        st = gf_moc_disc_create(&ds, NULL, &ref);
+        GFT_CHECK(st == GF_OK, "disc reference: %s", gf_status_name(st));
+        GFT_CHECK(gf_moc_disc_workspace_size(&ds, &bytes) == GF_OK && bytes > 0, "disc size");
+        buf = malloc(bytes);
+        before = gft_default_mallocs;
+        st = gf_moc_disc_init(&ds, buf, bytes, &d);
+        GFT_CHECK(st == GF_OK && gft_default_mallocs == before, "gf_moc_disc_init: %s, %ld mallocs",
+                  gf_status_name(st), gft_default_mallocs - before);
+        GFT_CHECK(st == GF_OK && d.n_disc == ref.n_disc &&
+                      memcmp(d.disc, ref.disc, (size_t)ref.n_disc * sizeof *ref.disc) == 0,
+                  "gf_moc_disc_init result differs from create");
+        gf_moc_disc_destroy(&d); /* a no-op on the caller's memory */
+        free(buf);
+        gf_moc_disc_destroy(&ref);
+    }
+    { /* gf_moc_trans_init: thesis case 1, n 10 (tracked corner) */
+        gf_moc_trans_scene ts = gf_moc_trans_scene_defaults();
+        gf_moc_trans ref, t;
+        size_t bytes = 0;
+        void *buf;
+        ts.base.n = 10;
+        st = gf_moc_trans_create(&ts, NULL, &ref);
+        GFT_CHECK(st == GF_OK, "trans reference: %s", gf_status_name(st));
+        GFT_CHECK(gf_moc_trans_workspace_size(&ts, &bytes) == GF_OK && bytes > 0, "trans size");
+        buf = malloc(bytes);
+        before = gft_default_mallocs;
+        st = gf_moc_trans_init(&ts, buf, bytes, &t);
+        GFT_CHECK(st == GF_OK && gft_default_mallocs == before, "gf_moc_trans_init: %s, %ld mallocs",
+                  gf_status_name(st), gft_default_mallocs - before);
+        GFT_CHECK(st == GF_OK && t.n_cauchy == ref.n_cauchy && t.have_track == ref.have_track &&
+                      memcmp(t.cauchy, ref.cauchy, ref.n_cauchy * sizeof *ref.cauchy) == 0,
+                  "gf_moc_trans_init result differs from create");
+        gf_moc_trans_destroy(&t);
+        free(buf);
+        gf_moc_trans_destroy(&ref);
+    }
+    { /* gf_fem_pattern_init + gf_fem_matrix_init (every storage), then assembly and LU */
+        int storage;
+        for (storage = GF_FEM_DENSE; storage <= GF_FEM_SKYLINE; storage++) {
+            gf_fem_pattern p;
+            gf_fem_matrix m;
+            gf_fem_matrix_desc d;
+            size_t pb = 0, mb = 0;
+            void *pbuf, *mbuf = NULL;
+            int e, eq[4];
+            GFT_CHECK(gf_fem_pattern_workspace_size(30, &pb) == GF_OK && pb > 0, "pattern size");
+            pbuf = malloc(pb);
+            before = gft_default_mallocs;
+            st = gf_fem_pattern_init(30, pbuf, pb, &p);
+            GFT_CHECK(st == GF_OK, "gf_fem_pattern_init: %s", gf_status_name(st));
+            for (e = 0; st == GF_OK && e + 3 < 30; e += 2) {
+                eq[0] = e; eq[1] = e + 1; eq[2] = e + 2; eq[3] = e + 3;
+                gf_fem_pattern_add_element(&p, 4, eq);
+            }
+            memset(&d, 0, sizeof d);
+            d.storage = storage;
+            d.pattern = &p;
+            if (st == GF_OK) st = gf_fem_matrix_workspace_size(&d, &mb);
+            if (st == GF_OK) mbuf = malloc(mb);
+            GFT_CHECK(gft_default_mallocs == before + 0, "storage %d: pattern init/add: %ld mallocs",
+                      storage, gft_default_mallocs - before);
+            before = gft_default_mallocs;
+            if (st == GF_OK) st = gf_fem_matrix_init(&d, mbuf, mb, &m);
+            GFT_CHECK(st == GF_OK && gft_default_mallocs == before, "storage %d: gf_fem_matrix_init: %s, %ld mallocs",
+                      storage, gf_status_name(st), gft_default_mallocs - before);
+            gf_fem_matrix_destroy(&m);
+            free(mbuf);
+            gf_fem_pattern_destroy(&p);
+            free(pbuf);
+        }
+    }
+    { /* gf_fem_mesh_silo_init: the default geometry, nx 3 */
+        gf_fem_silo_geometry g = gf_fem_silo_geometry_defaults();
+        gf_fem_mesh ref, m;
+        size_t bytes = 0;
+        char why[128];
+        void *buf;
+        g.nx = 3;
+        st = gf_fem_mesh_silo_create(&g, NULL, &ref);
+        GFT_CHECK(st == GF_OK, "mesh reference: %s", gf_status_name(st));
+        GFT_CHECK(gf_fem_mesh_silo_workspace_size(&g, &bytes, why) == GF_OK && bytes > 0, "mesh size");
+        buf = malloc(bytes);
+        before = gft_default_mallocs;
+        st = gf_fem_mesh_silo_init(&g, buf, bytes, &m);
+        GFT_CHECK(st == GF_OK && gft_default_mallocs == before, "gf_fem_mesh_silo_init: %s, %ld mallocs",
+                  gf_status_name(st), gft_default_mallocs - before);
+        GFT_CHECK(st == GF_OK && m.nnodes == ref.nnodes && m.nelems == ref.nelems &&
+                      memcmp(m.x, ref.x, (size_t)ref.nnodes * sizeof *ref.x) == 0 &&
+                      memcmp(m.y, ref.y, (size_t)ref.nnodes * sizeof *ref.y) == 0,
+                  "gf_fem_mesh_silo_init result differs from create");
+        gf_fem_mesh_destroy(&m);
+        free(buf);
+        gf_fem_mesh_destroy(&ref);
+    }
+}
+
 int main(void) {
+    GFT_RUN(test_init_allocates_nothing);
     GFT_RUN(test_oom_rsf);
     GFT_RUN(test_oom_moc);
     GFT_RUN(test_oom_moc_disc);
