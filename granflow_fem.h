@@ -846,7 +846,8 @@ GFDEF gf_fem_discharge_params gf_fem_discharge_params_defaults(void);
 /* Numerical options: zero = default, applied in gf__fem_dis_config_resolve only:
      storage      0 = the static solver's storage (dense, banded, skyline: non-symmetric LU)
      dt           1e-3 s: the step gf_fem_discharge_run uses
-     dt_min       dt / 1024: the smallest cut-back step; below it the step fails with a status
+     dt_min       dt / 1024: the smallest cut-back step; below it the step fails with a status;
+                  at least 1.01 dt / GF_FEM_DIS_MAX_SUBSTEPS (65536: a step ends, see _step)
      max_iter     300 modified NR iterations per contact pass
      rtol         1e-6 (float 10 sqrt(eps) = 3.45e-3): ||Psi||_inf <= rtol ||p||_inf (p = gravity
                   nodal forces). Float: the Newton floor in plastic flow is 5.8e-4 .. 1.1e-3 of
@@ -967,9 +968,12 @@ GFDEF gf_status gf_fem_discharge_create(const gf_fem_static *s,
 GFDEF void gf_fem_discharge_destroy(gf_fem_discharge *d);
 /* Advance the time by h > 0 (one backward-Euler step; on failure it is retried as halves, down
    to cfg.dt_min). A step never crosses t = 0 (the opening): h is shortened to land on it.
+   h > GF_FEM_DIS_MAX_SUBSTEPS dt_min is refused (GF_EINVAL, nothing done): the cut-back may
+   need h / dt_min sub-steps (64 dt at the default dt_min = dt / 1024).
    Returns GF_OK, or GF_ENOCONV / GF_ESINGULAR (why names the step, the equation or the
    residual) with the state of the last accepted step kept; never NaN/Inf. */
 GFDEF gf_status gf_fem_discharge_step(gf_fem_discharge *d, gf_real h);
+#define GF_FEM_DIS_MAX_SUBSTEPS GF_R(65536.0)
 /* Steps of cfg.dt until t_end, landing exactly on the opening t = 0 and on t_end: the step
    that lands is the remainder r if r <= (1 + GF_FEM_DIS_MIN_LAST) dt (so a remainder below
    GF_FEM_DIS_MIN_LAST dt is absorbed into the last full step, never taken as a sliver step of
@@ -4221,6 +4225,12 @@ GF__PRIVATE gf_status gf__fem_dis_config_resolve(const gf_fem_discharge_config *
                      "smooth_v, yield_tol must be positive (or 0 = default)");
         return GF_EINVAL;
     }
+    /* else the run's steps (up to (1 + GF_FEM_DIS_MIN_LAST) dt) would be refused */
+    if (!((GF_R(1.0) + GF_FEM_DIS_MIN_LAST) * c.dt <= GF_FEM_DIS_MAX_SUBSTEPS * c.dt_min)) {
+        gf__why(why, "discharge config: dt %g > %g dt_min (%g)", (double)c.dt,
+                (double)GF_FEM_DIS_MAX_SUBSTEPS, (double)c.dt_min);
+        return GF_EINVAL;
+    }
     if (c.friction != GF_FEM_FRICTION_EXACT && c.friction != GF_FEM_FRICTION_SMOOTH) {
         gf__why(why, "friction model %d unknown", c.friction);
         return GF_EINVAL;
@@ -5332,6 +5342,14 @@ GFDEF gf_status gf_fem_discharge_step(gf_fem_discharge *d, gf_real h) {
     if (!d || !d->mesh) return GF_EINVAL;
     if (!GF_ISFINITE(h) || !(h > GF_R(0.0))) {
         gf__why(d->why, "step h must be finite and > 0 (got %g)", (double)h);
+        return GF_EINVAL;
+    }
+    /* the cut-back can need h / dt_min sub-steps: bounded, so that a step ends (found by
+       fuzz_fem_discharge: h 3e38 overflowed A, cut back to a size that converged, then
+       ~1e38 sub-steps of it) */
+    if (!(h <= GF_FEM_DIS_MAX_SUBSTEPS * d->cfg.dt_min)) {
+        gf__why(d->why, "step h %g > %g dt_min (%g): too many possible sub-steps", (double)h,
+                (double)GF_FEM_DIS_MAX_SUBSTEPS, (double)d->cfg.dt_min);
         return GF_EINVAL;
     }
     if (gf_elastic_matrix(d->par.E, d->par.poisson, dmat) != GF_OK) {

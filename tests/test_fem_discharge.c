@@ -852,6 +852,19 @@ static void test_bad_input(void) {
     GFT_CHECK(gf_fem_discharge_create(&s, &dp, &dc, NULL, &d) == GF_OK, "create");
     GFT_CHECK(gf_fem_discharge_step(&d, 0) == GF_EINVAL, "h = 0");
     GFT_CHECK(gf_fem_discharge_step(&d, (gf_real)NAN) == GF_EINVAL, "h NaN");
+    /* more than GF_FEM_DIS_MAX_SUBSTEPS possible sub-steps of dt_min (fuzz_fem_discharge: h 3e38
+       ran ~1e38 sub-steps): refused, nothing done */
+    GFT_CHECK(gf_fem_discharge_step(&d, (gf_real)3e38) == GF_EINVAL && d.why[0], "h 3e38");
+    GFT_CHECK(gf_fem_discharge_step(&d, (gf_real)(65537.0 * (double)d.cfg.dt_min)) == GF_EINVAL,
+              "h just above the sub-step bound");
+    GFT_CHECK(d.steps == 0 && d.t == -dp.settle_time, "a refused step stepped");
+    {
+        gf_fem_discharge_config bad = dc;
+        bad.dt = (gf_real)1e-3;
+        bad.dt_min = (gf_real)1e-9; /* dt / dt_min 1e6 > 65536 / 1.01 */
+        GFT_CHECK(gf_fem_discharge_workspace_size(&s, &dp, &bad, &bytes, why) == GF_EINVAL,
+                  "dt_min below dt / 65536 accepted");
+    }
     GFT_CHECK(gf_fem_discharge_step(&d, 1e-3) == GF_OK, "a step: %s", d.why);
     /* run bounds (no hang): more than 1e9 steps of dt, and dt below the rounding of t_end */
     GFT_CHECK(gf_fem_discharge_run(&d, (gf_real)1e7) == GF_EINVAL && d.why[0], "1e10 steps");
