@@ -10,9 +10,10 @@
    the friction law), the order of backward Euler (first), or the physics the thesis reports
    (sec. 5.7: directions only); the MOC cross-check reports a ratio without a threshold.
 
-   gf-test-float (issue 8): tests/run.sh also runs this file with GRANFLOW_REAL_FLOAT (10 s CPU
-   measured). Every check runs in float at the solver's float defaults (rtol 10 sqrt(eps) =
-   3.45e-3 above the float Newton floor in flow, 5.8e-4 .. 1.1e-3 of the load; vabs 100 eps m/s),
+   gf-test-float (issue 8): tests/run.sh also runs this file with GRANFLOW_REAL_FLOAT (11.7 s
+   CPU measured, with the steady/ramp case that used to be skipped). Every check runs in float
+   at the solver's float defaults (rtol 10 sqrt(eps) = 3.45e-3 above the float Newton floor in
+   flow, 5.8e-4 .. 1.1e-3 of the load; vabs 100 eps m/s),
    except, stated where used: dt order at rtol = vtol 1e-5 (1e-10 is below float rounding), mesh
    refinement at rtol 1e-4 (the elastic problem reaches it; the default leaves 7.5e-5 m/s at
    rest), the closed outlet's full path at the default rtol (1e-12 is below float rounding), the
