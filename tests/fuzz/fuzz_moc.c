@@ -11,19 +11,13 @@
 #include "granflow_moc.h"
 #include "gf_fuzz.h"
 
-static void check_nodes(const gf_moc_node *nd, size_t n, const char *what) {
-    size_t k;
-    if (!nd) return;
-    for (k = 0; k < n; k++) gff_finite(&nd[k].x, 6, what);
-}
-
 static void check_moc(const gf_moc *moc, int ok) {
     if (ok) {
-        check_nodes(moc->wall, (size_t)moc->n_wall, "moc.wall");
-        check_nodes(moc->axis, (size_t)moc->n_axis, "moc.axis");
-        check_nodes(moc->mesh, moc->n_mesh, "moc.mesh");
-        check_nodes(moc->wall_richardson, (size_t)moc->n_wall, "moc.wall_richardson");
-        check_nodes(moc->axis_richardson, (size_t)moc->n_axis, "moc.axis_richardson");
+        gff_moc_nodes(moc->wall, (size_t)moc->n_wall, "moc.wall");
+        gff_moc_nodes(moc->axis, (size_t)moc->n_axis, "moc.axis");
+        gff_moc_nodes(moc->mesh, moc->n_mesh, "moc.mesh");
+        gff_moc_nodes(moc->wall_richardson, (size_t)moc->n_wall, "moc.wall_richardson");
+        gff_moc_nodes(moc->axis_richardson, (size_t)moc->n_axis, "moc.axis_richardson");
         gff_finite(&moc->psi_w, 1, "moc.psi_w");
         gff_finite(&moc->lambda, 1, "moc.lambda");
         gff_finite(&moc->r_bottom, 1, "moc.r_bottom");

@@ -16,25 +16,13 @@
 #include "granflow_moc.h"
 #include "gf_fuzz.h"
 
-static void check_nodes(const gf_moc_node *nd, size_t n, const char *what) {
-    size_t k;
-    if (!nd) return;
-    for (k = 0; k < n; k++) gff_finite(&nd[k].x, 6, what);
-}
-
-static void check_disc_nodes(const gf_moc_disc_node *nd, size_t n, const char *what) {
-    size_t k;
-    if (!nd) return;
-    for (k = 0; k < n; k++) gff_finite(&nd[k].x, 7, what);
-}
-
 static void check_disc(const gf_moc_disc *d, int ok) {
-    check_disc_nodes(d->disc, d->disc ? (size_t)d->n_disc : 0, "disc.disc");
-    check_disc_nodes(d->corner, d->corner ? (size_t)d->n_corners : 0, "disc.corner");
-    check_nodes(d->wall, d->wall ? (size_t)d->n_wall : 0, "disc.wall");
-    check_nodes(d->axis, d->axis ? (size_t)d->n_axis : 0, "disc.axis");
-    check_nodes(d->mesh, d->mesh ? d->n_mesh : 0, "disc.mesh");
-    check_nodes(d->strip_nodes, d->strip_nodes ? d->n_strip_nodes : 0, "disc.strip_nodes");
+    gff_disc_nodes(d->disc, d->disc ? (size_t)d->n_disc : 0, "disc.disc");
+    gff_disc_nodes(d->corner, d->corner ? (size_t)d->n_corners : 0, "disc.corner");
+    gff_moc_nodes(d->wall, d->wall ? (size_t)d->n_wall : 0, "disc.wall");
+    gff_moc_nodes(d->axis, d->axis ? (size_t)d->n_axis : 0, "disc.axis");
+    gff_moc_nodes(d->mesh, d->mesh ? d->n_mesh : 0, "disc.mesh");
+    gff_moc_nodes(d->strip_nodes, d->strip_nodes ? d->n_strip_nodes : 0, "disc.strip_nodes");
     if (ok) {
         int n1 = d->n + 1;
         if (d->top_x) gff_finite(d->top_x, (size_t)n1, "disc.top_x");

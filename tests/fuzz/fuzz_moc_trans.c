@@ -21,29 +21,17 @@
 #include "granflow_moc.h"
 #include "gf_fuzz.h"
 
-static void check_nodes(const gf_moc_node *nd, size_t n, const char *what) {
-    size_t k;
-    if (!nd) return;
-    for (k = 0; k < n; k++) gff_finite(&nd[k].x, 6, what);
-}
-
-static void check_disc_nodes(const gf_moc_disc_node *nd, size_t n, const char *what) {
-    size_t k;
-    if (!nd) return;
-    for (k = 0; k < n; k++) gff_finite(&nd[k].x, 7, what);
-}
-
 static void check_trans(const gf_moc_trans *t, int ok) {
-    if (t->plane && (t->n_cauchy > 0 || ok)) check_disc_nodes(t->plane, (size_t)t->n + 1, "trans.plane");
-    check_nodes(t->cauchy, t->n_cauchy, "trans.cauchy");
-    if (t->n_cauchy > 0) check_nodes(t->axis, (size_t)t->n_axis, "trans.axis");
+    if (t->plane && (t->n_cauchy > 0 || ok)) gff_disc_nodes(t->plane, (size_t)t->n + 1, "trans.plane");
+    gff_moc_nodes(t->cauchy, t->n_cauchy, "trans.cauchy");
+    if (t->n_cauchy > 0) gff_moc_nodes(t->axis, (size_t)t->n_axis, "trans.axis");
     if (t->have_track) {
         const gf_moc_disc *d = &t->track;
-        check_disc_nodes(d->disc, (size_t)d->n_disc, "trans.track.disc");
-        check_disc_nodes(d->corner, (size_t)d->n_corners, "trans.track.corner");
-        check_nodes(d->wall, (size_t)d->n_wall, "trans.track.wall");
-        check_nodes(d->axis, (size_t)d->n_axis, "trans.track.axis");
-        check_nodes(d->strip_nodes, d->n_strip_nodes, "trans.track.strip_nodes");
+        gff_disc_nodes(d->disc, (size_t)d->n_disc, "trans.track.disc");
+        gff_disc_nodes(d->corner, (size_t)d->n_corners, "trans.track.corner");
+        gff_moc_nodes(d->wall, (size_t)d->n_wall, "trans.track.wall");
+        gff_moc_nodes(d->axis, (size_t)d->n_axis, "trans.track.axis");
+        gff_moc_nodes(d->strip_nodes, d->n_strip_nodes, "trans.track.strip_nodes");
         if (ok) {
             gff_finite(&d->max_rel_traction, 1, "trans.track.max_rel_traction");
             gff_finite(&d->max_yield, 1, "trans.track.max_yield");
@@ -51,8 +39,8 @@ static void check_trans(const gf_moc_trans *t, int ok) {
         gff_why(d->why, "gf_moc_trans (track)");
     }
     if (t->have_below) {
-        check_nodes(t->below.wall, (size_t)t->below.n_wall, "trans.below.wall");
-        check_nodes(t->below.axis, (size_t)t->below.n_axis, "trans.below.axis");
+        gff_moc_nodes(t->below.wall, (size_t)t->below.n_wall, "trans.below.wall");
+        gff_moc_nodes(t->below.axis, (size_t)t->below.n_axis, "trans.below.axis");
         gff_why(t->below.why, "gf_moc_trans (below)");
     }
     if (ok) {

@@ -186,4 +186,22 @@ int main(int argc, char **argv) {
     return 0;
 }
 #endif
+
+#ifdef GRANFLOW_MOC_H
+/* Every node of an MOC node array (x, y, p, psi and the velocity pair) finite; a NULL array
+   (nothing computed) passes. Shared by fuzz_moc, fuzz_moc_disc and fuzz_moc_trans. */
+GFF_FN void gff_moc_nodes(const gf_moc_node *nd, size_t n, const char *what) {
+    size_t k;
+    if (!nd) return;
+    for (k = 0; k < n; k++) gff_finite(&nd[k].x, 6, what);
+}
+
+/* Every discontinuity node (position, eta and both sides' p, psi) finite; NULL passes. */
+GFF_FN void gff_disc_nodes(const gf_moc_disc_node *nd, size_t n, const char *what) {
+    size_t k;
+    if (!nd) return;
+    for (k = 0; k < n; k++) gff_finite(&nd[k].x, 7, what);
+}
+#endif
+
 #endif
