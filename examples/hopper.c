@@ -538,6 +538,17 @@ fail:
     return -1;
 }
 
+/* The hopper and the mesh size from the command line (degrees -> radians), shared by the
+   plain, switch and transition scenes. */
+static void scene_physics(gf_moc_scene *s, const options *o) {
+    s->theta_w = (gf_real)rad(o->theta_w);
+    s->phi = (gf_real)rad(o->phi);
+    s->phi_w = (gf_real)rad(o->phi_w);
+    s->r_top = (gf_real)o->r_top;
+    s->r_out = (gf_real)o->r_out;
+    s->n = o->n;
+}
+
 /* ---- scene with a stress discontinuity (issue 4; granflow_moc.h DISCONTINUITIES) ----------
    --switch DEG: the top beta-line carries psi_bar_RSF + psi_A (1 - theta/theta_w), psi_A = DEG;
    the tracker follows the discontinuity from A through its reflections down to r_out. Prints
@@ -558,12 +569,7 @@ static int run_switch(const options *o) {
     gf_status st;
     double t0, t1;
     int i, rc = 0;
-    ds.base.theta_w = (gf_real)rad(o->theta_w);
-    ds.base.phi = (gf_real)rad(o->phi);
-    ds.base.phi_w = (gf_real)rad(o->phi_w);
-    ds.base.r_top = (gf_real)o->r_top;
-    ds.base.r_out = (gf_real)o->r_out;
-    ds.base.n = o->n;
+    scene_physics(&ds.base, o);
     ds.psi_a = (gf_real)rad(o->switch_deg);
     ds.outputs = GF_MOC_DISC_OUT_MESH | (o->out ? GF_MOC_DISC_OUT_VELOCITY : 0);
     t0 = gfio_seconds();
@@ -807,12 +813,7 @@ static int run_transition(const options *o) {
     gf_status st;
     double t0, t1;
     int i, rc = 0, pass, n_wall, n_axis;
-    ts.base.theta_w = (gf_real)rad(o->theta_w);
-    ts.base.phi = (gf_real)rad(o->phi);
-    ts.base.phi_w = (gf_real)rad(o->phi_w);
-    ts.base.r_top = (gf_real)o->r_top;
-    ts.base.r_out = (gf_real)o->r_out;
-    ts.base.n = o->n;
+    scene_physics(&ts.base, o);
     ts.x_t = (gf_real)o->r_top;
     ts.phi_wb = ts.base.phi_w;
     ts.k_janssen = (gf_real)((1 - sin(rad(o->phi))) / (1 + sin(rad(o->phi))));
@@ -1003,12 +1004,7 @@ int main(int argc, char **argv) {
     if (rc < 0) return 2;
     if (o.transition) return run_transition(&o);
     if (o.have_switch) return run_switch(&o);
-    sc.theta_w = (gf_real)rad(o.theta_w);
-    sc.phi = (gf_real)rad(o.phi);
-    sc.phi_w = (gf_real)rad(o.phi_w);
-    sc.r_top = (gf_real)o.r_top;
-    sc.r_out = (gf_real)o.r_out;
-    sc.n = o.n;
+    scene_physics(&sc, &o);
     sc.start = o.start;
     sc.solver = o.solver;
     sc.velocity_scheme = o.scheme;
