@@ -82,7 +82,8 @@
    -----------------------------------------------------------------------------
      (2.1)-(2.5)   gf_stress_from_pqpsi, gf_stress_to_pqpsi, gf_stress_principal
      (2.7)         gf_mc_yield, gf_mc_yield_checked, gf_mc_gradient (cohesionless, c = 0),
-                   gf_mc_return (drift correction at fixed p, psi)
+                   gf_mc_return (drift correction at fixed p, psi), gf_mc_return_dilatant
+                   (backward-Euler return of the coaxial flow with dilatancy (3.10) on d^p)
      (2.12)        gf_stress_spin            (w_xy = (vx,y - vy,x)/2)
      (2.18),(2.19) gf_ds_velocity_residuals at nu = 0 (Spencer; the same code path)
      (2.23)-(2.25) gf_wall_traction          (tau = sigma_n tan phi_w at a fully rough wall)
@@ -280,6 +281,22 @@ GFDEF gf_status gf_mc_gradient(const gf_real s[3], gf_real phi, gf_real a[3]);
    GF_OK when s was corrected, GF_EINVAL for NaN/Inf or a bad phi, GF_ENONFINITE when the
    corrected state overflows (|s| near the largest gf_real) (s untouched in both). */
 GFDEF gf_status gf_mc_return(gf_real s[3], gf_real phi);
+
+/* Backward-Euler return of the COAXIAL plastic-potential flow with dilatancy nu (the plastic
+   flow rule of sec. 2.2 with the dilatancy relation (3.10) applied to d^p, no double-shearing
+   rotation term): a trial state s outside the cone (f > 0) becomes s - dgamma D m with the
+   plastic strain direction m = (C + t, -C + t, 2S) (engineering shear), t = sin nu/cos(phi-nu)
+   (tr d^p = t (d^p_1 - d^p_2)), at the trial's psi, and dgamma = f / (4 (G + K t sin phi)),
+   which makes f = 0 exactly: D m = 2 (K t + G C, K t - G C, G S) keeps psi and moves p up by
+   2 K t dgamma and q down by 2 G dgamma (closed form, no iteration). Its rate limit is the
+   non-associated tangent D - D m a^T D / (a^T D m) = gf_ds_tangent's H with the rotation
+   stiffness Gn replaced by G (tests/test_return_dilatant.c); at nu = 0 it is gf_mc_return
+   (fixed p and psi). Where the return passes the apex (q < 0 after it) s becomes the
+   stress-free apex (0, 0, 0) and *at_apex = 1 (NULL allowed). A state on or inside the cone
+   (f <= 0) is left as it is. GF_EINVAL for NaN/Inf in s or a bad phi, nu (outside [0, phi]),
+   E or poisson; GF_ENONFINITE when the result overflows (s untouched in both). */
+GFDEF gf_status gf_mc_return_dilatant(gf_real s[3], gf_real E, gf_real poisson, gf_real phi,
+                                      gf_real nu, int *at_apex);
 GFDEF gf_status gf_mc_return_ex(gf_real s[3], gf_real phi, int *at_apex);
 
 /* Wall condition of a wedge hopper (2.25)-(2.27): psi_bar_w, the angle from the radial direction
@@ -902,6 +919,37 @@ GFDEF gf_status gf_mc_return_ex(gf_real s[3], gf_real phi, int *at_apex) {
 }
 
 GFDEF gf_status gf_mc_return(gf_real s[3], gf_real phi) { return gf_mc_return_ex(s, phi, NULL); }
+
+GFDEF gf_status gf_mc_return_dilatant(gf_real s[3], gf_real E, gf_real poisson, gf_real phi,
+                                      gf_real nu, int *at_apex) {
+    gf_real p, q, C, S, K, G, sp, t, f, dg, pn, qn, r[3];
+    if (at_apex) *at_apex = 0;
+    if (!s || !gf__finite3(s) || !gf__phi_ok(phi) || !gf__nu_ok(phi, nu) ||
+        !gf__elastic_ok(E, poisson))
+        return GF_EINVAL;
+    gf__pq_cs(s, &p, &q, &C, &S);
+    gf__moduli(E, poisson, &K, &G);
+    sp = GF_SIN(phi);
+    t = GF_SIN(nu) / GF_COS(phi - nu); /* (3.10) on d^p */
+    f = q - p * sp;                    /* half of (2.7) */
+    if (!(f > GF_R(0.0))) return GF_OK; /* on or inside the cone */
+    dg = f / (G + K * t * sp); /* = 2 dgamma (manual): q - G dg = (p + K t dg) sin phi */
+    qn = q - G * dg;
+    pn = p + K * t * dg;
+    if (!(qn > GF_R(0.0)) || !(pn > GF_R(0.0))) { /* past the apex: stress free */
+        s[0] = s[1] = s[2] = GF_R(0.0);
+        if (at_apex) *at_apex = 1;
+        return GF_OK;
+    }
+    r[0] = -pn + qn * C; /* (2.1)-(2.3) at the trial's psi */
+    r[1] = -pn - qn * C;
+    r[2] = qn * S;
+    if (!gf__finite3(r)) return GF_ENONFINITE;
+    s[0] = r[0];
+    s[1] = r[1];
+    s[2] = r[2];
+    return GF_OK;
+}
 
 /* ---- wall conditions (2.25)-(2.27), (4.36) ---- */
 GFDEF gf_status gf_wall_psi_bar(gf_real phi, gf_real phi_w, int passive, gf_real *psi_bar_w) {

@@ -821,7 +821,17 @@ typedef struct gf_fem_discharge_params {
     gf_real ramp_time;   /* s >= 0: the outlet forces fall linearly to zero over it (0: at once) */
     gf_real settle_time; /* s >= 0: closed-outlet dynamic steps before the opening at t = 0 */
     int keep_closed;     /* nonzero: the outlet never opens (the dynamic state must stay static) */
+    int flow_rule;       /* GF_FEM_FLOW_DOUBLE_SHEARING (0, the thesis) or GF_FEM_FLOW_COAXIAL */
 } gf_fem_discharge_params;
+
+/* Plastic flow rule of the discharge (see "Flow rule" in the DISCHARGE manual):
+   DOUBLE_SHEARING  the thesis: sigma_ring = H d with gf_ds_tangent's H (non-coaxial rotation
+                    stiffness Gn), loading decision frozen per step (default)
+   COAXIAL          the same dilatant Mohr-Coulomb flow without the non-coaxial rotation term
+                    (plastic-potential theory, sec. 2.2), integrated by the implicit return
+                    gf_mc_return_dilatant: continuous in d, first order in dt (measured) */
+#define GF_FEM_FLOW_DOUBLE_SHEARING 0
+#define GF_FEM_FLOW_COAXIAL 1
 
 /* Table 5.2 viscosity 1000 Pa s, ramp 0.2 s, settle 0.1 s, outlet opening. */
 GFDEF gf_fem_discharge_params gf_fem_discharge_params_defaults(void);
@@ -4160,6 +4170,7 @@ GFDEF gf_fem_discharge_params gf_fem_discharge_params_defaults(void) {
     p.ramp_time = GF_R(0.2);
     p.settle_time = GF_R(0.1);
     p.keep_closed = 0;
+    p.flow_rule = GF_FEM_FLOW_DOUBLE_SHEARING;
     return p;
 }
 
@@ -4178,6 +4189,10 @@ GF__PRIVATE gf_status gf__fem_dis_params_check(const gf_fem_discharge_params *p,
     }
     if (!GF_ISFINITE(p->settle_time) || p->settle_time < GF_R(0.0)) {
         gf__why(why, "settle_time must be finite and >= 0 (got %g)", (double)p->settle_time);
+        return GF_EINVAL;
+    }
+    if (p->flow_rule != GF_FEM_FLOW_DOUBLE_SHEARING && p->flow_rule != GF_FEM_FLOW_COAXIAL) {
+        gf__why(why, "flow_rule %d unknown (0 double shearing, 1 coaxial)", p->flow_rule);
         return GF_EINVAL;
     }
     return GF_OK;
@@ -4454,6 +4469,17 @@ GF__PRIVATE void gf__fem_dis_flags(gf_fem_discharge *d) {
     const gf_fem_static_params *p = &d->par;
     int g, ng = 9 * d->mesh->nelems, all = (d->cfg.noskip & GF_FEM_NOSKIP_PLASTIC) != 0;
     d->plastic_points = 0;
+    if (d->dpar.flow_rule == GF_FEM_FLOW_COAXIAL) { /* no tangent: the return decides */
+        for (g = 0; g < ng; g++) {
+            const gf_real *sg = d->sigma_s + 3 * g;
+            gf_real pm = -GF_R(0.5) * (sg[0] + sg[1]);
+            int on = !p->elastic && pm > GF_R(0.0) &&
+                     !(gf_mc_yield(sg, p->phi) < -d->cfg.yield_tol * GF_R(2.0) * pm);
+            d->plastic[g] = (unsigned char)on; /* on the cone after the step */
+            d->plastic_points += on;
+        }
+        return;
+    }
     for (g = 0; g < ng; g++) {
         int pl = 0;
         if (!p->elastic)
@@ -4725,6 +4751,7 @@ GF__PRIVATE int gf__fem_dis_element(gf_fem_discharge *d, int e, gf_real h, const
     const int *en = m->elem + 4 * e;
     gf_real ve[8], v0[8], fe[8], mu = d->dpar.viscosity, rho = p->rho;
     int a, gp, c, returns = 0, conv = moving && d->cfg.convective >= 0, bbar = d->cfg.bbar >= 0;
+    int coax = d->dpar.flow_rule == GF_FEM_FLOW_COAXIAL;
     gf_real dvbar = GF_R(0.0);
     for (a = 0; a < 4; a++) {
         ve[2 * a] = d->v[2 * en[a]];
@@ -4749,7 +4776,7 @@ GF__PRIVATE int gf__fem_dis_element(gf_fem_discharge *d, int e, gf_real h, const
         gf_real *sn = d->sig_s_it_ + 3 * gi, *st = d->sig_it_ + 3 * gi, *dd = d->d_it_ + 3 * gi;
         gf_real vx = 0, vy = 0, ax = 0, ay = 0, uxx = 0, uxy = 0, uyx = 0, uyy = 0, wxy, inc[3],
                 sw[3], cv[3] = {GF_R(0.0), GF_R(0.0), GF_R(0.0)}, f, pm;
-        const gf_real *hh = d->plastic[gi] ? d->hmat_ + 9 * gi : dmat;
+        const gf_real *hh = d->plastic[gi] && !coax ? d->hmat_ + 9 * gi : dmat;
         gf_real djw = g[12];
         for (a = 0; a < 4; a++) {
             vx += nn[a] * ve[2 * a];
@@ -4785,10 +4812,20 @@ GF__PRIVATE int gf__fem_dis_element(gf_fem_discharge *d, int e, gf_real h, const
         if (!p->elastic) {
             pm = -GF_R(0.5) * (sn[0] + sn[1]);
             f = gf_mc_yield(sn, p->phi);
-            /* plastic points stay on the cone; elastic ones are returned only if they leave it */
-            if (pm <= GF_R(0.0) ? (sn[0] != GF_R(0.0) || sn[1] != GF_R(0.0) || sn[2] != GF_R(0.0))
-                                : (d->plastic[gi] ? GF_FABS(f) > d->cfg.yield_tol * GF_R(2.0) * pm
-                                                  : f > d->cfg.yield_tol * GF_R(2.0) * pm)) {
+            if (coax) { /* elastic trial sn, implicit return where it leaves the cone */
+                if (pm <= GF_R(0.0) ? (sn[0] != GF_R(0.0) || sn[1] != GF_R(0.0) || sn[2] != GF_R(0.0))
+                                    : f > d->cfg.yield_tol * GF_R(2.0) * pm) {
+                    if (gf_mc_return_dilatant(sn, p->E, p->poisson, p->phi, p->dilatancy, NULL) !=
+                        GF_OK)
+                        for (c = 0; c < 3; c++) sn[c] = GF_R(1e30); /* shows as a bad residual */
+                    returns++;
+                }
+            } else if (pm <= GF_R(0.0)
+                           ? (sn[0] != GF_R(0.0) || sn[1] != GF_R(0.0) || sn[2] != GF_R(0.0))
+                           : (d->plastic[gi] ? GF_FABS(f) > d->cfg.yield_tol * GF_R(2.0) * pm
+                                             : f > d->cfg.yield_tol * GF_R(2.0) * pm)) {
+                /* plastic points stay on the cone; elastic ones are returned only if they
+                   leave it */
                 if (gf_mc_return(sn, p->phi) != GF_OK)
                     for (c = 0; c < 3; c++) sn[c] = GF_R(1e30); /* shows as a bad residual */
                 returns++;
