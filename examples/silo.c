@@ -8,8 +8,9 @@
    (double shearing, sec. 3.3) filling by load steps and modified Newton-Raphson.
    Prints a CSV header and one data line (elements, dofs, iterations, plastic points, the largest
    wall pressure, seconds, ...); with --out DIR writes wall.csv, fields.vtk, wall_pressure.svg.
-   build/silo --discharge [options] [--dt S --t-end S --ramp S --probe-every K] [--out DIR]: the
-   dynamic discharge (issue 7, examples/silo_discharge.h): one CSV line, wall_t.csv, probes.csv.
+   build/silo --discharge [options] [--dt S --t-end S --ramp S --probe-every K]
+   [--flow-rule double-shearing|coaxial] [--out DIR]: the dynamic discharge (issue 7,
+   examples/silo_discharge.h): one CSV line, wall_t.csv, probes.csv.
 
    Compile: cc -O2 -I. examples/silo.c -o build/silo -lm */
 #define GRANFLOW_IMPLEMENTATION
@@ -314,7 +315,12 @@ int main(int argc, char **argv) {
     if (o.dis.on) { /* issue 7: examples/silo_discharge.h */
         silo_dis_result dr;
         int rc = silo_dis_run(&o.geo, &o.par, &o.cfg, &o.dis, o.out != NULL, o.out, &dr);
-        if (rc == 0 && o.out && silo_dis_svgs(o.out, &dr, "build/silo --discharge")) rc = 1;
+        if (rc == 0 && o.out &&
+            silo_dis_svgs(o.out, &dr,
+                          o.dis.par.flow_rule == GF_FEM_FLOW_COAXIAL
+                              ? "build/silo --discharge --flow-rule coaxial"
+                              : "build/silo --discharge"))
+            rc = 1;
         if (rc == 0) {
             silo_dis_header(stdout);
             silo_dis_line(stdout, &dr);

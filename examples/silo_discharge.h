@@ -39,6 +39,9 @@ GFIO_FN void silo_dis_usage(FILE *f) {
             "  --friction M           exact (Coulomb stick/slip/open, default) | smooth\n"
             "                         (sign(v_t) ~ v_t/sqrt(v_t^2 + eps^2), eps = --smooth-v)\n"
             "  --smooth-v V           regularisation velocity m/s, > 0 (default 1e-3)\n"
+            "  --flow-rule R          double-shearing (the thesis, sigma_ring = H d with the\n"
+            "                         non-coaxial rotation term, default) | coaxial (the same\n"
+            "                         dilatant Mohr-Coulomb flow without it, implicit return)\n"
             "  --probe-every K        a probes.csv row every K steps, >= 1 (default 1)\n"
             "  --snapshots N          wall profiles and VTK snapshots after the opening (10)\n"
             "  --no-vtk               no VTK snapshots with --out\n"
@@ -53,8 +56,9 @@ GFIO_FN void silo_dis_usage(FILE *f) {
             "  sigma_n_outlet_Pa,sigma_n_transition_static_Pa,sigma_n_outlet_static_Pa,\n"
             "  plastic_points,residual,unsettled_steps,sigma_n_transition_max_Pa,\n"
             "  transition_max_over_static,outlet_axis_speed_m_s,outlet_other_max_speed_m_s,\n"
-            "  min_axis_over_max_outlet_speed (outlet speeds: means over the last 10%%, the\n"
-            "  largest over the outlet nodes off the axis; the ratio: smallest per step)\n"
+            "  min_axis_over_max_outlet_speed,flow_rule (outlet speeds: means over the last\n"
+            "  10%%, the largest over the outlet nodes off the axis; the ratio: smallest per\n"
+            "  step; flow_rule: double_shearing | coaxial)\n"
             "  flows are over the half mesh (the symmetric silo discharges twice), means over the\n"
             "  last 10%% of the steps (the plastic flow is noisy step to step); the probes are the\n"
             "  hopper wall just below the transition (mean over the top 10%% of the hopper wall\n"
@@ -70,6 +74,7 @@ GFIO_FN void silo_dis_usage(FILE *f) {
 /* 1 = consumed, 0 = not a discharge flag, -1 = error (message printed). */
 GFIO_FN int silo_dis_parse(int argc, char **argv, int *i, silo_dis_opts *o) {
     static const char *const models[] = {"exact", "smooth", NULL};
+    static const char *const rules[] = {"double-shearing", "coaxial", NULL};
     double v;
     int r, k;
     const char *a = argv[*i];
@@ -103,6 +108,11 @@ GFIO_FN int silo_dis_parse(int argc, char **argv, int *i, silo_dis_opts *o) {
         o->cfg.friction = k ? GF_FEM_FRICTION_SMOOTH : GF_FEM_FRICTION_EXACT;
         return 1;
     }
+    if ((r = gfio_arg_choice(argc, argv, i, "--flow-rule", rules, &k)) != 0) {
+        if (r < 0) return -1;
+        o->par.flow_rule = k ? GF_FEM_FLOW_COAXIAL : GF_FEM_FLOW_DOUBLE_SHEARING;
+        return 1;
+    }
     return 0;
 }
 
@@ -116,6 +126,7 @@ GFIO_FN void silo_dis_geometry(gf_fem_silo_geometry *g) {
 }
 
 typedef struct silo_dis_result {
+    int flow_rule; /* GF_FEM_FLOW_* of the run */
     int elements, dofs, nwall, steps, iterations, factorizations, cutbacks, passes, plastic;
     int unsettled;
     double max_sigma_n, outlet_flow, top_flow, p_tr, p_out, p_tr0, p_out0, residual, seconds;
@@ -138,6 +149,11 @@ GFIO_FN void silo_dis_free(silo_dis_result *r) {
     free(r->wall_y);
     free(r->wall_tag);
     memset(r, 0, sizeof *r);
+}
+
+/* The flow_rule column value (the --flow-rule spelling with '_'). */
+GFIO_FN const char *silo_dis_rule_name(int rule) {
+    return rule == GF_FEM_FLOW_COAXIAL ? "coaxial" : "double_shearing";
 }
 
 static const char *silo_dis_state(int s) {
@@ -248,6 +264,7 @@ GFIO_FN int silo_dis_run(const gf_fem_silo_geometry *geo_in, const gf_fem_static
         gf_fem_mesh_destroy(&m);
         return 1;
     }
+    r->flow_rule = o->par.flow_rule;
     r->elements = m.nelems;
     r->dofs = d.ndof;
     r->nwall = d.nwall;
@@ -383,7 +400,7 @@ GFIO_FN void silo_dis_header(FILE *f) {
                "sigma_n_outlet_Pa,sigma_n_transition_static_Pa,sigma_n_outlet_static_Pa,"
                "plastic_points,residual,unsettled_steps,sigma_n_transition_max_Pa,"
                "transition_max_over_static,outlet_axis_speed_m_s,outlet_other_max_speed_m_s,"
-               "min_axis_over_max_outlet_speed\n");
+               "min_axis_over_max_outlet_speed,flow_rule\n");
 }
 
 GFIO_FN void silo_dis_line(FILE *f, const silo_dis_result *r) {
@@ -405,6 +422,7 @@ GFIO_FN void silo_dis_line(FILE *f, const silo_dis_result *r) {
     gfio_csv_num(f, r->v_axis);
     gfio_csv_num(f, r->v_other);
     gfio_csv_num(f, r->axis_ratio_min);
+    gfio_csv_str(f, silo_dis_rule_name(r->flow_rule));
     fputc('\n', f);
 }
 

@@ -58,11 +58,11 @@ else
 fi
 $EXE --help > $B/help.out 2>&1
 miss=""
-for f in --discharge --dt --t-end --ramp --settle --viscosity --friction --smooth-v --probe-every --snapshots --no-vtk; do
+for f in --discharge --dt --t-end --ramp --settle --viscosity --friction --smooth-v --flow-rule --probe-every --snapshots --no-vtk; do
   grep -q -- "$f" $B/help.out || miss="$miss $f"
 done
 [ -z "$miss" ] && ok "--help documents the discharge flags" || nok "--help misses:$miss"
-for args in "--dt 0" "--dt 2" "--t-end 0" "--ramp -1" "--friction foo" "--probe-every 0" "--viscosity nan" "--dt"; do
+for args in "--dt 0" "--dt 2" "--t-end 0" "--ramp -1" "--friction foo" "--probe-every 0" "--viscosity nan" "--dt" "--flow-rule bogus" "--flow-rule"; do
   # shellcheck disable=SC2086
   $EXE --discharge $args > $B/bad.out 2> $B/bad.err; rc=$?
   if [ $rc -ne 0 ] && [ ! -s $B/bad.out ] && [ -s $B/bad.err ]; then ok "rejects '$args'"; else nok "'$args': exit $rc"; fi
@@ -72,4 +72,26 @@ done
 $EXE $SCENE --friction smooth > $B/smooth.out 2>&1 && [ "$(wc -l < $B/smooth.out)" -eq 2 ] && ok "--friction smooth runs" || nok "--friction smooth"
 # shellcheck disable=SC2086
 $EXE $SCENE --mu-w 0 > $B/mu0.out 2>&1 && [ "$(wc -l < $B/mu0.out)" -eq 2 ] && ok "--mu-w 0 runs" || nok "--mu-w 0"
+# --flow-rule coaxial (GF_FEM_FLOW_COAXIAL: the dilatant flow without the non-coaxial rotation
+# term, implicit return) on the coarse scene: exit 0, one data line, a finite positive outlet
+# flow, flow_rule column "coaxial" (the default run above says "double_shearing"). ~1 CPU s.
+# shellcheck disable=SC2086
+if $EXE $SCENE --flow-rule coaxial > $B/coax.out 2> $B/coax.err; then
+  q=$(sed -n 2p $B/coax.out | cut -d, -f6)
+  hdr=$(head -n 1 $B/coax.out)
+  col=$(echo "$hdr" | tr ',' '\n' | grep -nx flow_rule | cut -d: -f1)
+  fr=$(sed -n 2p $B/coax.out | cut -d, -f"${col:-999}")
+  fr0=$(sed -n 2p $B/run.out | cut -d, -f"${col:-999}")
+  # q - q == 0 only for a finite number (awk reads nan/inf as such or as 0, which fails q > 0)
+  if [ "$(wc -l < $B/coax.out)" -eq 2 ] && awk -v q="$q" 'BEGIN { exit !(q > 0 && q - q == 0 && q < 1e30) }'; then
+    ok "--flow-rule coaxial runs, outlet flow $q m^2/s"
+  else
+    nok "--flow-rule coaxial: outlet flow '$q', $(wc -l < $B/coax.out) lines"
+  fi
+  [ "$fr" = coaxial ] && [ "$fr0" = double_shearing ] && ok "flow_rule column (coaxial / default double_shearing)" || nok "flow_rule column '$fr' / default '$fr0'"
+else
+  nok "--flow-rule coaxial exits non-zero"; cat $B/coax.err
+fi
+$EXE --discharge --flow-rule bogus > $B/bad.out 2> $B/bad.err; rc=$?
+[ $rc -eq 2 ] && grep -q -- "--flow-rule" $B/bad.err && ok "--flow-rule bogus: exit 2, '$(head -n 1 $B/bad.err)'" || nok "--flow-rule bogus: exit $rc, stderr '$(head -n 1 $B/bad.err)'"
 exit 0
