@@ -2,7 +2,7 @@
    and 0.4 (Figs 5.9-5.13), the wall-pressure evolution of the three side by side and the probe
    histories (hopper wall below the transition, near the outlet) overlaid.
 
-   build/silo_study [--full] [--nx N --t-end S --dt S ...] [--out DIR]
+   build/silo_study [--full] [--nx N --t-end S --dt S --flow-rule R ...] [--out DIR]
 
    Default (no flags, for `make demo`, a few seconds): a coarse scene, the DESIGN sec. 6
    prototype silo (b = 1 m, 6 m bin, 30 deg hopper, outlet half-width 0.25 m) with 4 elements
@@ -27,6 +27,8 @@ static void usage(FILE *f) {
             "  --t-end S       discharge time after the opening s (> 0)\n"
             "  --dt S          time step s, (0, 1] (default 1e-3)\n"
             "  --ramp S        outlet force ramp s (default 0.2)\n"
+            "  --flow-rule R   double-shearing (the thesis, default) | coaxial (see\n"
+            "                  build/silo --help)\n"
             "  --out DIR       study.csv, probes_mu_*.csv, study_wall_pressure.svg,\n"
             "                  study_probes.svg\n"
             "  --help          this text\n"
@@ -39,6 +41,7 @@ static void usage(FILE *f) {
 
 int main(int argc, char **argv) {
     static const double mus[3] = {0.1, 0.25, 0.4};
+    static const char *const rules[] = {"double-shearing", "coaxial", NULL};
     gf_fem_silo_geometry geo = gf_fem_silo_geometry_defaults();
     gf_fem_static_params par = gf_fem_static_params_defaults();
     gf_fem_static_config scfg;
@@ -47,7 +50,7 @@ int main(int argc, char **argv) {
     const silo_dis_result *rp[3];
     const char *labels[3] = {"mu_w = 0.1", "mu_w = 0.25", "mu_w = 0.4"};
     const char *out = NULL;
-    int i, r, k, full = 0, nx = 0;
+    int i, r, k, full = 0, nx = 0, rule = 0;
     double t_end = 0, v, dt = 1e-3, ramp = 0.2;
     FILE *f;
     for (i = 1; i < argc; i++) {
@@ -78,6 +81,10 @@ int main(int argc, char **argv) {
             ramp = v;
             continue;
         }
+        if ((r = gfio_arg_choice(argc, argv, &i, "--flow-rule", rules, &rule)) != 0) {
+            if (r < 0) return 2;
+            continue;
+        }
         if ((r = gfio_arg_string(argc, argv, &i, "--out", &out)) != 0) {
             if (r < 0) return 2;
             continue;
@@ -100,6 +107,7 @@ int main(int argc, char **argv) {
     o.t_end = t_end > 0 ? t_end : full ? 2.0 : 0.5;
     o.cfg.dt = (gf_real)dt;
     o.par.ramp_time = (gf_real)ramp;
+    o.par.flow_rule = rule ? GF_FEM_FLOW_COAXIAL : GF_FEM_FLOW_DOUBLE_SHEARING;
     o.snapshots = 8;
     o.no_vtk = 1;
     o.probe_every = 1;
