@@ -695,6 +695,31 @@ GFDEF gf_status gf_fem_static_section_centroids(const gf_fem_static *s, int j, g
      residual linear in a apart from the return to the cone; first order like backward Euler.
    - The loading/unloading decision (H or D) is frozen for a step (DESIGN sec. 6: re-testing
      it every iterate makes the residual jump and modified NR stall).
+   - Flow rule (params.flow_rule). DOUBLE_SHEARING (default, the thesis): sigma_ring = H d with
+     gf_ds_tangent's H where the step-start loading test says loading, D d elsewhere, then the
+     drift correction gf_mc_return. COAXIAL: the elastic trial sigma^n + dt (D d - tau) and,
+     where it leaves the cone, the implicit return gf_mc_return_dilatant along the dilatant
+     flow direction (3.10): the same H without the non-coaxial rotation term (its rate limit is
+     H - (Gn - G) b b^T, tests/test_return_dilatant.c), i.e. the plastic-potential theory of
+     sec. 2.2 with dilatancy nu. It needs no loading test and no tangent, is continuous in d,
+     and is the rule under which the plastic flow converges in dt (MEASURED). Why the default
+     does not: the double-shearing rotation stiffness Gn (negative in every realistic state,
+     gf_ds_tangent WARNINGS) switches on and off with the loading decision, and it jumps there
+     (H d != D d at neutral loading unless Gn = G). Variants measured on the scene of MEASURED
+     (t = 0.3 s, dt 2e-3 .. 2.5e-4; transition probe, Pa):
+       double shearing, this code (default or rtol = vtol 1e-12)  118087 107395 127329 104328
+       the same with Gn := G in H (still frozen H/D switching)     194826 201253 205519 209569
+                                                                   (outflow -6% per halving)
+       coaxial return (this rule)                                  204340 210080 212843 214109
+       coaxial return + the rotation term implicit in d^(n+1)      modified NR fails at 0.114 s
+       ... + the rotation term from d^n (explicit)                 184483 180022 162590 133916
+       ... + implicit rotation at points plastic at the step start 151635 127077 116682 115046
+                                                                   (98700, 111979 at 1.25e-4,
+                                                                   6.25e-5)
+     and it is not sensitivity: a 1e-9 density perturbation of the default run stays a 1e-9
+     relative velocity difference up to 0.4 s (dt 1e-3 and 1e-4). So dt-convergence of the
+     plastic probe pressures is a property of the coaxial rule here, not of the thesis's
+     non-coaxial one; DOUBLE_SHEARING remains the default because it is the thesis's model.
    - Wall friction (5.6)/(5.14): exact Coulomb by default with a stick/slip/open state per wall
      node kept between iterations and steps: SLIP R_t = s mu_w R_n with s = sign(v_t) (the
      slip-row trick of the static solver in A), STICK v_t = 0 (adhesion, |R_t| <= mu_w |R_n|),
@@ -718,9 +743,15 @@ GFDEF gf_status gf_fem_static_section_centroids(const gf_fem_static *s, int j, g
      Coulomb; the regularised sign creeps (2.4e-3 m/s after 0.06 s at eps = 1e-3 m/s).
    - Modified NR + Anderson: 20-35 iterations per step at dt 1e-3 in developed flow (plain
      modified NR ~2x more); dt up to 0.1 s runs through cut-backs, no NaN for mu_w 0..0.6.
-   - Backward Euler's first order on an elastic-viscous transient (difference ratios 1.96-1.99);
-     on the plastic flow the dt error is noisy (stick/slip and loading switches), as DESIGN
-     sec. 6 warns. Plastic flow with Bbar and s_xy = 0 at the axis nodes of the convective
+   - Backward Euler's first order on an elastic-viscous transient (difference ratios 1.96-1.99)
+     and on the plastic flow with flow_rule COAXIAL (tests/test_fem_discharge_coaxial.c, nx 4,
+     ny = nh = 12, ramp 0.2 s, t = 0.3 s, 490 of 864 Gauss points plastic, default
+     tolerances: transition probe 204339.5, 210080.1, 212843.3, 214109.4 Pa, outlet probe
+     18671.95, 18820.90, 18893.88, 18928.15 Pa for dt 2e-3, 1e-3, 5e-4, 2.5e-4: observed
+     orders 1.06, 1.13 and 1.03, 1.09; 214690.0 / 214962.4 Pa at 1.25e-4 / 6.25e-5 continue
+     it); with DOUBLE_SHEARING the plastic dt error does not decrease (Flow rule above), as
+     DESIGN sec. 6 warns. The coaxial rule also takes ~3x fewer Newton iterations (2742 vs
+     8754 at dt 1e-3 on that scene). Plastic flow with Bbar and s_xy = 0 at the axis nodes of the convective
      projection (6 x (16 + 24) Q4, mu_w 0.25, dt 1e-3): steady (window means over [0.6, 0.7]
      / [0.7, 0.8] s 0.3175/0.3090 m^2/s at ramp 0.1 s, 0.3035/0.3025 at ramp 0.2 s),
      ramp-independent within 2.2%, transition probe means 9.2e4 / 6.1e4 Pa (3-node segment);
@@ -765,7 +796,10 @@ GFDEF gf_status gf_fem_static_section_centroids(const gf_fem_static *s, int j, g
    - Mesh refinement of the steady wall pressure: on the elastic-viscous steady state with the
      open outlet (test_mesh_refinement, nx = 2, 4, 8, ny = nh = 3 nx) the mid-hopper wall
      pressure is 75128, 75764, 75431 Pa: the change halves (636, 333 Pa), observed order 0.93
-     (first order). On the plastic flow it does not settle on affordable meshes: [0.7, 0.8] s
+     (first order). On the plastic flow with COAXIAL ([0.6, 0.8] s means at mid-hopper, nx =
+     2, 4, 8, ny = nh = 3 nx, ramp 0.2 s; test_fem_discharge_coaxial.c): 42462, 58318, 67100
+     Pa, the change 15856 then 8782 Pa, observed order 0.85 (nx 6 / 12: 63644 / 70407 Pa over
+     [0.6, 0.8] s). With DOUBLE_SHEARING it does not settle on affordable meshes: [0.7, 0.8] s
      means at mid-hopper 68631, 65929, 94544 Pa for nx = 6, 9, 12 (rows 16+24 scaled), ramp
      0.1 s (the flowing wall pressure varies 1.5-2.7x from node to node near the transition).
    - Wall friction: higher mu_w lowers the hopper wall pressure statically and during and after

@@ -21,63 +21,8 @@
 #define GRANFLOW_IMPLEMENTATION
 #include "../granflow_fem.h"
 #include "gf_test.h"
+#include "discharge_fixtures.h"
 #include <stdlib.h>
-
-typedef struct scene {
-    gf_fem_mesh m;
-    gf_fem_static s;
-    gf_fem_discharge d;
-    int ok;
-} scene;
-
-static gf_fem_silo_geometry geo(int nx) {
-    gf_fem_silo_geometry g = gf_fem_silo_geometry_defaults();
-    g.half_width = 1;
-    g.bin_height = 6;
-    g.outlet_half_width = 0.25;
-    g.nx = nx;
-    g.ny = 3 * nx;
-    g.nh = 3 * nx;
-    return g;
-}
-
-static int scene_make(scene *sc, const gf_fem_silo_geometry *g, const gf_fem_static_params *p,
-                      const gf_fem_discharge_params *dp, const gf_fem_discharge_config *dc) {
-    gf_fem_static_config c;
-    gf_status st;
-    memset(&c, 0, sizeof c);
-    memset(sc, 0, sizeof *sc);
-    st = gf_fem_mesh_silo_create(g, NULL, &sc->m);
-    GFT_CHECK(st == GF_OK, "mesh: %s", sc->m.why);
-    if (st != GF_OK) return 0;
-    st = gf_fem_static_create(&sc->m, p, &c, NULL, &sc->s);
-    GFT_CHECK(st == GF_OK, "static create: %s", sc->s.why);
-    if (st != GF_OK) return 0;
-    st = gf_fem_static_solve(&sc->s);
-    GFT_CHECK(st == GF_OK, "static solve: %s", sc->s.why);
-    if (st != GF_OK) return 0;
-    st = gf_fem_discharge_create(&sc->s, dp, dc, NULL, &sc->d);
-    GFT_CHECK(st == GF_OK, "discharge create: %s", sc->d.why);
-    if (st != GF_OK) return 0;
-    sc->ok = 1;
-    return 1;
-}
-
-static void scene_free(scene *sc) {
-    gf_fem_discharge_destroy(&sc->d);
-    gf_fem_static_destroy(&sc->s);
-    gf_fem_mesh_destroy(&sc->m);
-}
-
-static double max_speed(const gf_fem_discharge *d) {
-    double v = 0;
-    int n;
-    for (n = 0; n < d->mesh->nnodes; n++) {
-        double s = sqrt((double)(d->v[2 * n] * d->v[2 * n] + d->v[2 * n + 1] * d->v[2 * n + 1]));
-        if (s > v) v = s;
-    }
-    return v;
-}
 
 /* mean normal pressure over the hopper wall nodes (outlet corner and transition excluded) */
 static double hopper_mean(const gf_fem_discharge *d) {
@@ -91,18 +36,6 @@ static double hopper_mean(const gf_fem_discharge *d) {
         k++;
     }
     return k ? sum / k : 0;
-}
-
-static int all_finite(const gf_fem_discharge *d) {
-    int i;
-    for (i = 0; i < 2 * d->mesh->nnodes; i++)
-        if (!isfinite((double)d->v[i]) || !isfinite((double)d->reaction[i])) return 0;
-    for (i = 0; i < 27 * d->mesh->nelems; i++)
-        if (!isfinite((double)d->sigma[i])) return 0;
-    for (i = 0; i < d->nwall; i++)
-        if (!isfinite((double)d->wall_sigma_n[i]) || !isfinite((double)d->wall_sigma_t[i])) return 0;
-    return isfinite((double)d->outlet_flow) && isfinite((double)d->top_flow) &&
-           isfinite((double)d->probe_sigma_n[0]) && isfinite((double)d->probe_sigma_n[1]);
 }
 
 /* With the outlet kept closed the static filling state is a solution of the dynamic equations:
@@ -311,18 +244,6 @@ static void test_dt_first_order(void) {
             printf("#   probe %d (%s): differences ratio %.3f at dt %g (first order: 2)\n", j,
                    j ? "outlet" : "transition", r, dts[k]);
         }
-}
-
-/* Wall pressure at height y on the hopper wall, linear between wall nodes. */
-static double wall_at(const gf_fem_discharge *d, double y) {
-    int w;
-    for (w = 0; w + 1 < d->nwall; w++) {
-        double ya = (double)d->mesh->y[d->wall_node[w]], yb = (double)d->mesh->y[d->wall_node[w + 1]];
-        if (y >= ya && y <= yb && yb > ya)
-            return (double)d->wall_sigma_n[w] + (y - ya) / (yb - ya) *
-                                                    (double)(d->wall_sigma_n[w + 1] - d->wall_sigma_n[w]);
-    }
-    return 0;
 }
 
 /* Mesh refinement of the steady state with the outlet open. On the elastic-viscous problem

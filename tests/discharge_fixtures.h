@@ -1,0 +1,95 @@
+/* discharge_fixtures.h - the coarse silo scenes and output helpers shared by the discharge
+   tests (tests/test_fem_discharge.c, tests/test_fem_discharge_coaxial.c). Include after
+   granflow_fem.h (with GRANFLOW_IMPLEMENTATION) and gf_test.h.
+
+   Scene: a bin of half-width 1 m and 6 m over a 30 deg hopper, outlet half-width 0.25 m,
+   Table 5.2 material (DESIGN sec. 6 setup scaled down). The hopper needs rows about as tall as
+   its outlet elements are wide: with the generator's default hopper rows (aspect ~7 at the
+   outlet) the discrete system arches elastically over the outlet and stops; nh = 3 nx rows
+   flow. */
+#ifndef GF_DISCHARGE_FIXTURES_H
+#define GF_DISCHARGE_FIXTURES_H
+#include <math.h>
+#include <string.h>
+
+typedef struct scene {
+    gf_fem_mesh m;
+    gf_fem_static s;
+    gf_fem_discharge d;
+    int ok;
+} scene;
+
+static GFT_UNUSED gf_fem_silo_geometry geo(int nx) {
+    gf_fem_silo_geometry g = gf_fem_silo_geometry_defaults();
+    g.half_width = 1;
+    g.bin_height = 6;
+    g.outlet_half_width = 0.25;
+    g.nx = nx;
+    g.ny = 3 * nx;
+    g.nh = 3 * nx;
+    return g;
+}
+
+static GFT_UNUSED int scene_make(scene *sc, const gf_fem_silo_geometry *g, const gf_fem_static_params *p,
+                      const gf_fem_discharge_params *dp, const gf_fem_discharge_config *dc) {
+    gf_fem_static_config c;
+    gf_status st;
+    memset(&c, 0, sizeof c);
+    memset(sc, 0, sizeof *sc);
+    st = gf_fem_mesh_silo_create(g, NULL, &sc->m);
+    GFT_CHECK(st == GF_OK, "mesh: %s", sc->m.why);
+    if (st != GF_OK) return 0;
+    st = gf_fem_static_create(&sc->m, p, &c, NULL, &sc->s);
+    GFT_CHECK(st == GF_OK, "static create: %s", sc->s.why);
+    if (st != GF_OK) return 0;
+    st = gf_fem_static_solve(&sc->s);
+    GFT_CHECK(st == GF_OK, "static solve: %s", sc->s.why);
+    if (st != GF_OK) return 0;
+    st = gf_fem_discharge_create(&sc->s, dp, dc, NULL, &sc->d);
+    GFT_CHECK(st == GF_OK, "discharge create: %s", sc->d.why);
+    if (st != GF_OK) return 0;
+    sc->ok = 1;
+    return 1;
+}
+
+static GFT_UNUSED void scene_free(scene *sc) {
+    gf_fem_discharge_destroy(&sc->d);
+    gf_fem_static_destroy(&sc->s);
+    gf_fem_mesh_destroy(&sc->m);
+}
+
+static GFT_UNUSED double max_speed(const gf_fem_discharge *d) {
+    double v = 0;
+    int n;
+    for (n = 0; n < d->mesh->nnodes; n++) {
+        double s = sqrt((double)(d->v[2 * n] * d->v[2 * n] + d->v[2 * n + 1] * d->v[2 * n + 1]));
+        if (s > v) v = s;
+    }
+    return v;
+}
+
+static GFT_UNUSED int all_finite(const gf_fem_discharge *d) {
+    int i;
+    for (i = 0; i < 2 * d->mesh->nnodes; i++)
+        if (!isfinite((double)d->v[i]) || !isfinite((double)d->reaction[i])) return 0;
+    for (i = 0; i < 27 * d->mesh->nelems; i++)
+        if (!isfinite((double)d->sigma[i])) return 0;
+    for (i = 0; i < d->nwall; i++)
+        if (!isfinite((double)d->wall_sigma_n[i]) || !isfinite((double)d->wall_sigma_t[i])) return 0;
+    return isfinite((double)d->outlet_flow) && isfinite((double)d->top_flow) &&
+           isfinite((double)d->probe_sigma_n[0]) && isfinite((double)d->probe_sigma_n[1]);
+}
+
+/* Wall pressure at height y on the hopper wall, linear between wall nodes. */
+static GFT_UNUSED double wall_at(const gf_fem_discharge *d, double y) {
+    int w;
+    for (w = 0; w + 1 < d->nwall; w++) {
+        double ya = (double)d->mesh->y[d->wall_node[w]], yb = (double)d->mesh->y[d->wall_node[w + 1]];
+        if (y >= ya && y <= yb && yb > ya)
+            return (double)d->wall_sigma_n[w] + (y - ya) / (yb - ya) *
+                                                    (double)(d->wall_sigma_n[w + 1] - d->wall_sigma_n[w]);
+    }
+    return 0;
+}
+
+#endif
