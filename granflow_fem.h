@@ -757,9 +757,13 @@ GFDEF gf_status gf_fem_static_section_centroids(const gf_fem_static *s, int j, g
      ramp-independent within 2.2%, transition probe means 9.2e4 / 6.1e4 Pa (3-node segment);
      the per-step velocity change stays ~4e-3..8e-3 (lightly damped elastic waves of the bin,
      averaging out over 0.1 s).
-   - Axis fastest (issue 7 "the axis velocity the largest"): holds for the [0.7, 0.8] s window
-     means (axis / fastest other outlet node 1.0010 at ramp 0.1 s, 1.0133 at ramp 0.2 s) but
-     NOT at every step, and it is not a property this model guarantees. Per step over
+   - Axis fastest (issue 7 "the axis velocity the largest"): with COAXIAL the axis outlet node
+     is the fastest at every step of [0.6, 0.8] s on this scene, ramp 0.1 and 0.2 s (0 of 400
+     steps below 0.999; outflow 0.22233 / 0.22082 m^2/s, ramps 0.7% apart;
+     test_fem_discharge_coaxial.c), and on the nx = 2, 4, 6, 8, 12 scenes with ny = nh = 3 nx
+     (0 of 400 steps of [0.6, 1] s each). With DOUBLE_SHEARING it holds for the [0.7, 0.8] s
+     window means (axis / fastest other outlet node 1.0010 at ramp 0.1 s, 1.0133 at ramp
+     0.2 s) but NOT at every step, and it is not a property that rule guarantees. Per step over
      [0.6, 0.8] s (worst |v_axis| / max |v_outlet|, steps below 0.999 of 200; experiments on
      a copy of this section, mu_w 0.25, dt 1e-3):
        this code, ramp 0.1 / 0.2 s                      0.979 (138) / 0.995 (73)

@@ -394,10 +394,11 @@ static void test_steady_flow_and_ramp(void) {
        axis and which node leads flips with the mesh (nx 6 / 9 / 12), the ramp and the
        convective discretisation. Kept visible, not loosened. */
     if (axis_bad && !gft_case_checks_failed) /* a failed check above is not hidden */
-        GFT_SKIP("per-step axis-fastest on this coarse 6-wide test scene: not a model property "
-                 "here (DISCHARGE manual); shown on the thesis scene at every step by "
-                 "tests/check_silo_discharge_cli.sh (%d of 400 steps; worst axis/fastest %.4f, "
-                 "fastest node x = %.3f m)",
+        GFT_SKIP("per-step axis-fastest on this coarse 6-wide test scene with the double-shearing "
+                 "rule: not a property of that rule here (DISCHARGE manual); shown at every step "
+                 "on this scene with the coaxial rule (test_fem_discharge_coaxial.c) and on the "
+                 "thesis scene by tests/check_silo_discharge_cli.sh (%d of 400 steps; worst "
+                 "axis/fastest %.4f, fastest node x = %.3f m)",
                  axis_bad, ratio_min, x_worst);
 }
 
