@@ -12,7 +12,11 @@
    2. dt: error of the probe pressures (transition, outlet) at t = 0.1 s vs dt and time, on the
       elastic-viscous transient of the test (E = 1 MPa, mu = 2e4 Pa s; reference: Richardson
       extrapolation 2 p(dt_min) - p(2 dt_min), first order) and on the plastic flow at
-      t = 0.3 s (reference: the smallest dt; no order claimed: stick/slip and loading switches).
+      t = 0.3 s (reference: the smallest dt; no order claimed: stick/slip and loading switches),
+      and on the same plastic flow with the coaxial flow rule (GF_FEM_FLOW_COAXIAL, implicit
+      return; reference: the smallest dt as for the plastic rows, not Richardson: in this scene
+      (ramp 0.1 s, t = 0.3 s) the dt range is pre-asymptotic, the md note gives the measured
+      ratios of successive probe differences; 2 would be first order).
    3. skips: what each skip saves (same scene, same steps, default vs the skip turned off):
       closed outlet at rest, plastic tangents only at plastic points, no friction iteration on
       a frictionless wall, no history/VTK without --out (the CLI driver), Anderson on/off.
@@ -109,8 +113,9 @@ int main(int argc, char **argv) {
     gf_fem_discharge_config dc;
     /* for the plots: dt, error of the two probes and time per dt run (problem k); cost per
        step and its linear-solver part per storage */
-    double pdt[2][8], pe0[2][8], pe1[2][8], ptm[2][8], cdof[3][4], cstep[3][4], clin[3][4];
-    int nd[2] = {0, 0}, nc[3] = {0, 0, 0};
+    double pdt[3][8], pe0[3][8], pe1[3][8], ptm[3][8], cdof[3][4], cstep[3][4], clin[3][4];
+    double cratio[2][6]; /* coaxial: successive difference ratios of the two probes */
+    int nd[3] = {0, 0, 0}, nc[3] = {0, 0, 0}, ncr = 0;
     for (i = 1; i < argc; i++) {
         r = gfio_arg_string(argc, argv, &i, "--out-dir", &dir);
         if (!r) r = gfio_arg_flag(argv, i, "--quick", &quick);
@@ -165,12 +170,20 @@ int main(int argc, char **argv) {
     /* 2. error vs dt vs time */
     fprintf(md, "\n## 2. probe pressure error vs dt\n\n| problem | dt (s) | seconds | error "
                 "transition (Pa) | error outlet (Pa) |\n|---|---|---|---|---|\n");
-    for (k = 0; k < 2; k++) {
+    /* k = 0 elastic-viscous, 1 plastic (double shearing, the thesis), 2 the same plastic scene
+       with the coaxial flow rule */
+    for (k = 0; k < 3; k++) {
         double dts[7] = {8e-3, 4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4}, pr[7][2], tm[7], ref[2];
         int n = quick ? 5 : 7, j;
         gf_fem_static_params pk = p;
         gf_fem_discharge_params dk = dp;
         double T = k == 0 ? 0.1 : 0.3;
+        /* k = 0 converges at first order: Richardson reference 2 p(dt_min) - p(2 dt_min) (error
+           of first-order backward Euler ~ C dt); k = 1 does not and k = 2 is not yet in its
+           first-order range for dt >= 1.25e-4 here (ratios 0.86 1.69 4.65 -0.85 0.78 measured;
+           1.51, 1.97 only for dt 1.25e-4 -> 3.125e-5): the smallest-dt run, no order assumed */
+        int rich = k == 0;
+        if (k == 2) dk.flow_rule = GF_FEM_FLOW_COAXIAL;
         if (k == 0) {
             pk.elastic = 1;
             pk.E = 1e6;
@@ -195,13 +208,21 @@ int main(int argc, char **argv) {
             unmake(&sc);
         }
         for (j = 0; j < 2; j++)
-            ref[j] = k == 0 ? 2 * pr[n - 1][j] - pr[n - 2][j] : pr[n - 1][j];
-        for (j = 0; j < n - (k == 1); j++) {
+            ref[j] = rich ? 2 * pr[n - 1][j] - pr[n - 2][j] : pr[n - 1][j];
+        if (k == 2)
+            for (j = 0; j + 2 < n && ncr < 6; j++, ncr++) {
+                cratio[0][ncr] = (pr[j][0] - pr[j + 1][0]) / (pr[j + 1][0] - pr[j + 2][0]);
+                cratio[1][ncr] = (pr[j][1] - pr[j + 1][1]) / (pr[j + 1][1] - pr[j + 2][1]);
+            }
+        for (j = 0; j < n - !rich; j++) {
             double e0 = fabs(pr[j][0] - ref[0]), e1 = fabs(pr[j][1] - ref[1]);
             fprintf(csv, "dt,%s,banded,4,,,%.6g,,,,,,,,,%.6g,%.6g,%.6g\n",
-                    k == 0 ? "elastic_viscous" : "plastic", tm[j], dts[j], e0, e1);
+                    k == 0 ? "elastic_viscous" : k == 1 ? "plastic" : "coaxial", tm[j], dts[j], e0,
+                    e1);
             fprintf(md, "| %s%g) | %g | %.3f | %.4g | %.4g |\n",
-                    k == 0 ? "elastic-viscous (Richardson ref. from dt " : "plastic flow (ref. dt ",
+                    k == 0   ? "elastic-viscous (Richardson ref. from dt "
+                    : k == 1 ? "plastic flow (ref. dt "
+                             : "plastic flow, coaxial rule (ref. dt ",
                     dts[n - 1], dts[j], tm[j], e0, e1);
             if (nd[k] < 8) {
                 pdt[k][nd[k]] = dts[j];
@@ -211,6 +232,15 @@ int main(int argc, char **argv) {
             }
         }
     }
+
+    /* the order the coaxial rows show: ratios of successive probe differences
+       (p(dt) - p(dt/2)) / (p(dt/2) - p(dt/4)) (2 = first order) */
+    fprintf(md, "\nCoaxial flow rule, ratios of successive probe differences (p(dt) - p(dt/2)) / "
+                "(p(dt/2) - p(dt/4)) from dt = 8e-3 on (2 = first order): transition");
+    for (k = 0; k < ncr; k++) fprintf(md, " %.3g", cratio[0][k]);
+    fprintf(md, "; outlet");
+    for (k = 0; k < ncr; k++) fprintf(md, " %.3g", cratio[1][k]);
+    fprintf(md, ".\n");
 
     /* 3. what each skip saves */
     fprintf(md, "\n## 3. skips (same scene and steps; default vs the skip off)\n\n| skip | with "
@@ -288,21 +318,22 @@ int main(int argc, char **argv) {
     }
     /* fem_discharge_bench.svg: probe error vs dt and vs processor time (log-log); the
        elastic-viscous transient converges at first order, the plastic flow does not settle
-       (stick/slip and loading switches: no order claimed) */
+       (stick/slip and loading switches: no order claimed); the coaxial flow rule on the same
+       plastic scene: see the difference ratios in the md */
     svgf = gfio_open(dir, "fem_discharge_bench.svg");
     if (svgf) {
         gfio_svg g;
-        gfio_series sr[5];
-        static const char *const lab[4] = {"visc. transition", "visc. outlet", "plastic transition",
-                                           "plastic outlet"};
+        gfio_series sr[7];
+        static const char *const lab[6] = {"visc. transition", "visc. outlet", "plastic transition",
+                                           "plastic outlet", "coaxial transition", "coaxial outlet"};
         double ref_x[2], ref_y[2];
         memset(sr, 0, sizeof sr);
-        for (k = 0; k < 4; k++) {
+        for (k = 0; k < 6; k++) {
             sr[k].n = nd[k / 2];
             sr[k].x = pdt[k / 2];
             sr[k].y = k % 2 ? pe1[k / 2] : pe0[k / 2];
             sr[k].label = lab[k];
-            sr[k].dashed = k >= 2;
+            sr[k].dashed = k == 2 || k == 3;
             sr[k].color = 1 + k;
         }
         /* slope-1 guide through the first elastic-viscous transition point */
@@ -310,17 +341,17 @@ int main(int argc, char **argv) {
         ref_x[1] = nd[0] ? pdt[0][nd[0] - 1] : 1e-4;
         ref_y[0] = nd[0] ? pe0[0][0] : 1;
         ref_y[1] = ref_y[0] * ref_x[1] / ref_x[0];
-        sr[4].n = 2;
-        sr[4].x = ref_x;
-        sr[4].y = ref_y;
-        sr[4].label = "slope 1 (first order)";
-        sr[4].dashed = 1;
-        sr[4].color = 8;
+        sr[6].n = 2;
+        sr[6].x = ref_x;
+        sr[6].y = ref_y;
+        sr[6].label = "slope 1 (first order)";
+        sr[6].dashed = 1;
+        sr[6].color = 8;
         gfio_svg_open(&g, svgf, 1200, 520);
-        gfio_svg_loglog(&g, 0, 0, 600, 520, 5, sr, 3, "discharge: probe pressure error vs dt",
+        gfio_svg_loglog(&g, 0, 0, 600, 520, 7, sr, 3, "discharge: probe pressure error vs dt",
                         "log10 dt (s)", "log10 |error| (Pa)");
-        for (k = 0; k < 4; k++) sr[k].x = ptm[k / 2];
-        gfio_svg_loglog(&g, 600, 0, 600, 520, 4, sr, 2, "discharge: probe error vs processor time",
+        for (k = 0; k < 6; k++) sr[k].x = ptm[k / 2];
+        gfio_svg_loglog(&g, 600, 0, 600, 520, 6, sr, 2, "discharge: probe error vs processor time",
                         "log10 processor seconds (whole run)", "log10 |error| (Pa)");
         gfio_svg_close(&g);
         gfio_close(svgf);
