@@ -514,7 +514,21 @@ typedef struct gf_fem_static_params {
     gf_real mu_w;         /* wall friction coefficient tan(phi_w) >= 0 (0 = frictionless) */
     gf_real top_pressure; /* surcharge on the top surface (Pa, compression positive) >= 0 */
     int elastic;          /* nonzero: linear elastic (no yield check) */
+    int flow_rule;        /* GF_FEM_FLOW_DOUBLE_SHEARING (0, the thesis) or GF_FEM_FLOW_COAXIAL */
 } gf_fem_static_params;
+
+/* Plastic flow rule of the material, for the static filling and the discharge (see "Flow
+   rule" in the DISCHARGE manual):
+   DOUBLE_SHEARING  the thesis: sigma_ring = H d with gf_ds_tangent's H (non-coaxial rotation
+                    stiffness Gn) where gf_ds_loading says loading, D elsewhere (default)
+   COAXIAL          the same dilatant Mohr-Coulomb flow without the non-coaxial rotation term
+                    (plastic-potential theory, sec. 2.2), integrated by the implicit return
+                    gf_mc_return_dilatant: continuous in the strain increment. Measured: the
+                    discharge converges at first order in dt with it and not with the default;
+                    the static filling with dilatancy nu > 0 converges with it and not with the
+                    default (DISCHARGE manual, MEASURED; ELEMENTS AND STATIC SILO manual) */
+#define GF_FEM_FLOW_DOUBLE_SHEARING 0
+#define GF_FEM_FLOW_COAXIAL 1
 
 /* Table 5.2: rho 1800, E 50 MPa, Poisson 0.3, phi 30 deg, dilatancy 0, mu_w 0.25, g 9.81,
    no surcharge, elastic-plastic. */
@@ -527,8 +541,10 @@ GFDEF gf_fem_static_params gf_fem_static_params_defaults(void);
    part up to the cone (bisection: f is convex along the segment), then the rest in `substeps`
    equal sub-increments with the double-shearing tangent H (gf_ds_tangent; D where
    gf_ds_loading says unloading, and at the apex), each followed by the return to the yield
-   surface gf_mc_return (drift correction). par->elastic: the predictor only. Uses E, poisson,
-   phi, dilatancy, elastic of par. Returns 1 when the point ends plastic (on the cone), else 0.
+   surface gf_mc_return (drift correction). par->flow_rule = GF_FEM_FLOW_COAXIAL: the trial
+   state's implicit return gf_mc_return_dilatant instead (no tangent, no sub-increments).
+   par->elastic: the predictor only. Uses E, poisson, phi, dilatancy, elastic, flow_rule of
+   par. Returns 1 when the point ends plastic (on the cone), else 0.
    Small strain: no Jaumann rotation term (a dynamic code adds sigma w - w sigma itself). */
 GFDEF int gf_fem_stress_update(const gf_fem_static_params *par, const gf_real d[9], int substeps,
                                gf_real yield_tol, const gf_real sig0[3], const gf_real deps[3],
@@ -859,17 +875,7 @@ typedef struct gf_fem_discharge_params {
     gf_real ramp_time;   /* s >= 0: the outlet forces fall linearly to zero over it (0: at once) */
     gf_real settle_time; /* s >= 0: closed-outlet dynamic steps before the opening at t = 0 */
     int keep_closed;     /* nonzero: the outlet never opens (the dynamic state must stay static) */
-    int flow_rule;       /* GF_FEM_FLOW_DOUBLE_SHEARING (0, the thesis) or GF_FEM_FLOW_COAXIAL */
 } gf_fem_discharge_params;
-
-/* Plastic flow rule of the discharge (see "Flow rule" in the DISCHARGE manual):
-   DOUBLE_SHEARING  the thesis: sigma_ring = H d with gf_ds_tangent's H (non-coaxial rotation
-                    stiffness Gn), loading decision frozen per step (default)
-   COAXIAL          the same dilatant Mohr-Coulomb flow without the non-coaxial rotation term
-                    (plastic-potential theory, sec. 2.2), integrated by the implicit return
-                    gf_mc_return_dilatant: continuous in d, first order in dt (measured) */
-#define GF_FEM_FLOW_DOUBLE_SHEARING 0
-#define GF_FEM_FLOW_COAXIAL 1
 
 /* Table 5.2 viscosity 1000 Pa s, ramp 0.2 s, settle 0.1 s, outlet opening. */
 GFDEF gf_fem_discharge_params gf_fem_discharge_params_defaults(void);
@@ -3241,6 +3247,7 @@ GFDEF gf_fem_static_params gf_fem_static_params_defaults(void) {
     p.mu_w = GF_R(0.25);
     p.top_pressure = GF_R(0.0);
     p.elastic = 0;
+    p.flow_rule = GF_FEM_FLOW_DOUBLE_SHEARING;
     return p;
 }
 
@@ -3272,6 +3279,8 @@ GF__PRIVATE gf_status gf__fem_static_params_check(const gf_fem_static_params *p,
                 "mu_w must be finite and >= 0 (got %g)", (double)p->mu_w);
     GF__FEM_REQ(GF_ISFINITE(p->top_pressure) && p->top_pressure >= GF_R(0.0),
                 "top_pressure must be finite and >= 0 (got %g)", (double)p->top_pressure);
+    GF__FEM_REQ(p->flow_rule == GF_FEM_FLOW_DOUBLE_SHEARING || p->flow_rule == GF_FEM_FLOW_COAXIAL,
+                "flow_rule %d unknown (0 double shearing, 1 coaxial)", p->flow_rule);
 #undef GF__FEM_REQ
     return GF_OK;
 }
@@ -3751,6 +3760,11 @@ GFDEF int gf_fem_stress_update(const gf_fem_static_params *p, const gf_real dmat
     if (!(pref > GF_R(0.0))) return 0;
     ftr = gf_mc_yield(trial, p->phi);
     if (ftr <= yield_tol * pref) return 0;
+    if (p->flow_rule == GF_FEM_FLOW_COAXIAL) { /* implicit return of the whole trial */
+        if (gf_mc_return_dilatant(sig, p->E, p->poisson, p->phi, p->dilatancy, NULL) != GF_OK)
+            for (i = 0; i < 3; i++) sig[i] = GF_R(1e30); /* shows as a bad residual */
+        return 1;
+    }
     /* fraction alpha of the increment that stays elastic: f(sig0 + alpha dsig) = 0 */
     f0 = gf_mc_yield(sig0, p->phi);
     alpha = GF_R(0.0);
@@ -4208,7 +4222,6 @@ GFDEF gf_fem_discharge_params gf_fem_discharge_params_defaults(void) {
     p.ramp_time = GF_R(0.2);
     p.settle_time = GF_R(0.1);
     p.keep_closed = 0;
-    p.flow_rule = GF_FEM_FLOW_DOUBLE_SHEARING;
     return p;
 }
 
@@ -4227,10 +4240,6 @@ GF__PRIVATE gf_status gf__fem_dis_params_check(const gf_fem_discharge_params *p,
     }
     if (!GF_ISFINITE(p->settle_time) || p->settle_time < GF_R(0.0)) {
         gf__why(why, "settle_time must be finite and >= 0 (got %g)", (double)p->settle_time);
-        return GF_EINVAL;
-    }
-    if (p->flow_rule != GF_FEM_FLOW_DOUBLE_SHEARING && p->flow_rule != GF_FEM_FLOW_COAXIAL) {
-        gf__why(why, "flow_rule %d unknown (0 double shearing, 1 coaxial)", p->flow_rule);
         return GF_EINVAL;
     }
     return GF_OK;
@@ -4507,7 +4516,7 @@ GF__PRIVATE void gf__fem_dis_flags(gf_fem_discharge *d) {
     const gf_fem_static_params *p = &d->par;
     int g, ng = 9 * d->mesh->nelems, all = (d->cfg.noskip & GF_FEM_NOSKIP_PLASTIC) != 0;
     d->plastic_points = 0;
-    if (d->dpar.flow_rule == GF_FEM_FLOW_COAXIAL) { /* no tangent: the return decides */
+    if (p->flow_rule == GF_FEM_FLOW_COAXIAL) { /* no tangent: the return decides */
         for (g = 0; g < ng; g++) {
             const gf_real *sg = d->sigma_s + 3 * g;
             gf_real pm = -GF_R(0.5) * (sg[0] + sg[1]);
@@ -4789,7 +4798,7 @@ GF__PRIVATE int gf__fem_dis_element(gf_fem_discharge *d, int e, gf_real h, const
     const int *en = m->elem + 4 * e;
     gf_real ve[8], v0[8], fe[8], mu = d->dpar.viscosity, rho = p->rho;
     int a, gp, c, returns = 0, conv = moving && d->cfg.convective >= 0, bbar = d->cfg.bbar >= 0;
-    int coax = d->dpar.flow_rule == GF_FEM_FLOW_COAXIAL;
+    int coax = p->flow_rule == GF_FEM_FLOW_COAXIAL;
     gf_real dvbar = GF_R(0.0);
     for (a = 0; a < 4; a++) {
         ve[2 * a] = d->v[2 * en[a]];

@@ -24,7 +24,7 @@ static int coaxial_scene(scene *sc, const gf_fem_silo_geometry *g, double ramp, 
     memset(&dc, 0, sizeof dc);
     dp.settle_time = 0;
     dp.ramp_time = (gf_real)ramp;
-    dp.flow_rule = GF_FEM_FLOW_COAXIAL;
+    p.flow_rule = GF_FEM_FLOW_COAXIAL;
     dc.dt = (gf_real)dt;
     return scene_make(sc, g, &p, &dp, &dc);
 }
@@ -196,7 +196,7 @@ static void test_robustness_sweep_coaxial(void) {
                 p.dilatancy = n ? (gf_real)(20 * GF_PI / 180) : GF_R(0.0);
                 dp.settle_time = 0;
                 dp.ramp_time = 0;
-                dp.flow_rule = GF_FEM_FLOW_COAXIAL;
+                p.flow_rule = GF_FEM_FLOW_COAXIAL;
                 dc.dt = (gf_real)dts[j];
                 if (!scene_make(&sc, &g, &p, &dp, &dc)) {
                     scene_free(&sc);
