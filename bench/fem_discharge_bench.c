@@ -183,7 +183,7 @@ int main(int argc, char **argv) {
            first-order range for dt >= 1.25e-4 here (ratios 0.86 1.69 4.65 -0.85 0.78 measured;
            1.51, 1.97 only for dt 1.25e-4 -> 3.125e-5): the smallest-dt run, no order assumed */
         int rich = k == 0;
-        if (k == 2) dk.flow_rule = GF_FEM_FLOW_COAXIAL;
+        if (k == 2) pk.flow_rule = GF_FEM_FLOW_COAXIAL; /* the static filling's rule too */
         if (k == 0) {
             pk.elastic = 1;
             pk.E = 1e6;

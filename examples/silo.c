@@ -5,7 +5,8 @@
    A bin of half-width b over a symmetric wedge hopper (half mesh, x from the axis), 4-node
    quads with 3x3 Gauss points, Table 5.2 material, Coulomb wall friction with the stick/slip
    state iterated to consistency, a closed outlet (frictionless floor), elastic or elastic-plastic
-   (double shearing, sec. 3.3) filling by load steps and modified Newton-Raphson.
+   (double shearing, sec. 3.3; --flow-rule coaxial: the coaxial rule) filling by load steps and
+   modified Newton-Raphson.
    Prints a CSV header and one data line (elements, dofs, iterations, plastic points, the largest
    wall pressure, seconds, ...); with --out DIR writes wall.csv, fields.vtk, wall_pressure.svg.
    build/silo --discharge [options] [--dt S --t-end S --ramp S --probe-every K]
@@ -50,6 +51,10 @@ static void usage(FILE *f) {
             "                         0.25)\n"
             "  --top-pressure P       surcharge on the top surface Pa, >= 0 (default 0)\n"
             "  --elastic              linear elastic (no yield); default elastic-plastic\n"
+            "  --flow-rule R          plastic flow rule of the filling and the discharge:\n"
+            "                         double-shearing (the thesis: sigma_ring = H d with the\n"
+            "                         non-coaxial rotation term, default) | coaxial (the same\n"
+            "                         dilatant Mohr-Coulomb flow without it, implicit return)\n"
             "numerics:\n"
             "  --load-steps N         load steps (default 1 elastic, 10 elastic-plastic)\n"
             "  --storage S            dense | banded | skyline (default banded)\n"
@@ -86,6 +91,7 @@ typedef struct opts {
 /* 1 = go on, 0 = --help printed, -1 = error */
 static int parse(int argc, char **argv, opts *o) {
     static const char *const storages[] = {"dense", "banded", "skyline", NULL};
+    static const char *const rules[] = {"double-shearing", "coaxial", NULL};
     double v;
     int i, k, r;
     o->geo = gf_fem_silo_geometry_defaults();
@@ -156,6 +162,11 @@ static int parse(int argc, char **argv, opts *o) {
         if ((r = gfio_arg_choice(argc, argv, &i, "--storage", storages, &k)) != 0) {
             if (r < 0) return -1;
             o->cfg.storage = k == 0 ? GF_FEM_DENSE : k == 1 ? GF_FEM_BANDED : GF_FEM_SKYLINE;
+            continue;
+        }
+        if ((r = gfio_arg_choice(argc, argv, &i, "--flow-rule", rules, &k)) != 0) {
+            if (r < 0) return -1;
+            o->par.flow_rule = k ? GF_FEM_FLOW_COAXIAL : GF_FEM_FLOW_DOUBLE_SHEARING;
             continue;
         }
         if ((r = gfio_arg_string(argc, argv, &i, "--out", &o->out)) != 0) {
@@ -317,7 +328,7 @@ int main(int argc, char **argv) {
         int rc = silo_dis_run(&o.geo, &o.par, &o.cfg, &o.dis, o.out != NULL, o.out, &dr);
         if (rc == 0 && o.out &&
             silo_dis_svgs(o.out, &dr,
-                          o.dis.par.flow_rule == GF_FEM_FLOW_COAXIAL
+                          o.par.flow_rule == GF_FEM_FLOW_COAXIAL
                               ? "build/silo --discharge --flow-rule coaxial"
                               : "build/silo --discharge"))
             rc = 1;

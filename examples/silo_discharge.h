@@ -39,9 +39,6 @@ GFIO_FN void silo_dis_usage(FILE *f) {
             "  --friction M           exact (Coulomb stick/slip/open, default) | smooth\n"
             "                         (sign(v_t) ~ v_t/sqrt(v_t^2 + eps^2), eps = --smooth-v)\n"
             "  --smooth-v V           regularisation velocity m/s, > 0 (default 1e-3)\n"
-            "  --flow-rule R          double-shearing (the thesis, sigma_ring = H d with the\n"
-            "                         non-coaxial rotation term, default) | coaxial (the same\n"
-            "                         dilatant Mohr-Coulomb flow without it, implicit return)\n"
             "  --probe-every K        a probes.csv row every K steps, >= 1 (default 1)\n"
             "  --snapshots N          wall profiles and VTK snapshots after the opening (10)\n"
             "  --no-vtk               no VTK snapshots with --out\n"
@@ -74,7 +71,6 @@ GFIO_FN void silo_dis_usage(FILE *f) {
 /* 1 = consumed, 0 = not a discharge flag, -1 = error (message printed). */
 GFIO_FN int silo_dis_parse(int argc, char **argv, int *i, silo_dis_opts *o) {
     static const char *const models[] = {"exact", "smooth", NULL};
-    static const char *const rules[] = {"double-shearing", "coaxial", NULL};
     double v;
     int r, k;
     const char *a = argv[*i];
@@ -108,11 +104,6 @@ GFIO_FN int silo_dis_parse(int argc, char **argv, int *i, silo_dis_opts *o) {
         o->cfg.friction = k ? GF_FEM_FRICTION_SMOOTH : GF_FEM_FRICTION_EXACT;
         return 1;
     }
-    if ((r = gfio_arg_choice(argc, argv, i, "--flow-rule", rules, &k)) != 0) {
-        if (r < 0) return -1;
-        o->par.flow_rule = k ? GF_FEM_FLOW_COAXIAL : GF_FEM_FLOW_DOUBLE_SHEARING;
-        return 1;
-    }
     return 0;
 }
 
@@ -126,7 +117,7 @@ GFIO_FN void silo_dis_geometry(gf_fem_silo_geometry *g) {
 }
 
 typedef struct silo_dis_result {
-    int flow_rule; /* GF_FEM_FLOW_* of the run */
+    int flow_rule; /* GF_FEM_FLOW_* of the run (the material's, gf_fem_static_params) */
     int elements, dofs, nwall, steps, iterations, factorizations, cutbacks, passes, plastic;
     int unsettled;
     double max_sigma_n, outlet_flow, top_flow, p_tr, p_out, p_tr0, p_out0, residual, seconds;
@@ -264,7 +255,7 @@ GFIO_FN int silo_dis_run(const gf_fem_silo_geometry *geo_in, const gf_fem_static
         gf_fem_mesh_destroy(&m);
         return 1;
     }
-    r->flow_rule = o->par.flow_rule;
+    r->flow_rule = par->flow_rule;
     r->elements = m.nelems;
     r->dofs = d.ndof;
     r->nwall = d.nwall;

@@ -93,6 +93,7 @@ int main(int argc, char **argv) {
         return 2;
     }
     memset(&scfg, 0, sizeof scfg);
+    par.flow_rule = rule ? GF_FEM_FLOW_COAXIAL : GF_FEM_FLOW_DOUBLE_SHEARING;
     if (!full) {
         geo.half_width = 1;
         geo.bin_height = 6;
@@ -107,7 +108,6 @@ int main(int argc, char **argv) {
     o.t_end = t_end > 0 ? t_end : full ? 2.0 : 0.5;
     o.cfg.dt = (gf_real)dt;
     o.par.ramp_time = (gf_real)ramp;
-    o.par.flow_rule = rule ? GF_FEM_FLOW_COAXIAL : GF_FEM_FLOW_DOUBLE_SHEARING;
     o.snapshots = 8;
     o.no_vtk = 1;
     o.probe_every = 1;

@@ -73,7 +73,7 @@ $EXE $SCENE --friction smooth > $B/smooth.out 2>&1 && [ "$(wc -l < $B/smooth.out
 # shellcheck disable=SC2086
 $EXE $SCENE --mu-w 0 > $B/mu0.out 2>&1 && [ "$(wc -l < $B/mu0.out)" -eq 2 ] && ok "--mu-w 0 runs" || nok "--mu-w 0"
 # --flow-rule coaxial (GF_FEM_FLOW_COAXIAL: the dilatant flow without the non-coaxial rotation
-# term, implicit return) on the coarse scene: exit 0, one data line, a finite positive outlet
+# term, implicit return; filling and discharge) on the coarse scene: exit 0, one data line, a finite positive outlet
 # flow, flow_rule column "coaxial" (the default run above says "double_shearing"). ~1 CPU s.
 # shellcheck disable=SC2086
 if $EXE $SCENE --flow-rule coaxial > $B/coax.out 2> $B/coax.err; then
@@ -92,6 +92,8 @@ if $EXE $SCENE --flow-rule coaxial > $B/coax.out 2> $B/coax.err; then
 else
   nok "--flow-rule coaxial exits non-zero"; cat $B/coax.err
 fi
+# the flow rule is the material's (gf_fem_static_params.flow_rule): the static filling takes it too
+$EXE --static --nx 4 --ny 12 --flow-rule coaxial > $B/coax_static.out 2>&1 && [ "$(wc -l < $B/coax_static.out)" -eq 2 ] && ok "--static --flow-rule coaxial runs" || nok "--static --flow-rule coaxial: $(tail -n 1 $B/coax_static.out)"
 $EXE --discharge --flow-rule bogus > $B/bad.out 2> $B/bad.err; rc=$?
 [ $rc -eq 2 ] && grep -q -- "--flow-rule" $B/bad.err && ok "--flow-rule bogus: exit 2, '$(head -n 1 $B/bad.err)'" || nok "--flow-rule bogus: exit $rc, stderr '$(head -n 1 $B/bad.err)'"
 exit 0
