@@ -314,7 +314,14 @@ GFDEF gf_status gf_fem_rcm_profile(const gf_fem_rcm_desc *d, const int *new_of_o
                      the iteration matrix (constant stiffness, Smith & Griffiths), elastic
                      predictor + double-shearing H (granflow.h) + return to the yield surface,
                      Coulomb wall friction by stick/slip iteration with the slip friction force
-                     in the matrix.
+                     in the matrix. With dilatancy nu > 0 the double-shearing fill does NOT
+                     converge (build/silo --static --dilatancy 5 / 10 / 20 / 30: GF_ENOCONV,
+                     residual 0.045 / 0.14 / 0.26 / 0.35 of the load after 2000 iterations; the
+                     H/D switch jumps by (Gn - G) b b^T d at neutral loading, see "Flow rule"
+                     in the DISCHARGE manual); flow_rule = GF_FEM_FLOW_COAXIAL (the implicit
+                     return gf_mc_return_dilatant) fills every nu in [0, phi] (272, 285,
+                     342, 368 iterations over the 10 load steps at nu = 0, 5, 20, 30 deg;
+                     tests/test_fem_discharge_coaxial.c).
 
    EXAMPLE: the static filling state of the thesis silo (Table 5.2, Fig. 5.8)
      gf_fem_silo_geometry g = gf_fem_silo_geometry_defaults();  // b 2, bin 8, hopper 30 deg
