@@ -1,16 +1,19 @@
 /* libFuzzer harness: the DISCHARGE section of granflow_fem.h (issue 7/8). Decodes bytes into a
    tiny silo (nx, ny, nh 1..4; mu_w 0..0.8, the material sometimes anywhere), solves its static
-   filling state, then the discharge: decoded parameters (viscosity, ramp, settle, keep_closed)
-   and every config field (storage, dt 1e-5..1, dt_min, max_iter, rtol, vtol, vabs, anderson,
-   max_passes, friction, smooth_v, convective, mc_in_matrix, bbar, yield_tol, noskip bits, a
-   counting clock), NaN/Inf/huge/tiny included; created by gf_fem_discharge_create or ask-then-
-   fill (exact buffer, or one byte short: GF_ETOOSMALL); then gf_fem_discharge_run to t_end up to
-   a few dt past t, and gf_fem_discharge_step with decoded h. Also gf_fem_stress_update (public,
-   static section) on decoded states. Sizes bounded so one input runs well under 5 s: max_iter
-   <= 30, max_passes <= 4, dt_min >= dt / 64 (each step at most 64 sub-steps), t_end - t <= 4 dt,
-   settle_time <= 2 dt. Oracle (gf_fuzz.h): statuses in gf_status, why NUL-terminated, every
-   field of the discharge (v, stresses, strain rates, reactions, wall values, probes, flows, t)
-   finite after create and after every run/step, whatever its status. */
+   filling state (the material's flow_rule: double shearing, coaxial, or the invalid 7 that
+   gf_fem_static_create must refuse with GF_EINVAL and a why naming flow_rule when the rest of
+   the material is the default), then the discharge: decoded parameters (viscosity, ramp,
+   settle, keep_closed) and every config field (storage, dt 1e-5..1, dt_min, max_iter, rtol,
+   vtol, vabs, anderson, max_passes, friction, smooth_v, convective, mc_in_matrix, bbar,
+   yield_tol, noskip bits, a counting clock), NaN/Inf/huge/tiny included; created by
+   gf_fem_discharge_create or ask-then-fill (exact buffer, or one byte short: GF_ETOOSMALL);
+   then gf_fem_discharge_run to t_end up to a few dt past t, and gf_fem_discharge_step with
+   decoded h. Also gf_fem_stress_update (public, static section) on decoded states, with either
+   flow rule. Sizes bounded so one input runs well under 5 s: max_iter <= 30, max_passes <= 4,
+   dt_min >= dt / 64 (each step at most 64 sub-steps), t_end - t <= 4 dt, settle_time <= 2 dt.
+   Oracle (gf_fuzz.h): statuses in gf_status, why NUL-terminated, every field of the discharge
+   (v, stresses, strain rates, reactions, wall values, probes, flows, t) finite after create and
+   after every run/step, whatever its status. */
 #define GRANFLOW_IMPLEMENTATION
 #include "granflow_fem.h"
 #include "gf_fuzz.h"
@@ -56,7 +59,9 @@ static void fuzz_stress_update(gff_in *in) {
     p.poisson = gff_real(in, 0, 0.49);
     p.phi = gff_real(in, 0.05, 1.4);
     p.dilatancy = gff_real(in, 0, 1.4);
-    p.elastic = (int)(gff_u8(in) & 1u);
+    k = (int)gff_u8(in);
+    p.elastic = k & 1; /* bit 1: the coaxial rule (implicit return, no sub-increments) */
+    p.flow_rule = (k & 2) ? GF_FEM_FLOW_COAXIAL : GF_FEM_FLOW_DOUBLE_SHEARING;
     subs = gff_int(in, 0, 8);
     ytol = gff_real(in, 0, 1e-3);
     for (k = 0; k < 3; k++) {
@@ -72,6 +77,24 @@ static void fuzz_stress_update(gff_in *in) {
     plastic = gf_fem_stress_update(&p, dmat, subs, ytol, sig0, deps, sig);
     if (plastic != 0 && plastic != 1) gff_fail("%s%s: returned %ld (%g)", "gf_fem_stress_update", "", plastic, 0.0);
     if (moderate) gff_finite(sig, 3, "gf_fem_stress_update sig (finite moderate inputs)");
+}
+
+/* flow_rule from the top 3 bits of the selector byte (bits 4..7 were unused; the saved
+   regression inputs have them 0, so they keep the double shearing path they were found on):
+   0-3 double shearing, 4-6 coaxial, 7 the invalid value 7. */
+static int flow_rule_of(unsigned sel) {
+    unsigned r = (sel >> 5) & 7u;
+    return r < 4u ? GF_FEM_FLOW_DOUBLE_SHEARING : r < 7u ? GF_FEM_FLOW_COAXIAL : 7;
+}
+
+/* An unknown flow_rule must be refused: GF_EINVAL, a why text, naming flow_rule when it is the
+   only bad parameter (others_ok: the default material with a valid mu_w; the parameter check
+   looks at the other fields first). */
+static void check_bad_rule(int others_ok, gf_status st, const char *why, const char *fn) {
+    if (st != GF_EINVAL) gff_fail("%s%s: flow_rule 7 gave status %ld (%g)", fn, "", (long)st, 0.0);
+    if (!why[0]) gff_fail("%s%s: flow_rule 7 refused without a why text (%ld %g)", fn, "", 0L, 0.0);
+    if (others_ok && !strstr(why, "flow_rule"))
+        gff_fail("%s: flow_rule 7 refused, why '%s' does not name it (%ld %g)", fn, why, 0L, 0.0);
 }
 
 static void fuzz_discharge(gff_in *in) {
@@ -108,11 +131,17 @@ static void fuzz_discharge(gff_in *in) {
     }
     scfg.max_iter = 100; /* the static defaults (2000 x passes) can exceed 5 s when they fail */
     scfg.max_passes = 6;
+    par.flow_rule = flow_rule_of(sel);
     st = gf_fem_mesh_silo_create(&g, NULL, &mesh);
     gff_status(st, "gf_fem_mesh_silo_create");
     if (st != GF_OK) { gf_fem_mesh_destroy(&mesh); return; }
     st = gf_fem_static_create(&mesh, &par, &scfg, NULL, &s);
     gff_status(st, "gf_fem_static_create");
+    GFF_T("static nx %d ny %d nh %d flow_rule %d: %s %s\n", g.nx, g.ny, g.nh, par.flow_rule,
+          gf_status_name(st), st == GF_OK ? "" : s.why);
+    if (par.flow_rule == 7)
+        check_bad_rule(!(sel & 1u) && GF_ISFINITE(par.mu_w) && par.mu_w >= GF_R(0.0), st, s.why,
+                       "gf_fem_static_create");
     if (st == GF_OK) st = gf_fem_static_solve(&s);
     gff_status(st, "gf_fem_static_solve");
     if (st != GF_OK) goto done;
@@ -149,9 +178,9 @@ static void fuzz_discharge(gff_in *in) {
         dp.settle_time = gff_real(in, 0, 2.0 * (double)dt);
         if (GF_ISFINITE(dp.settle_time) && dp.settle_time > GF_R(2.0) * dt) dp.settle_time = GF_R(2.0) * dt;
     }
-    GFF_T("discharge nx %d ny %d nh %d mu_w %a el %d | mu %a ramp %a settle %a closed %d | st %d dt %a dtmin %a it %d rtol %a vtol %a vabs %a and %d pas %d fr %d sv %a conv %d mc %d bbar %d ytol %a noskip %u clk %d\n",
+    GFF_T("discharge nx %d ny %d nh %d mu_w %a el %d | mu %a ramp %a settle %a closed %d | rule %d st %d dt %a dtmin %a it %d rtol %a vtol %a vabs %a and %d pas %d fr %d sv %a conv %d mc %d bbar %d ytol %a noskip %u clk %d\n",
           g.nx, g.ny, g.nh, (double)par.mu_w, par.elastic, (double)dp.viscosity, (double)dp.ramp_time,
-          (double)dp.settle_time, dp.keep_closed, dc.storage, (double)dc.dt, (double)dc.dt_min,
+          (double)dp.settle_time, dp.keep_closed, par.flow_rule, dc.storage, (double)dc.dt, (double)dc.dt_min,
           dc.max_iter, (double)dc.rtol, (double)dc.vtol, (double)dc.vabs, dc.anderson,
           dc.max_passes, dc.friction, (double)dc.smooth_v, dc.convective, dc.mc_in_matrix, dc.bbar,
           (double)dc.yield_tol, dc.noskip, dc.clock != NULL);
