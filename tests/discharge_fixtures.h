@@ -92,4 +92,14 @@ static GFT_UNUSED double wall_at(const gf_fem_discharge *d, double y) {
     return 0;
 }
 
+/* Mesh refinement "changes less each time" (issue 7) for values pv at nx = 2, 4, 8 at height
+   ymid; prints the observed order log2(d1/d2). */
+static GFT_UNUSED void check_refinement(const double pv[3], double ymid, const char *what) {
+    GFT_CHECK(fabs(pv[2] - pv[1]) < fabs(pv[1] - pv[0]),
+              "%s: refinement does not reduce the change: %g %g %g Pa", what, pv[0], pv[1], pv[2]);
+    printf("#   %s hopper wall pressure at y = %.3f m: %.6g, %.6g, %.6g Pa for nx = 2, 4, 8; "
+           "observed order %.2f\n",
+           what, ymid, pv[0], pv[1], pv[2], log2(fabs(pv[1] - pv[0]) / fabs(pv[2] - pv[1])));
+}
+
 #endif

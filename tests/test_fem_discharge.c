@@ -279,11 +279,7 @@ static void test_mesh_refinement(void) {
         pv[k] = wall_at(&sc.d, ymid);
         scene_free(&sc);
     }
-    GFT_CHECK(fabs(pv[2] - pv[1]) < fabs(pv[1] - pv[0]),
-              "refinement does not reduce the change: %g %g %g Pa", pv[0], pv[1], pv[2]);
-    printf("#   steady (elastic, open outlet) hopper wall pressure at y = %.3f m: %.6g, %.6g, "
-           "%.6g Pa for nx = 2, 4, 8; observed order %.2f\n",
-           ymid, pv[0], pv[1], pv[2], log2(fabs(pv[1] - pv[0]) / fabs(pv[2] - pv[1])));
+    check_refinement(pv, ymid, "steady (elastic, open outlet)");
 }
 
 /* Plastic flow (issue 7): the steady state is reached, independent of the ramp time, with a

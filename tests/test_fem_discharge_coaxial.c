@@ -114,11 +114,7 @@ static void test_mesh_refinement_plastic(void) {
         pv[k] = w;
         scene_free(&sc);
     }
-    GFT_CHECK(fabs(pv[2] - pv[1]) < fabs(pv[1] - pv[0]),
-              "refinement does not reduce the change: %g %g %g Pa", pv[0], pv[1], pv[2]);
-    printf("#   steady plastic (coaxial) hopper wall pressure at y = %.3f m: %.6g, %.6g, %.6g Pa "
-           "for nx = 2, 4, 8; observed order %.2f\n",
-           ymid, pv[0], pv[1], pv[2], log2(fabs(pv[1] - pv[0]) / fabs(pv[2] - pv[1])));
+    check_refinement(pv, ymid, "steady plastic (coaxial)");
 }
 
 /* The scene of test_fem_discharge.c's test_steady_flow_and_ramp (6 x (16 + 24) Q4): steady
