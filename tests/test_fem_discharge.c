@@ -401,7 +401,7 @@ static void test_steady_flow_and_ramp(void) {
 /* sec. 5.7: higher wall friction lowers the hopper wall pressure, statically and during and
    after the transient; the pressure just below the transition rises on opening. Mean pressure
    over the hopper wall nodes at t = 0 (static), 0.15, 0.25 (transient) and 0.5 s. */
-static void test_wall_friction_ordering(void) {
+static void wall_friction_ordering(int flow_rule) {
     double mus[3] = {0.1, 0.25, 0.4}, pm[3][4], rise[3];
     double times[4] = {0, 0.15, 0.25, 0.5};
     int k, j;
@@ -414,6 +414,7 @@ static void test_wall_friction_ordering(void) {
         double p0, pmax;
         memset(&dc, 0, sizeof dc);
         p.mu_w = mus[k];
+        p.flow_rule = flow_rule;
         dp.settle_time = 0.01;
         if (!scene_make(&sc, &g, &p, &dp, &dc)) {
             scene_free(&sc);
@@ -446,6 +447,12 @@ static void test_wall_friction_ordering(void) {
     printf("#   transition pressure max/static on opening: %.3f, %.3f, %.3f\n", rise[0], rise[1],
            rise[2]);
 }
+
+static void test_wall_friction_ordering(void) { wall_friction_ordering(GF_FEM_FLOW_DOUBLE_SHEARING); }
+
+/* The same directions hold for the coaxial flow rule (measured on this scene: 91734, 70689,
+   55207 Pa static; 87026, 61765, 56352 Pa at 0.5 s; rise 1.396, 1.714, 2.114). */
+static void test_wall_friction_ordering_coaxial(void) { wall_friction_ordering(GF_FEM_FLOW_COAXIAL); }
 
 /* The transition probe (issue 7: "the hopper wall just below the transition"; B) on a hopper
    with finer rows (4 x (12 + 24) Q4): the wall node next to the transition corner carries the
@@ -526,7 +533,7 @@ static void test_transition_probe_segment(void) {
    (r from the virtual apex) against the radial field's wall value for theta_w = 30 deg,
    phi = 30 deg, phi_w = atan(mu_w). Reported, no threshold (the FEM has a free top surface and
    elasticity, the radial field neither); the test checks it is computed and finite. */
-static void test_moc_cross_check(void) {
+static void moc_cross_check(int flow_rule) {
     gf_fem_silo_geometry g = gf_fem_silo_geometry_defaults();
     gf_fem_static_params p = gf_fem_static_params_defaults();
     gf_fem_discharge_params dp = gf_fem_discharge_params_defaults();
@@ -553,6 +560,7 @@ static void test_moc_cross_check(void) {
     GFT_CHECK(gf_rsf_create(&rp, &rc, NULL, &rsf) == GF_OK, "rsf: %s", rsf.why);
     GFT_CHECK(gf_rsf_wall_ratios(&rsf, &tau, &sn_rsf) == GF_OK, "rsf wall ratios");
     gf_rsf_destroy(&rsf);
+    p.flow_rule = flow_rule;
     if (!scene_make(&sc, &g, &p, &dp, &dc)) {
         scene_free(&sc);
         return;
@@ -572,11 +580,17 @@ static void test_moc_cross_check(void) {
     ratio = k ? (sum / k) / (double)sn_rsf : 0;
     GFT_CHECK(isfinite(ratio) && ratio > 0, "ratio %g", ratio);
     GFT_CHECK(sc.d.outlet_flow > 0, "hopper does not flow (%g)", (double)sc.d.outlet_flow);
-    printf("#   wedge hopper in flow (t = 0.4 s, Q = %.4f m^2/s): FEM sigma_n/(rho g r) = %.4f, "
+    printf("#   %s: wedge hopper in flow (t = 0.4 s, Q = %.4f m^2/s): FEM sigma_n/(rho g r) = %.4f, "
            "radial stress field %.4f, ratio FEM/RSF = %.3f\n",
+           flow_rule == GF_FEM_FLOW_COAXIAL ? "coaxial" : "double shearing",
            (double)sc.d.outlet_flow, k ? sum / k : 0, (double)sn_rsf, ratio);
     scene_free(&sc);
 }
+
+/* The radial stress field is the rigid-plastic Mohr-Coulomb stress solution, the same for both
+   flow rules (the stress equations do not involve the flow rule): reported for each. */
+static void test_moc_cross_check(void) { moc_cross_check(GF_FEM_FLOW_DOUBLE_SHEARING); }
+static void test_moc_cross_check_coaxial(void) { moc_cross_check(GF_FEM_FLOW_COAXIAL); }
 
 /* No NaN, no stall without a status: mu_w 0 ... 0.6, dt 1e-4 ... 1e-1, the outlet opened at
    once (no settle, no ramp: the harshest start), 4 steps each. */
@@ -803,8 +817,10 @@ int main(void) {
     GFT_RUN(test_dt_first_order);
     GFT_RUN(test_mesh_refinement);
     GFT_RUN(test_wall_friction_ordering);
+    GFT_RUN(test_wall_friction_ordering_coaxial);
     GFT_RUN(test_transition_probe_segment);
     GFT_RUN(test_moc_cross_check);
+    GFT_RUN(test_moc_cross_check_coaxial);
     GFT_RUN(test_robustness_sweep);
     GFT_RUN(test_smooth_friction_in_flow);
     GFT_RUN(test_steady_flow_and_ramp);
