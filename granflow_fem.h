@@ -773,8 +773,15 @@ GFDEF gf_status gf_fem_static_section_centroids(const gf_fem_static *s, int j, g
      18671.95, 18820.90, 18893.88, 18928.15 Pa for dt 2e-3, 1e-3, 5e-4, 2.5e-4: observed
      orders 1.06, 1.13 and 1.03, 1.09; 214690.0 / 214962.4 Pa at 1.25e-4 / 6.25e-5 continue
      it); with DOUBLE_SHEARING the plastic dt error does not decrease (Flow rule above), as
-     DESIGN sec. 6 warns. The coaxial rule also takes ~3x fewer Newton iterations (2742 vs
-     8754 at dt 1e-3 on that scene). Plastic flow with Bbar and s_xy = 0 at the axis nodes of the convective
+     DESIGN sec. 6 warns. The first-order regime starts at a smaller dt when the outlet opens
+     faster: ramp 0.1 s (the bench's dt rows, case coaxial) gives difference ratios 0.86, 1.69,
+     4.65, -0.85, 0.78 over dt 8e-3 .. 1.25e-4 and reaches 1.51, 1.97 only at 1.25e-4 /
+     6.25e-5 / 3.125e-5 s (172993.5, 172330.7, 171993.4 Pa; the plastic zone still changes
+     with dt above that: 493 -> 464 points). The coaxial rule also takes ~3x fewer Newton
+     iterations (2742 vs 8754 at dt 1e-3 on that scene). Wall friction under COAXIAL: the
+     same directions (mean hopper wall pressure 91734 / 70689 / 55207 Pa static, 87026 /
+     61765 / 56352 Pa at 0.5 s for mu_w 0.1 / 0.25 / 0.4; rise on opening 1.40 / 1.71 /
+     2.11), MOC cross-check FEM/RSF 0.590 (double shearing 0.524). Plastic flow with Bbar and s_xy = 0 at the axis nodes of the convective
      projection (6 x (16 + 24) Q4, mu_w 0.25, dt 1e-3): steady (window means over [0.6, 0.7]
      / [0.7, 0.8] s 0.3175/0.3090 m^2/s at ramp 0.1 s, 0.3035/0.3025 at ramp 0.2 s),
      ramp-independent within 2.2%, transition probe means 9.2e4 / 6.1e4 Pa (3-node segment);
