@@ -47,7 +47,7 @@ per=${FUZZ_SECONDS:-600}
 # A harness without an entry: 200. Measured total of the short fuzz runs: 39-53 s wall.
 runs_of() {
   case "$1" in
-  core) n=100000;; fem_linalg) n=8000;; fem_static) n=150;; moc) n=100;; rsf) n=400;; moc_disc) n=2000;; moc_trans) n=1000;; fem_discharge) n=100;; *) n=200;; # fem_discharge: 100 in 5.0 s double, 2.0 s float
+  core) n=100000;; fem_linalg) n=8000;; fem_static) n=150;; moc) n=100;; rsf) n=400;; moc_disc) n=2000;; moc_trans) n=1000;; fem_discharge) n=100;; *) n=200;; # fem_discharge: 100 in 10.8 s double, 4.3 s float (with the flow_rule seeds, helper-19)
   esac
   echo $(( n * ${GF_FUZZ_RUNS_SCALE:-1} ))
 }
