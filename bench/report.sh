@@ -122,7 +122,8 @@ headlines() {
     END {
       if ("skyline" in ms) printf "| discharge, %d DOF, skyline | %s ms per step, %.0f%% in the linear solver, %s Newton iterations per step | fem_discharge_bench (`build/fem_discharge_bench --out-dir bench/out`) |\n", dof["skyline"], g3(ms["skyline"]), 100 * lf["skyline"], g3(it["skyline"])
       if (("elastic_viscous", 0.001) in e && e["elastic_viscous", 0.0005] > 0) printf "| discharge, elastic-viscous transient: order in dt of the transition probe (dt 1e-3 -> 5e-4) | %.2f (backward Euler: 1) | fem_discharge_bench |\n", lg2(e["elastic_viscous", 0.001] / e["elastic_viscous", 0.0005])
-      if ("plastic" in emax) printf "| discharge, plastic flow at t = 0.3 s: transition probe error vs the dt = 1.25e-4 run | %s to %s Pa for dt 8e-3 ... 2.5e-4: does not decrease with dt | fem_discharge_bench |\n", g3(emin["plastic"]), g3(emax["plastic"]) }' "$f"
+      if ("plastic" in emax) printf "| discharge, plastic flow at t = 0.3 s: transition probe error vs the dt = 1.25e-4 run | %s to %s Pa for dt 8e-3 ... 2.5e-4: does not decrease with dt | fem_discharge_bench |\n", g3(emin["plastic"]), g3(emax["plastic"])
+      if (("coaxial", 0.008) in e && ("coaxial", 0.00025) in e) printf "| discharge, plastic flow, coaxial flow rule (same scene, ramp 0.1 s) | transition probe error %s Pa at dt 8e-3, %s Pa at 2.5e-4 (pre-asymptotic at this ramp; first order at ramp 0.2 s: tests/test_fem_discharge_coaxial.c) | fem_discharge_bench |\n", g3(e["coaxial", 0.008]), g3(e["coaxial", 0.00025]) }' "$f"
 }
 
 csv_table() { # $1 = csv
