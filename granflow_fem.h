@@ -718,7 +718,8 @@ GFDEF gf_status gf_fem_static_section_centroids(const gf_fem_static *s, int j, g
      residual linear in a apart from the return to the cone; first order like backward Euler.
    - The loading/unloading decision (H or D) is frozen for a step (DESIGN sec. 6: re-testing
      it every iterate makes the residual jump and modified NR stall).
-   - Flow rule (params.flow_rule). DOUBLE_SHEARING (default, the thesis): sigma_ring = H d with
+   - Flow rule (gf_fem_static_params.flow_rule: the material's, for the filling and the flow).
+     DOUBLE_SHEARING (default, the thesis): sigma_ring = H d with
      gf_ds_tangent's H where the step-start loading test says loading, D d elsewhere, then the
      drift correction gf_mc_return. COAXIAL: the elastic trial sigma^n + dt (D d - tau) and,
      where it leaves the cone, the implicit return gf_mc_return_dilatant along the dilatant
@@ -781,7 +782,8 @@ GFDEF gf_status gf_fem_static_section_centroids(const gf_fem_static *s, int j, g
      iterations (2742 vs 8754 at dt 1e-3 on that scene). Wall friction under COAXIAL: the
      same directions (mean hopper wall pressure 91734 / 70689 / 55207 Pa static, 87026 /
      61765 / 56352 Pa at 0.5 s for mu_w 0.1 / 0.25 / 0.4; rise on opening 1.40 / 1.71 /
-     2.11), MOC cross-check FEM/RSF 0.590 (double shearing 0.524). Plastic flow with Bbar and s_xy = 0 at the axis nodes of the convective
+     2.11), MOC cross-check FEM/RSF 0.590 (double shearing 0.524).
+     Plastic flow with Bbar and s_xy = 0 at the axis nodes of the convective
      projection (6 x (16 + 24) Q4, mu_w 0.25, dt 1e-3): steady (window means over [0.6, 0.7]
      / [0.7, 0.8] s 0.3175/0.3090 m^2/s at ramp 0.1 s, 0.3035/0.3025 at ramp 0.2 s),
      ramp-independent within 2.2%, transition probe means 9.2e4 / 6.1e4 Pa (3-node segment);
@@ -872,6 +874,8 @@ GFDEF gf_status gf_fem_static_section_centroids(const gf_fem_static *s, int j, g
                        gf__fem_dis_element, its matrix int B^T cm Bbar: gf__fem_dis_bbar_matrix
      (5.4),(5.10)      sigma_ring_s = H d (plastic, frozen per step) or D d: gf__fem_dis_element,
                        gf__fem_dis_accept (loading test gf_ds_loading, H from gf_ds_tangent)
+     (5.36) COAXIAL    elastic trial + implicit return gf_mc_return_dilatant (flow_rule
+                       GF_FEM_FLOW_COAXIAL, no H): gf__fem_dis_element, gf_fem_stress_update
      (5.6),(5.14)      Coulomb friction during flow, stick/slip/open: gf__fem_dis_contact;
                        regularised sign: gf__fem_dis_residual (friction = SMOOTH)
      (5.25)-(5.27)     M da/dt + Mc a + r = p: gf__fem_dis_element (inertia, convection, B^T sigma)
