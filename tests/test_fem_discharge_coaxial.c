@@ -225,60 +225,53 @@ static void test_robustness_sweep_coaxial(void) {
    8 m bin, 440 Q4, the scene of build/silo --static; the coarse test scene has too small a
    plastic zone to show the difference): nu = 0, 10, 20, 30 deg (mu_w 0.25) all fill (GF_OK at
    the default rtol 1e-10 of the load), every Gauss point on or inside the cone (f <= 1e-9 |s|,
-   the solver's own yield_tol) and a plastic zone present. The double-shearing fill at nu = 10
-   deg is printed, not asserted (measured: GF_ENOCONV, the manual's "static filling" entry). */
+   the solver's own yield_tol) and a plastic zone present. (The double-shearing fill of this
+   scene stops with GF_ENOCONV for nu > 0: `build/silo --static --dilatancy 10`, the manual's
+   "static filling" entry; not run here, 2000 iterations of it cost 15 s under ASan.) */
 static void test_static_dilatant_fill(void) {
     double nus[4] = {0, 10, 20, 30};
-    int k, rule;
-    for (rule = 0; rule < 2; rule++)
-        for (k = 0; k < 4; k++) {
-            gf_fem_silo_geometry g = gf_fem_silo_geometry_defaults();
-            gf_fem_static_params p = gf_fem_static_params_defaults();
-            gf_fem_static_config c;
-            gf_fem_mesh m;
-            gf_fem_static s;
-            gf_status st;
-            int gp, outside = 0;
-            memset(&c, 0, sizeof c);
-            p.dilatancy = (gf_real)(nus[k] * (double)GF_PI / 180);
-            p.flow_rule = rule ? GF_FEM_FLOW_DOUBLE_SHEARING : GF_FEM_FLOW_COAXIAL;
-            if (rule && k != 1) continue; /* nu = 0 double shearing: test_fem_static.c */
-            st = gf_fem_mesh_silo_create(&g, NULL, &m);
-            GFT_CHECK(st == GF_OK, "mesh: %s", m.why);
-            if (st != GF_OK) continue;
-            st = gf_fem_static_create(&m, &p, &c, NULL, &s);
-            GFT_CHECK(st == GF_OK, "create: %s", s.why);
-            if (st == GF_OK) st = gf_fem_static_solve(&s);
-            if (rule) {
-                printf("#   double shearing, nu %g deg: %s (%s)\n", nus[k], gf_status_name(st),
-                       st == GF_OK ? "filled" : s.why);
-            } else {
-                GFT_CHECK(st == GF_OK, "coaxial nu %g deg: %s", nus[k], s.why);
-                if (st == GF_OK) {
-                    double worst = 0;
-                    for (gp = 0; gp < 9 * m.nelems; gp++) {
-                        const gf_real *sg = s.sigma + 3 * gp;
-                        /* the solver's inside test is f <= yield_tol (|s0| + |trial|) (1-norms,
-                           s0 the load step's start): 2 yield_tol |s| with |s0| ~ |s| */
-                        double lim = 2 * GFT_TOL(1e-9, 1e-4) *
-                                     (fabs((double)sg[0]) + fabs((double)sg[1]) + fabs((double)sg[2]));
-                        double f = (double)gf_mc_yield(sg, p.phi);
-                        if (f / lim > worst) worst = f / lim;
-                        if (f > lim) outside++;
-                    }
-                    printf("#   coaxial, nu %g deg: worst f / (2 yield_tol |s|) %.3g\n", nus[k],
-                           worst);
-                    GFT_CHECK(outside == 0, "coaxial nu %g: %d Gauss points outside the cone",
-                              nus[k], outside);
-                    GFT_CHECK(s.plastic_points > 0, "coaxial nu %g: no plastic point", nus[k]);
-                    printf("#   coaxial, nu %g deg: filled, %d iterations, %d of %d points "
-                           "plastic, residual %.2g of the load\n", nus[k], s.iterations,
-                           s.plastic_points, 9 * m.nelems, (double)s.residual);
-                }
+    int k;
+    for (k = 0; k < 4; k++) {
+        gf_fem_silo_geometry g = gf_fem_silo_geometry_defaults();
+        gf_fem_static_params p = gf_fem_static_params_defaults();
+        gf_fem_static_config c;
+        gf_fem_mesh m;
+        gf_fem_static s;
+        gf_status st;
+        double worst = 0;
+        int gp, outside = 0;
+        memset(&c, 0, sizeof c);
+        p.dilatancy = (gf_real)(nus[k] * (double)GF_PI / 180);
+        p.flow_rule = GF_FEM_FLOW_COAXIAL;
+        st = gf_fem_mesh_silo_create(&g, NULL, &m);
+        GFT_CHECK(st == GF_OK, "mesh: %s", m.why);
+        if (st != GF_OK) continue;
+        st = gf_fem_static_create(&m, &p, &c, NULL, &s);
+        GFT_CHECK(st == GF_OK, "create: %s", s.why);
+        if (st == GF_OK) st = gf_fem_static_solve(&s);
+        GFT_CHECK(st == GF_OK, "coaxial nu %g deg: %s", nus[k], s.why);
+        if (st == GF_OK) {
+            for (gp = 0; gp < 9 * m.nelems; gp++) {
+                const gf_real *sg = s.sigma + 3 * gp;
+                /* the solver's inside test is f <= yield_tol (|s0| + |trial|) (1-norms, s0 the
+                   load step's start): 2 yield_tol |s| with |s0| ~ |s| */
+                double lim = 2 * GFT_TOL(1e-9, 1e-4) *
+                             (fabs((double)sg[0]) + fabs((double)sg[1]) + fabs((double)sg[2]));
+                double f = (double)gf_mc_yield(sg, p.phi);
+                if (f / lim > worst) worst = f / lim;
+                if (f > lim) outside++;
             }
-            gf_fem_static_destroy(&s);
-            gf_fem_mesh_destroy(&m);
+            GFT_CHECK(outside == 0, "coaxial nu %g: %d Gauss points outside the cone", nus[k],
+                      outside);
+            GFT_CHECK(s.plastic_points > 0, "coaxial nu %g: no plastic point", nus[k]);
+            printf("#   coaxial, nu %g deg: filled, %d iterations, %d of %d points plastic, "
+                   "residual %.2g of the load, worst f / (2 yield_tol |s|) %.3g\n",
+                   nus[k], s.iterations, s.plastic_points, 9 * m.nelems, (double)s.residual,
+                   worst);
         }
+        gf_fem_static_destroy(&s);
+        gf_fem_mesh_destroy(&m);
+    }
 }
 
 int main(void) {
