@@ -102,4 +102,51 @@ static GFT_UNUSED void check_refinement(const double pv[3], double ymid, const c
            what, ymid, pv[0], pv[1], pv[2], log2(fabs(pv[1] - pv[0]) / fabs(pv[2] - pv[1])));
 }
 
+/* No NaN, no stall without a status (issue 7): mu_w 0 ... 0.6 x dt 1e-4 ... 1e-1, the outlet
+   opened at once (no settle, no ramp: the harshest start), 4 steps each, for a flow rule and a
+   dilatancy (deg). Returns the number of the 16 runs that stopped with a status. */
+static GFT_UNUSED int robustness_sweep(int flow_rule, double nu_deg) {
+    double mus[4] = {0, 0.25, 0.5, 0.6}, dts[4] = {1e-4, 1e-3, 1e-2, 1e-1};
+    int i, j, ok = 0, fail = 0;
+    for (i = 0; i < 4; i++)
+        for (j = 0; j < 4; j++) {
+            gf_fem_silo_geometry g = geo(4);
+            gf_fem_static_params p = gf_fem_static_params_defaults();
+            gf_fem_discharge_params dp = gf_fem_discharge_params_defaults();
+            gf_fem_discharge_config dc;
+            scene sc;
+            int k;
+            memset(&dc, 0, sizeof dc);
+            p.mu_w = (gf_real)mus[i];
+            p.dilatancy = (gf_real)(nu_deg * 3.14159265358979323846 / 180);
+            p.flow_rule = flow_rule;
+            dp.settle_time = 0;
+            dp.ramp_time = 0;
+            dc.dt = (gf_real)dts[j];
+            if (!scene_make(&sc, &g, &p, &dp, &dc)) {
+                scene_free(&sc);
+                fail++;
+                continue;
+            }
+            for (k = 0; k < 4; k++) {
+                gf_status st = gf_fem_discharge_step(&sc.d, (gf_real)dts[j]);
+                if (st != GF_OK) {
+                    GFT_CHECK(sc.d.why[0] != '\0', "status %s without a reason", gf_status_name(st));
+                    GFT_CHECK(st == GF_ENOCONV || st == GF_ESINGULAR || st == GF_ENONFINITE,
+                              "unexpected status %s", gf_status_name(st));
+                    printf("#   mu_w %g dt %g: stopped with %s: %s\n", mus[i], dts[j],
+                           gf_status_name(st), sc.d.why);
+                    fail++;
+                    break;
+                }
+            }
+            if (k == 4) ok++;
+            GFT_CHECK(all_finite(&sc.d), "mu_w %g dt %g: non-finite output", mus[i], dts[j]);
+            scene_free(&sc);
+        }
+    printf("#   robustness (flow rule %d, nu %g deg): %d of 16 runs completed, %d stopped with a "
+           "status\n", flow_rule, nu_deg, ok, fail);
+    return fail;
+}
+
 #endif

@@ -595,42 +595,7 @@ static void test_moc_cross_check_coaxial(void) { moc_cross_check(GF_FEM_FLOW_COA
 /* No NaN, no stall without a status: mu_w 0 ... 0.6, dt 1e-4 ... 1e-1, the outlet opened at
    once (no settle, no ramp: the harshest start), 4 steps each. */
 static void test_robustness_sweep(void) {
-    double mus[4] = {0, 0.25, 0.5, 0.6}, dts[4] = {1e-4, 1e-3, 1e-2, 1e-1};
-    int i, j, ok = 0, fail = 0;
-    for (i = 0; i < 4; i++)
-        for (j = 0; j < 4; j++) {
-            gf_fem_silo_geometry g = geo(4);
-            gf_fem_static_params p = gf_fem_static_params_defaults();
-            gf_fem_discharge_params dp = gf_fem_discharge_params_defaults();
-            gf_fem_discharge_config dc;
-            scene sc;
-            int k;
-            memset(&dc, 0, sizeof dc);
-            p.mu_w = mus[i];
-            dp.settle_time = 0;
-            dp.ramp_time = 0;
-            dc.dt = dts[j];
-            if (!scene_make(&sc, &g, &p, &dp, &dc)) {
-                scene_free(&sc);
-                continue;
-            }
-            for (k = 0; k < 4; k++) {
-                gf_status st = gf_fem_discharge_step(&sc.d, dts[j]);
-                if (st != GF_OK) {
-                    GFT_CHECK(sc.d.why[0] != '\0', "status %s without a reason", gf_status_name(st));
-                    GFT_CHECK(st == GF_ENOCONV || st == GF_ESINGULAR || st == GF_ENONFINITE,
-                              "unexpected status %s", gf_status_name(st));
-                    printf("#   mu_w %g dt %g: stopped with %s: %s\n", mus[i], dts[j],
-                           gf_status_name(st), sc.d.why);
-                    fail++;
-                    break;
-                }
-            }
-            if (k == 4) ok++;
-            GFT_CHECK(all_finite(&sc.d), "mu_w %g dt %g: non-finite output", mus[i], dts[j]);
-            scene_free(&sc);
-        }
-    printf("#   robustness: %d of 16 runs completed, %d stopped with a status\n", ok, fail);
+    int fail = robustness_sweep(GF_FEM_FLOW_DOUBLE_SHEARING, 0);
     /* measured 16 of 16 in double and float; in float mu_w 0.25, dt 0.1 used to stop with
        GF_ENOCONV on a sliver sub-step of 2^-29 s (h minus the sum of its halved sub-steps,
        float rounding) that gf_fem_discharge_step now absorbs */

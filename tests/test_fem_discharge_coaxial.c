@@ -171,54 +171,13 @@ static void test_steady_ramp_axis_fastest(void) {
 }
 
 /* The issue's robustness item for this rule too: no NaN, no stall without a status, for
-   mu_w 0 .. 0.6 and dt 1e-4 .. 1e-1 (4 steps from the opening, no ramp: the hardest start).
-   Table 5.2's nu = 0 only: with a dilatant nu = 20 deg the STATIC solve of this scene does not
-   converge for mu_w >= 0.25 (residual 0.36 of the load after 2000 iterations, measured), so
-   there is no filled state to discharge from (a static-solver limit, left for an issue). */
+   mu_w 0 .. 0.6 and dt 1e-4 .. 1e-1 (tests/discharge_fixtures.h), with Table 5.2's nu = 0 and
+   a dilatant nu = 20 deg (filled with the coaxial rule too: the double-shearing fill of a
+   dilatant material does not converge). Measured: 16 of 16 each. */
 static void test_robustness_sweep_coaxial(void) {
-    double mus[4] = {0, 0.25, 0.5, 0.6}, dts[4] = {1e-4, 1e-3, 1e-2, 1e-1};
-    int i, j, n, ok = 0, fail = 0;
-    for (n = 0; n < 1; n++)
-        for (i = 0; i < 4; i++)
-            for (j = 0; j < 4; j++) {
-                gf_fem_silo_geometry g = geo(4);
-                gf_fem_static_params p = gf_fem_static_params_defaults();
-                gf_fem_discharge_params dp = gf_fem_discharge_params_defaults();
-                gf_fem_discharge_config dc;
-                scene sc;
-                int k;
-                memset(&dc, 0, sizeof dc);
-                p.mu_w = (gf_real)mus[i];
-                p.dilatancy = n ? (gf_real)(20 * GF_PI / 180) : GF_R(0.0);
-                dp.settle_time = 0;
-                dp.ramp_time = 0;
-                p.flow_rule = GF_FEM_FLOW_COAXIAL;
-                dc.dt = (gf_real)dts[j];
-                if (!scene_make(&sc, &g, &p, &dp, &dc)) {
-                    scene_free(&sc);
-                    continue;
-                }
-                for (k = 0; k < 4; k++) {
-                    gf_status st = gf_fem_discharge_step(&sc.d, (gf_real)dts[j]);
-                    if (st != GF_OK) {
-                        GFT_CHECK(sc.d.why[0] != '\0', "status %s without a reason",
-                                  gf_status_name(st));
-                        GFT_CHECK(st == GF_ENOCONV || st == GF_ESINGULAR || st == GF_ENONFINITE,
-                                  "unexpected status %s", gf_status_name(st));
-                        printf("#   nu %d deg mu_w %g dt %g: stopped with %s: %s\n", n ? 20 : 0,
-                               mus[i], dts[j], gf_status_name(st), sc.d.why);
-                        fail++;
-                        break;
-                    }
-                }
-                if (k == 4) ok++;
-                GFT_CHECK(all_finite(&sc.d), "nu %d mu_w %g dt %g: non-finite output", n ? 20 : 0,
-                          mus[i], dts[j]);
-                scene_free(&sc);
-            }
-    printf("#   robustness (coaxial): %d of 16 runs completed, %d stopped with a status\n", ok,
-           fail);
-    GFT_CHECK(ok == 16, "%d of 16 runs completed (measured 16)", ok);
+    int f0 = robustness_sweep(GF_FEM_FLOW_COAXIAL, 0), f20 = robustness_sweep(GF_FEM_FLOW_COAXIAL, 20);
+    GFT_CHECK(f0 == 0 && f20 == 0, "%d (nu 0) and %d (nu 20 deg) of 16 runs stopped (measured 0)",
+              f0, f20);
 }
 
 /* Static filling with dilatancy under the coaxial rule, on the library's default silo (b 2 m,
