@@ -740,6 +740,11 @@ GFDEF gf_status gf_fem_static_section_centroids(const gf_fem_static *s, int j, g
        ... + implicit rotation at points plastic at the step start 151635 127077 116682 115046
                                                                    (98700, 111979 at 1.25e-4,
                                                                    6.25e-5)
+       ... + the rotation bounded by the slip rate, |gamma^p_12| <=
+           2 tan(phi) dgamma (de Josselin de Jong's double sliding:
+           both shear rates >= 0; continuous at neutral loading)     142628 144268 140261 140232
+                                                                   (141519, 142053: +-2%, no
+                                                                   clean order)
      and it is not sensitivity: a 1e-9 density perturbation of the default run stays a 1e-9
      relative velocity difference up to 0.4 s (dt 1e-3 and 1e-4). So dt-convergence of the
      plastic probe pressures is a property of the coaxial rule here, not of the thesis's
