@@ -811,20 +811,25 @@ GFDEF gf_status gf_stress_to_pqpsi(const gf_real s[3], gf_real *p, gf_real *q, g
     return GF_OK;
 }
 
-GFDEF gf_status gf_stress_from_pqpsi(gf_real p, gf_real q, gf_real psi, gf_real s[3]) {
-    gf_real c2, s2, r[3];
-    if (!s || !GF_ISFINITE(p) || !GF_ISFINITE(q) || !GF_ISFINITE(psi) || q < GF_R(0.0))
-        return GF_EINVAL;
-    c2 = GF_COS(GF_R(2.0) * psi);
-    s2 = GF_SIN(GF_R(2.0) * psi);
-    r[0] = -p + q * c2; /* (2.1) */
-    r[1] = -p - q * c2; /* (2.2) */
-    r[2] = q * s2;      /* (2.3) */
+/* (2.1)-(2.3) from p, q and (C, S) = (cos 2psi, sin 2psi): the one place the stress is built
+   from its invariants; GF_ENONFINITE (s untouched) when it overflows. */
+GF__PRIVATE gf_status gf__stress_from_pqcs(gf_real p, gf_real q, gf_real C, gf_real S,
+                                           gf_real s[3]) {
+    gf_real r[3];
+    r[0] = -p + q * C; /* (2.1) */
+    r[1] = -p - q * C; /* (2.2) */
+    r[2] = q * S;      /* (2.3) */
     if (!gf__finite3(r)) return GF_ENONFINITE;
     s[0] = r[0];
     s[1] = r[1];
     s[2] = r[2];
     return GF_OK;
+}
+
+GFDEF gf_status gf_stress_from_pqpsi(gf_real p, gf_real q, gf_real psi, gf_real s[3]) {
+    if (!s || !GF_ISFINITE(p) || !GF_ISFINITE(q) || !GF_ISFINITE(psi) || q < GF_R(0.0))
+        return GF_EINVAL;
+    return gf__stress_from_pqcs(p, q, GF_COS(GF_R(2.0) * psi), GF_SIN(GF_R(2.0) * psi), s);
 }
 
 GFDEF gf_status gf_stress_principal(const gf_real s[3], gf_real *s1, gf_real *s2) {
@@ -898,7 +903,7 @@ GFDEF gf_status gf_mc_gradient(const gf_real s[3], gf_real phi, gf_real a[3]) {
 }
 
 GFDEF gf_status gf_mc_return_ex(gf_real s[3], gf_real phi, int *at_apex) {
-    gf_real p, q, C, S, qn, r[3];
+    gf_real p, q, C, S;
     if (!s || !gf__finite3(s) || !gf__phi_ok(phi)) return GF_EINVAL;
     gf__pq_cs(s, &p, &q, &C, &S);
     if (at_apex) *at_apex = 0;
@@ -907,22 +912,16 @@ GFDEF gf_status gf_mc_return_ex(gf_real s[3], gf_real phi, int *at_apex) {
         if (at_apex) *at_apex = 1;
         return GF_OK;
     }
-    qn = p * GF_SIN(phi); /* f = 0 at the same p; (C, S) keep psi (C = 1, S = 0 if q = 0) */
-    r[0] = -p + qn * C;   /* (2.1)-(2.3) without recomputing cos/sin of psi */
-    r[1] = -p - qn * C;
-    r[2] = qn * S;
-    if (!gf__finite3(r)) return GF_ENONFINITE; /* |s| near overflow: s untouched */
-    s[0] = r[0];
-    s[1] = r[1];
-    s[2] = r[2];
-    return GF_OK;
+    /* f = 0 at the same p; (C, S) keep psi (C = 1, S = 0 if q = 0); |s| near overflow:
+       GF_ENONFINITE, s untouched */
+    return gf__stress_from_pqcs(p, p * GF_SIN(phi), C, S, s);
 }
 
 GFDEF gf_status gf_mc_return(gf_real s[3], gf_real phi) { return gf_mc_return_ex(s, phi, NULL); }
 
 GFDEF gf_status gf_mc_return_dilatant(gf_real s[3], gf_real E, gf_real poisson, gf_real phi,
                                       gf_real nu, int *at_apex) {
-    gf_real p, q, C, S, K, G, sp, t, f, dg, pn, qn, r[3];
+    gf_real p, q, C, S, K, G, sp, t, f, dg, pn, qn;
     if (at_apex) *at_apex = 0;
     if (!s || !gf__finite3(s) || !gf__phi_ok(phi) || !gf__nu_ok(phi, nu) ||
         !gf__elastic_ok(E, poisson))
@@ -941,14 +940,7 @@ GFDEF gf_status gf_mc_return_dilatant(gf_real s[3], gf_real E, gf_real poisson, 
         if (at_apex) *at_apex = 1;
         return GF_OK;
     }
-    r[0] = -pn + qn * C; /* (2.1)-(2.3) at the trial's psi */
-    r[1] = -pn - qn * C;
-    r[2] = qn * S;
-    if (!gf__finite3(r)) return GF_ENONFINITE;
-    s[0] = r[0];
-    s[1] = r[1];
-    s[2] = r[2];
-    return GF_OK;
+    return gf__stress_from_pqcs(pn, qn, C, S, s); /* at the trial's psi */
 }
 
 /* ---- wall conditions (2.25)-(2.27), (4.36) ---- */

@@ -4880,23 +4880,23 @@ GF__PRIVATE int gf__fem_dis_element(gf_fem_discharge *d, int e, gf_real h, const
             }
         for (c = 0; c < 3; c++) sn[c] = s0[c] + h * (inc[c] - sw[c] - cv[c]); /* (5.36) */
         if (!p->elastic) {
+            gf_real tol;
+            int ret;
             pm = -GF_R(0.5) * (sn[0] + sn[1]);
             f = gf_mc_yield(sn, p->phi);
-            if (coax) { /* elastic trial sn, implicit return where it leaves the cone */
-                if (pm <= GF_R(0.0) ? (sn[0] != GF_R(0.0) || sn[1] != GF_R(0.0) || sn[2] != GF_R(0.0))
-                                    : f > d->cfg.yield_tol * GF_R(2.0) * pm) {
-                    if (gf_mc_return_dilatant(sn, p->E, p->poisson, p->phi, p->dilatancy, NULL) !=
-                        GF_OK)
-                        for (c = 0; c < 3; c++) sn[c] = GF_R(1e30); /* shows as a bad residual */
-                    returns++;
-                }
-            } else if (pm <= GF_R(0.0)
-                           ? (sn[0] != GF_R(0.0) || sn[1] != GF_R(0.0) || sn[2] != GF_R(0.0))
-                           : (d->plastic[gi] ? GF_FABS(f) > d->cfg.yield_tol * GF_R(2.0) * pm
-                                             : f > d->cfg.yield_tol * GF_R(2.0) * pm)) {
-                /* plastic points stay on the cone; elastic ones are returned only if they
-                   leave it */
-                if (gf_mc_return(sn, p->phi) != GF_OK)
+            tol = d->cfg.yield_tol * GF_R(2.0) * pm;
+            /* outside the cone (any stress at p <= 0 is: a cohesionless material carries no
+               tension). COAXIAL: the elastic trial's implicit return where it leaves the cone.
+               DOUBLE_SHEARING: points loading with H stay on the cone (drift correction either
+               way), the others are returned only if they leave it. */
+            ret = pm <= GF_R(0.0)
+                      ? (sn[0] != GF_R(0.0) || sn[1] != GF_R(0.0) || sn[2] != GF_R(0.0))
+                      : (!coax && d->plastic[gi] ? GF_FABS(f) > tol : f > tol);
+            if (ret) {
+                gf_status rs = coax ? gf_mc_return_dilatant(sn, p->E, p->poisson, p->phi,
+                                                            p->dilatancy, NULL)
+                                    : gf_mc_return(sn, p->phi);
+                if (rs != GF_OK)
                     for (c = 0; c < 3; c++) sn[c] = GF_R(1e30); /* shows as a bad residual */
                 returns++;
             }

@@ -118,7 +118,7 @@ static GFT_UNUSED int robustness_sweep(int flow_rule, double nu_deg) {
             int k;
             memset(&dc, 0, sizeof dc);
             p.mu_w = (gf_real)mus[i];
-            p.dilatancy = (gf_real)(nu_deg * 3.14159265358979323846 / 180);
+            p.dilatancy = (gf_real)(nu_deg * (double)GF_PI / 180);
             p.flow_rule = flow_rule;
             dp.settle_time = 0;
             dp.ramp_time = 0;
