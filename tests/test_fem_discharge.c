@@ -1,11 +1,6 @@
 /* test_fem_discharge.c - silo discharge by the dynamic FEM (issue 7, thesis sec. 5.6-5.7).
 
-   Scenes (coarse, to stay fast; DESIGN sec. 6 setup scaled down): a bin of half-width 1 m and
-   6 m over a 30 deg hopper, outlet half-width 0.25 m, Table 5.2 material. The hopper needs rows
-   about as tall as its outlet elements are wide: with the generator's default hopper rows (as
-   tall as the bin rows, aspect ~7 at the outlet) the discrete system arches elastically over
-   the outlet and stops (the tall outlet elements carry the weight in shear); nh = 3 nx rows
-   flow.
+   Scenes: tests/discharge_fixtures.h (coarse, to stay fast; why the hopper rows are 3 nx).
    Every expected value comes from an identity of the discrete equations (momentum balance,
    the friction law), the order of backward Euler (first), or the physics the thesis reports
    (sec. 5.7: directions only); the MOC cross-check reports a ratio without a threshold.
