@@ -169,7 +169,10 @@
    again on K = 2, 4, 8 times the nodes - from the top up to K = 32 while K N <= 2560 -, the
    outputs being the nested ones (moc.refine; the workspace reserves that front: (K N + 1)
    working nodes; a refined march at most 5e7 nodes, all the marches together at most
-   max_nodes). Where even that crosses, or where the crossing moves too little per doubling to
+   max_nodes). The first K that finishes is checked on 2K where the bounds allow; the 2K run is
+   returned, with moc.est_rel_err_p = max |p_2K - p_K| / p_2K over the wall profile (its true
+   error measured 0.5 to 1.8 times that: docs/moc.md sec. 12; a refined run can be several per
+   cent off: read it). Where even that crosses, or where the crossing moves too little per doubling to
    leave the domain within those bounds (it stops early then, saying how many regions a doubling
    gained), GF_EMESH / GF_EDOMAIN say that the march loses the smooth field. A
    crossing on a caller's curve is its data's (a discontinuity: GF_EMESH saying so). Coarse meshes
@@ -329,6 +332,8 @@
             renamed: gf_moc_disc_top_curve(scene, ...) -> (par, cfg, ...)
             renamed: gf_moc_trans_plane_point(scene, ...) -> (par, ...)
             renamed: gf_moc.scene, gf_moc_disc.scene, gf_moc_trans.scene -> .par and .cfg
+            added: gf_moc.est_rel_err_p (a refined run checked on twice its nodes: the change of
+            the wall pressure, its error estimate)
      0.1.0  first release.
 */
 #ifndef GRANFLOW_MOC_H
@@ -414,6 +419,9 @@ typedef struct gf_moc {
     size_t nodes;       /* nodes computed (initial curve included) in the N run */
     int refine;         /* 1, or K: the N run's characteristics crossed on the radial field's
                            smooth data, the march ran on K times the nodes (outputs: every K-th) */
+    gf_real est_rel_err_p; /* refine > 1: the error estimate of the outputs' p, max over the wall
+                              profile of |p_K - p_K/2| / p_K (the first K/2 that finished checked
+                              on K); -1 for refine 1 and where K would exceed the bounds */
     /* outputs (NULL / 0 when not asked for) */
     gf_moc_node *wall, *axis, *mesh;
     int n_wall, n_axis;
@@ -2042,7 +2050,7 @@ GF__PRIVATE gf_status gf__moc_count_regions(const gf_moc_params *par, const gf_m
 }
 
 typedef struct gf__moc_layout {
-    size_t rsf, w, tmp, wall, axis, mesh, wall2, axis2, wallr, axisr, htab, curve, fine, fcurve, total;
+    size_t rsf, w, tmp, wall, axis, mesh, wall2, axis2, wallr, axisr, htab, curve, fine, fcurve, wprev, total;
     int refine_max; /* the largest refinement K the reserved front allows (0: none) */
     size_t rsf_bytes;
     int n_wall, n_axis;
@@ -2101,10 +2109,22 @@ GF__PRIVATE gf_status gf__moc_plan(const gf_moc_params *phys, const gf_moc_confi
         if (!gf_size_mul(t, (size_t)regions, &nm) || !gf_size_add(nm, n1, &nm)) goto overflow;
     }
     L->n_mesh = nm;
+    /* the front and initial curve of a refined march (radial-field curve only): K = 8, or from
+       the top up to 32 while K n <= 2560; K n <= 65536 */
+    L->refine_max = cfg->init_x ? 0 : GF__MOC_REFINE;
+    while (!cfg->init_x && cfg->start == GF_MOC_START_TOP && L->refine_max < GF__MOC_REFINE_TOP &&
+           2 * (size_t)L->refine_max * (size_t)cfg->n <= GF__MOC_REFINE_NF)
+        L->refine_max *= 2;
+    while (L->refine_max >= 2 && (size_t)L->refine_max * (size_t)cfg->n > 65536u) L->refine_max /= 2;
+    if (L->refine_max < 2) L->refine_max = 0;
     if (!gf__moc_add(&at, L->rsf_bytes, 1, &L->rsf)) goto overflow;
     if (!gf__moc_add(&at, nw, sizeof(gf__moc_wn), &L->w)) goto overflow;
     if (!gf__moc_add(&at, 3 * n1, sizeof(gf_real), &L->tmp)) goto overflow;
-    if (!gf__moc_add(&at, (cfg->outputs & GF_MOC_OUT_WALL) || cfg->richardson ? per : 0, sizeof(gf_moc_node), &L->wall)) goto overflow;
+    /* the wall profile: asked for, for Richardson, or for a refined march's error estimate (with
+       the previous march's wall pressures, wprev) */
+    if (!gf__moc_add(&at, (cfg->outputs & GF_MOC_OUT_WALL) || cfg->richardson || L->refine_max ? per : 0,
+                     sizeof(gf_moc_node), &L->wall)) goto overflow;
+    if (!gf__moc_add(&at, L->refine_max ? per : 0, sizeof(gf_real), &L->wprev)) goto overflow;
     if (!gf__moc_add(&at, (cfg->outputs & GF_MOC_OUT_AXIS) || cfg->richardson ? per : 0, sizeof(gf_moc_node), &L->axis)) goto overflow;
     if (!gf__moc_add(&at, nm, sizeof(gf_moc_node), &L->mesh)) goto overflow;
     {
@@ -2116,14 +2136,6 @@ GF__PRIVATE gf_status gf__moc_plan(const gf_moc_params *phys, const gf_moc_confi
     }
     if (!gf__moc_add(&at, (vel && (cfg->outputs & GF_MOC_OUT_EXACT_ERROR)) ? GF__MOC_HTAB + 1 : 0, sizeof(gf_real), &L->htab)) goto overflow;
     if (!gf__moc_add(&at, 3 * n2, sizeof(gf_real), &L->curve)) goto overflow;
-    /* the front and initial curve of a refined march (radial-field curve only): K = 8, or from
-       the top up to 32 while K n <= 2560; K n <= 65536 */
-    L->refine_max = cfg->init_x ? 0 : GF__MOC_REFINE;
-    while (!cfg->init_x && cfg->start == GF_MOC_START_TOP && L->refine_max < GF__MOC_REFINE_TOP &&
-           2 * (size_t)L->refine_max * (size_t)cfg->n <= GF__MOC_REFINE_NF)
-        L->refine_max *= 2;
-    while (L->refine_max >= 2 && (size_t)L->refine_max * (size_t)cfg->n > 65536u) L->refine_max /= 2;
-    if (L->refine_max < 2) L->refine_max = 0;
     if (!gf__moc_add(&at, L->refine_max ? (size_t)L->refine_max * (size_t)cfg->n + 1 : 0, sizeof(gf__moc_wn), &L->fine))
         goto overflow;
     if (!gf__moc_add(&at, L->refine_max ? 3 * ((size_t)L->refine_max * (size_t)cfg->n + 1) : 0, sizeof(gf_real), &L->fcurve))
@@ -2356,6 +2368,7 @@ GF__PRIVATE gf_status gf__moc_init_plan(const gf_moc_params *par, const gf_moc_c
     moc->max_rel_err_p_wall = moc->max_rel_err_p_axis = GF_R(-1.0);
     moc->max_rel_err_p_wall_richardson = moc->max_rel_err_p_axis_richardson = GF_R(-1.0);
     moc->max_abs_vn = GF_R(-1.0);
+    moc->est_rel_err_p = GF_R(-1.0);
     if (!par) {
         gf__why(moc->why, "par is NULL");
         return GF_EINVAL;
@@ -2457,7 +2470,7 @@ GF__PRIVATE gf_status gf__moc_init_run(gf_moc *moc, const gf__moc_layout *L, uns
     run->rsf = prsf;
     run->w = (gf__moc_wn *)(base + L->w);
     run->tmp = (gf_real *)(base + L->tmp);
-    if ((c->outputs & GF_MOC_OUT_WALL) || c->richardson) run->wall = (gf_moc_node *)(base + L->wall);
+    if ((c->outputs & GF_MOC_OUT_WALL) || c->richardson || L->refine_max) run->wall = (gf_moc_node *)(base + L->wall);
     if ((c->outputs & GF_MOC_OUT_AXIS) || c->richardson) run->axis = (gf_moc_node *)(base + L->axis);
     if (c->outputs & GF_MOC_OUT_MESH) run->mesh = (gf_moc_node *)(base + L->mesh);
     if (run->velocity && run->track) {
@@ -2510,70 +2523,106 @@ GF__PRIVATE int gf__moc_refine_stop(const gf_moc *moc, int K, int kmax, int fr, 
     return need > 2 * kmax ? 2 : 0;
 }
 
+/* the nodes of a march on K n nodes (initial curve included) */
+GF__PRIVATE double gf__moc_refine_nodes(const gf_moc *moc, int K) {
+    double nf = (double)K * (double)moc->cfg.n;
+    return (double)moc->regions * nf * (nf + 1.0) / 2.0 + nf + 1.0;
+}
+
+/* One refined march (phase 4b): the march on K n nodes from the radial field's curve, its
+   nodes (K j, K k) the outputs' (j, k) in *run (gf__moc_nest_row); *fine keeps where it failed. */
+GF__PRIVATE gf_status gf__moc_refine_run(gf_moc *moc, const gf__moc_layout *L, unsigned char *base,
+                                         const gf__moc_k *k, const gf_rsf *prsf, gf_real r0, gf__moc_run *run,
+                                         int K, gf__moc_run *fine) {
+    const gf_moc_config *c = &moc->cfg;
+    int n = c->n, nf = K * n, i;
+    gf_real *fc = (gf_real *)(base + L->fcurve);
+    gf_status st;
+    moc->why[0] = '\0';
+    st = gf__moc_init_run(moc, L, base, k, prsf, r0, run);
+    if (st != GF_OK) return st;
+    gf__moc_run_setup(fine, k, &moc->par, c, nf, moc->regions, moc->why);
+    fine->track = run->track;
+    fine->rsf = prsf;
+    fine->w = (gf__moc_wn *)(base + L->fine);
+    fine->nest = run;
+    fine->nest_k = K;
+    st = gf__moc_initial_curve(fine, c, prsf, r0, fc, fc + (nf + 1), fc + 2 * (nf + 1));
+    if (st != GF_OK) return st;
+    for (i = 0; i <= n; i++) { /* the nested run's initial curve: the refined one's nodes */
+        gf__moc_wn *o = &run->w[i];
+        const gf__moc_wn *f = &fine->w[(size_t)K * (size_t)i];
+        o->x = f->x;
+        o->y = f->y;
+        o->p = f->p;
+        o->psi = f->psi;
+        if (i) o->so = gf__moc_chord(k, &run->w[i - 1], o, 0);
+    }
+    st = gf__moc_march(fine);
+    moc->refine = K;
+    moc->nodes = fine->nodes;
+    moc->iterations = fine->iterations;
+    moc->interior_nodes = fine->interior;
+    moc->max_node_iterations = fine->max_node_iter;
+    run->err_p = gf__moc_max(run->err_p, fine->err_p);
+    run->err_psi = gf__moc_max(run->err_psi, fine->err_psi);
+    return st;
+}
+
 /* Phase 4b (only where the N run's characteristics crossed, or a node left the hopper, on the
    radial field's smooth data): the march again on K = 2, 4, 8 ... times the nodes (front, stress;
    the refined march's nodes (K j, K k) are the outputs' (j, k): gf__moc_nest_row; the velocity
    is then marched on them), until one finishes, or max_nodes, GF__MOC_REFINE_NODES nodes, the
    reserved front or gf__moc_refine_stop ends it. The errors of a march grow from region to
    region where the top-start problem amplifies them (narrow hoppers, phi_w near phi: docs/moc.md
-   sec. 12); refining makes them smaller where the field exists. st: the N run's status. */
+   sec. 12); refining makes them smaller where the field exists. The first K that finishes is
+   checked by one more march on 2K where the bounds allow: its outputs are returned, with the
+   change max |p_2K - p_K| / p_2K over the wall profile as the error estimate (est_rel_err_p);
+   where 2K crosses again, K is marched once more and returned without one. st: the N run's
+   status. */
 GF__PRIVATE gf_status gf__moc_init_refine(gf_moc *moc, const gf__moc_layout *L, unsigned char *base,
                                           const gf__moc_k *k, const gf_rsf *prsf, gf_real r0, gf__moc_run *run,
                                           gf_status st) {
     const gf_moc_config *c = &moc->cfg;
     int K, n = c->n, fr = moc->fail_region, fj = moc->fail_row, fk = moc->fail_node, last = 1, kmax = 1, stop = 0;
-    int stuck = 0, dbl = 0, first = moc->fail_region;
+    int stuck = 0, dbl = 0, first = moc->fail_region, i;
+    gf_real *wprev = (gf_real *)(base + L->wprev);
     double pos = (double)fr + (double)fj / (double)n; /* where the last run crossed, in regions */
     /* max_nodes bounds the work of all the marches together (the N run's planned nodes first) */
-    double work = (double)moc->regions * (double)n * ((double)n + 1.0) / 2.0 + (double)n + 1.0, w2 = work;
+    double work = gf__moc_refine_nodes(moc, 1), w2 = work;
     for (K = 2; K <= L->refine_max; K *= 2) { /* the largest K the bounds allow */
-        double nd = (double)moc->regions * (double)(K * n) * ((double)(K * n) + 1.0) / 2.0;
+        double nd = gf__moc_refine_nodes(moc, K);
         w2 += nd;
         if (!(w2 <= (double)c->max_nodes) || !(nd <= GF__MOC_REFINE_NODES)) break;
         kmax = K;
     }
     for (K = 2; K <= kmax && !stop; K *= 2) {
         gf__moc_run fine;
-        int nf = K * n, i;
         double prev = pos;
-        gf_real *fc = (gf_real *)(base + L->fcurve);
-        double nodes = (double)moc->regions * (double)nf * ((double)nf + 1.0) / 2.0 + (double)nf + 1.0;
-        work += nodes;
-        moc->why[0] = '\0';
-        st = gf__moc_init_run(moc, L, base, k, prsf, r0, run);
-        if (st != GF_OK) return st;
-        gf__moc_run_setup(&fine, k, &moc->par, c, nf, moc->regions, moc->why);
-        fine.track = run->track;
-        fine.rsf = prsf;
-        fine.w = (gf__moc_wn *)(base + L->fine);
-        fine.nest = run;
-        fine.nest_k = K;
-        st = gf__moc_initial_curve(&fine, c, prsf, r0, fc, fc + (nf + 1), fc + 2 * (nf + 1));
-        if (st != GF_OK) return st;
-        for (i = 0; i <= n; i++) { /* the nested run's initial curve: the refined one's nodes */
-            gf__moc_wn *o = &run->w[i];
-            const gf__moc_wn *f = &fine.w[(size_t)K * (size_t)i];
-            o->x = f->x;
-            o->y = f->y;
-            o->p = f->p;
-            o->psi = f->psi;
-            if (i) o->so = gf__moc_chord(k, &run->w[i - 1], o, 0);
-        }
-        st = gf__moc_march(&fine);
+        st = gf__moc_refine_run(moc, L, base, k, prsf, r0, run, K, &fine);
+        work += gf__moc_refine_nodes(moc, K);
         last = K;
-        moc->refine = K;
-        moc->nodes = fine.nodes;
-        moc->iterations = fine.iterations;
-        moc->interior_nodes = fine.interior;
-        moc->max_node_iterations = fine.max_node_iter;
-        run->err_p = gf__moc_max(run->err_p, fine.err_p);
-        run->err_psi = gf__moc_max(run->err_psi, fine.err_psi);
+        if (st == GF_OK && 2 * K <= L->refine_max && gf__moc_refine_nodes(moc, 2 * K) <= GF__MOC_REFINE_NODES &&
+            work + gf__moc_refine_nodes(moc, 2 * K) + gf__moc_refine_nodes(moc, K) <= (double)c->max_nodes) {
+            /* the check on 2K (and, should it cross, K once more) within the bounds */
+            int nw = run->n_wall;
+            gf_real e = GF_R(0.0);
+            for (i = 0; i < nw; i++) wprev[i] = run->wall[i].p;
+            st = gf__moc_refine_run(moc, L, base, k, prsf, r0, run, 2 * K, &fine);
+            if (st == GF_OK) {
+                for (i = 0; i < nw && i < run->n_wall; i++)
+                    e = gf__moc_max(e, GF_FABS(run->wall[i].p - wprev[i]) / GF_FABS(run->wall[i].p));
+                moc->est_rel_err_p = e;
+                return GF_OK;
+            }
+            st = gf__moc_refine_run(moc, L, base, k, prsf, r0, run, K, &fine);
+        }
         if (st == GF_OK) return GF_OK;
         fr = fine.fail_region;
         fj = fine.fail_row / K;
         fk = fine.fail_node / K;
         if (st != GF_EMESH && st != GF_EDOMAIN) break;
-        pos = (double)fine.fail_region + (double)fine.fail_row / (double)nf;
+        pos = (double)fine.fail_region + (double)fine.fail_row / (double)(K * n);
         stuck = pos > prev ? 0 : stuck + 1;
         dbl++; /* the regions gained per doubling so far, rounded up */
         stop = gf__moc_refine_stop(moc, K, kmax, fr, fr > first ? (fr - first + dbl - 1) / dbl : 0, dbl, stuck);

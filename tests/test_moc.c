@@ -547,6 +547,15 @@ static void test_robustness_sweep(void) {
    ~2^9 x the nodes, and the refinement stops after two doublings saying so (not after
    the bound: before, 2, 4 and 8 x were marched), never GF_OK on a crossed mesh. A real crossing (the incompatible top curve
    of the switch scene as the caller's curve) is refused at once, with its reason. */
+/* A refined run's error estimate (the change of p on the wall from K/2 to K times the nodes)
+   against its true wall error (the radial field): measured ratios true/estimate 0.49-1.81 over
+   the refined runs below (n 40 and 80), so both within a factor 2 / 4 of each other. */
+static void est_check(const gf_moc *m) {
+    GFT_CHECK(m->est_rel_err_p > 0 && m->max_rel_err_p_wall <= 2 * m->est_rel_err_p &&
+              m->est_rel_err_p <= 4 * m->max_rel_err_p_wall,
+              "refine %d: estimated %g, true %g (wall)", m->refine, (double)m->est_rel_err_p, (double)m->max_rel_err_p_wall);
+}
+
 static void test_smooth_data_refined(void) {
     static const double sc[2][3] = {{9.5359, 22.9654, 24.0587}, {19.2775, 44.7421, 45.339}};
     unsigned long long seed = 20260;
@@ -571,8 +580,10 @@ static void test_smooth_data_refined(void) {
             }
             GFT_CHECK(same && m.n_wall == 80 * ((m.regions + 1) / 2) + 1, "nested wall profile of the refined run: %d entries",
                       m.n_wall);
-            printf("#   %g/%g/%g n 80: refined x%d (%lu nodes), max rel err p %.3g, the wall profile = n %d's nested entries\n",
-                   sc[i][0], sc[i][1], sc[i][2], m.refine, (unsigned long)m.nodes, (double)m.max_rel_err_p, s.cfg.n);
+            printf("#   %g/%g/%g n 80: refined x%d (%lu nodes), max rel err p %.3g (wall %.3g, estimated %.3g), the wall "
+                   "profile = n %d's nested entries\n", sc[i][0], sc[i][1], sc[i][2], m.refine, (unsigned long)m.nodes,
+                   (double)m.max_rel_err_p, (double)m.max_rel_err_p_wall, (double)m.est_rel_err_p, s.cfg.n);
+            est_check(&m);
             gf_moc_destroy(&f);
         }
         gf_moc_destroy(&m);
@@ -595,8 +606,13 @@ static void test_smooth_data_refined(void) {
         if (st == GF_OK) {
             done++;
             refined += m.refine > 1;
-            if (m.refine > 8) printf("#   finishes with %d x the nodes: theta_w %.4f phi %.4f phi_w %.4f, max rel err p %.3g\n",
-                                     m.refine, tw, ph, pw, (double)m.max_rel_err_p);
+            if (m.refine > 1) {
+                printf("#   finishes with %d x the nodes: theta_w %.4f phi %.4f phi_w %.4f, max rel err p %.3g (wall %.3g, "
+                       "estimated %.3g)\n", m.refine, tw, ph, pw, (double)m.max_rel_err_p, (double)m.max_rel_err_p_wall,
+                       (double)m.est_rel_err_p);
+                est_check(&m);
+            } else
+                GFT_CHECK(m.est_rel_err_p == -1, "no estimate without refinement: %g", (double)m.est_rel_err_p);
         } else {
             stopped++;
             GFT_CHECK(strstr(m.why, "loses the smooth radial field") != NULL, "theta_w %.4f phi %.4f phi_w %.4f: %s (%s)",
