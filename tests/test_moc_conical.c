@@ -247,6 +247,66 @@ static void test_velocity_error_grows_toward_the_axis(void) {
 #endif
 }
 
+/* Why the max error near the top corner is of order 3/2 whatever the axis treatment
+   (docs/conical.md sec. 8): the top start puts exact data on a beta-characteristic, so the error
+   of the march jumps across it (zero on the initial curve, the beta-rule's accumulated O(h^2) on
+   row 1 and beyond), and a jump carried along a beta-line toward the axis grows like y^-1/2 (the
+   hoop term's converging mode). Region 0 only (no axis node of the march enters it), case
+   10/5/40: at a fixed point next to the axis (y = 0.031, node (1, n - 2) of N 80 and the same
+   point at N 160, 320) the p error is second order; at the first node off the axis, (1, n - 1),
+   y ~ h, it falls like h^2 (h^-1/2) = h^1.5 (measured 1.50, 1.49). ~0.1 CPU s. */
+static double corner_err(const gf_moc *m, const gf_rsf *r, int node) {
+    size_t i = 0;
+    double pe, se;
+    gf_moc_node_index(m, 0, 1, node, &i);
+    exact(r, (double)m->mesh[i].x, (double)m->mesh[i].y, &pe, &se);
+    return fabs((double)m->mesh[i].p / (pe * (double)(m->par.rho * m->par.g)) - 1);
+}
+
+static void test_top_corner_error_is_order_three_halves(void) {
+#ifdef GRANFLOW_REAL_FLOAT
+    GFT_SKIP("errors of 1e-7 need double");
+#else
+    gf_moc_params p = cone(10, 5, 40);
+    gf_rsf_params rp = gf_rsf_params_defaults();
+    gf_rsf r;
+    double e1[3], e2[3], o1, o1b, o2, o2b;
+    int k;
+    rp.theta_w = p.theta_w;
+    rp.phi = p.phi;
+    rp.phi_w = p.phi_w;
+    rp.geometry = GF_GEOMETRY_AXISYMMETRIC;
+    if (gf_rsf_create(&rp, NULL, NULL, &r) != GF_OK) {
+        GFT_CHECK(0, "radial field: %s", r.why);
+        return;
+    }
+    for (k = 0; k < 3; k++) {
+        int n = 80 << k;
+        gf_moc_config c = config(n, GF_MOC_OUT_MESH);
+        gf_moc m;
+        c.regions = 1;
+        if (!run(&p, &c, &m, "region 0 with the mesh")) {
+            gf_rsf_destroy(&r);
+            return;
+        }
+        e1[k] = corner_err(&m, &r, n - 1);                /* y ~ h */
+        e2[k] = corner_err(&m, &r, n - (2 << k));         /* y = 0.031 at every N */
+        gf_moc_destroy(&m);
+    }
+    o1 = log2(e1[0] / e1[1]);
+    o1b = log2(e1[1] / e1[2]);
+    o2 = log2(e2[0] / e2[1]);
+    o2b = log2(e2[1] / e2[2]);
+    printf("# cone 10/5/40, region 0, row 1: p error at the first node off the axis %.3e %.3e "
+           "%.3e (N 80, 160, 320; orders %.2f %.2f), at y = 0.031 %.3e %.3e %.3e (orders %.2f "
+           "%.2f)\n", e1[0], e1[1], e1[2], o1, o1b, e2[0], e2[1], e2[2], o2, o2b);
+    GFT_CHECK(o1 > 1.35 && o1 < 1.65 && o1b > 1.35 && o1b < 1.65, "first node off the axis: "
+              "orders %.3f %.3f", o1, o1b);
+    GFT_CHECK(o2 > 1.85 && o2b > 1.85, "fixed point: orders %.3f %.3f", o2, o2b);
+    gf_rsf_destroy(&r);
+#endif
+}
+
 /* The switch scene's top curve in a cone (docs/conical.md sec. 10), integrated here on its own
    from the wall point B towards the axis point A: psi_bar = psi_bar_RSF + psi_A (1 - theta/
    theta_w), d ln r/d theta = cot(psi_bar + eps), and (4.12) with the hoop source,
@@ -397,6 +457,7 @@ int main(void) {
     GFT_RUN(test_top_start_beats_outlet_start);
     GFT_RUN(test_velocity);
     GFT_RUN(test_velocity_error_grows_toward_the_axis);
+    GFT_RUN(test_top_corner_error_is_order_three_halves);
     GFT_RUN(test_switch_scene_has_no_cone);
     GFT_RUN(test_statuses);
     return gft_summary("test_moc_conical");
