@@ -63,6 +63,20 @@ static void exact(const gf_rsf *r, double x, double y, double *p, double *psi) {
     *psi = (double)S;
 }
 
+/* the conical radial field of the march's angles into *r; 1 when created */
+static int cone_rsf(const gf_moc_params *p, gf_rsf *r) {
+    gf_rsf_params rp = gf_rsf_params_defaults();
+    rp.theta_w = p->theta_w;
+    rp.phi = p->phi;
+    rp.phi_w = p->phi_w;
+    rp.geometry = GF_GEOMETRY_AXISYMMETRIC;
+    if (gf_rsf_create(&rp, NULL, NULL, r) != GF_OK) {
+        GFT_CHECK(0, "radial field: %s", r->why);
+        return 0;
+    }
+    return 1;
+}
+
 /* The relations (4.11), (4.12) with X = -rho g, Y = 0 gain the same hoop source on both
    families: the conical radial field satisfies them to the central differences' error. */
 static void test_hoop_source_on_the_exact_field(void) {
@@ -221,18 +235,10 @@ static void test_velocity_error_grows_toward_the_axis(void) {
 #else
     gf_moc_params p = cone(23, 11.5, 30);
     gf_moc_config c = config(160, GF_MOC_OUT_MESH | GF_MOC_OUT_VELOCITY);
-    gf_rsf_params rp = gf_rsf_params_defaults();
     gf_moc m;
     gf_rsf r;
     double ea1, eb1, y1, ea2, eb2, y2, ex;
-    rp.theta_w = p.theta_w;
-    rp.phi = p.phi;
-    rp.phi_w = p.phi_w;
-    rp.geometry = GF_GEOMETRY_AXISYMMETRIC;
-    if (gf_rsf_create(&rp, NULL, NULL, &r) != GF_OK) {
-        GFT_CHECK(0, "radial field: %s", r.why);
-        return;
-    }
+    if (!cone_rsf(&p, &r)) return;
     if (run(&p, &c, &m, "velocity N 160 with the mesh")) {
         node_error(&m, &r, 4, 1, 15, &ea1, &eb1, &y1);
         node_error(&m, &r, 4, 1, 150, &ea2, &eb2, &y2);
@@ -268,18 +274,10 @@ static void test_top_corner_error_is_order_three_halves(void) {
     GFT_SKIP("errors of 1e-7 need double");
 #else
     gf_moc_params p = cone(10, 5, 40);
-    gf_rsf_params rp = gf_rsf_params_defaults();
     gf_rsf r;
     double e1[3], e2[3], o1, o1b, o2, o2b;
     int k;
-    rp.theta_w = p.theta_w;
-    rp.phi = p.phi;
-    rp.phi_w = p.phi_w;
-    rp.geometry = GF_GEOMETRY_AXISYMMETRIC;
-    if (gf_rsf_create(&rp, NULL, NULL, &r) != GF_OK) {
-        GFT_CHECK(0, "radial field: %s", r.why);
-        return;
-    }
+    if (!cone_rsf(&p, &r)) return;
     for (k = 0; k < 3; k++) {
         int n = 80 << k;
         gf_moc_config c = config(n, GF_MOC_OUT_MESH);
