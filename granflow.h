@@ -315,6 +315,12 @@
 #endif
 /* private functions of the implementation */
 #define GF__PRIVATE static GF__UNUSED
+/* a private worker that is specialised at each call (a constant argument selects a branch) */
+#if defined(__GNUC__) || defined(__clang__)
+#define GF__INLINE inline __attribute__((always_inline))
+#else
+#define GF__INLINE inline
+#endif
 
 #ifdef __cplusplus
 extern "C" {

@@ -946,7 +946,7 @@ GFDEF gf_moc_params gf_moc_params_defaults(void) {
 
 /* cos d, sin d for the small angle steps of the node solvers without a libm call: Taylor
    series, truncation d^9/9! < 6e-20 for |d| < 0.03 (two terms suffice below 1e-6). */
-GF__PRIVATE void gf__moc_cis(gf_real d, gf_real *cd, gf_real *sd) {
+GF__PRIVATE GF__INLINE void gf__moc_cis(gf_real d, gf_real *cd, gf_real *sd) {
     gf_real d2 = d * d;
     if (GF_FABS(d) < GF_R(1e-6)) {
         *sd = d;
@@ -1015,10 +1015,10 @@ GF__PRIVATE void gf__moc_chords(const gf__moc_wn *P, const gf__moc_wn *Q, gf__mo
 /* g = sin psi / y at R (y_R = y_P + s_a sin a) and dg = d g / d psi_R. */
 GF__PRIVATE gf_real gf__moc_hoop_g(const gf__moc_wn *P, const gf__moc_ns *s, gf_real ds_a,
                                    gf_real *dg) {
-    gf_real yR = P->y + s->s_a * s->sa;
+    gf_real iy = GF_R(1.0) / (P->y + s->s_a * s->sa), g = s->sr * iy;
     gf_real dy = ds_a * s->sa + GF_R(0.5) * s->s_a * s->ca; /* d y_R / d psi_R */
-    *dg = (s->cr - s->sr / yR * dy) / yR;
-    return s->sr / yR;
+    *dg = (s->cr - g * dy) * iy;
+    return g;
 }
 
 /* The cone's hoop sources, trapezoidal along both chords (docs/conical.md): the relations gain
@@ -1043,9 +1043,10 @@ GF__PRIVATE void gf__moc_hoop_residual(const gf__moc_k *k, const gf__moc_wn *P,
    F1 = cos phi (pR-pP) + sin phi (pP+pR)(psiR-psiP) - [X sin(a+2eps) - Y cos(a+2eps)] s_a
    F2 = cos phi (pR-pQ) - sin phi (pQ+pR)(psiR-psiQ) - [Y cos(b-2eps) - X sin(b-2eps)] s_b
    and (with J != NULL) the analytic Jacobian d(F1,F2)/d(pR, psiR). */
-GF__PRIVATE void gf__moc_interior_residual(const gf__moc_k *k, const gf__moc_wn *P,
-                                           const gf__moc_wn *Q, gf__moc_ns *s, gf_real D,
-                                           gf_real F[2], gf_real J[4]) {
+GF__PRIVATE GF__INLINE void gf__moc_interior_residual(const gf__moc_k *k, const gf__moc_wn *P,
+                                                     const gf__moc_wn *Q, gf__moc_ns *s,
+                                                     gf_real D, gf_real F[2], gf_real J[4],
+                                                     const int axi) {
     gf_real ds_a, ds_b;
     gf_real sa2 = s->sa * k->c2e + s->ca * k->s2e; /* sin(a + 2eps) */
     gf_real ca2 = s->ca * k->c2e - s->sa * k->s2e; /* cos(a + 2eps) */
@@ -1065,22 +1066,23 @@ GF__PRIVATE void gf__moc_interior_residual(const gf__moc_k *k, const gf__moc_wn 
         J[2] = k->cphi - k->sphi * dQ;
         J[3] = -k->sphi * (Q->p + s->p) - dGb * s->s_b - Gb * ds_b;
     }
-    if (k->axi) gf__moc_hoop_residual(k, P, Q, s, ds_a, ds_b, F, J);
+    if (axi) gf__moc_hoop_residual(k, P, Q, s, ds_a, ds_b, F, J);
 }
 
 /* One step of the thesis fixed point (4.26)-(4.33) with (4.32) corrected: the position from
    the chords at the current psi (regular form of (4.28)/(4.29)), then (p, psi) from the two
    relations with q_alpha, q_beta frozen. Returns the new (p, psi) in *pn, *psin. */
-GF__PRIVATE void gf__moc_fixed_point_step(const gf__moc_k *k, const gf__moc_wn *P,
-                                          const gf__moc_wn *Q, gf__moc_ns *s, gf_real D,
-                                          gf_real *pn, gf_real *psin) {
+GF__PRIVATE GF__INLINE void gf__moc_fixed_point_step(const gf__moc_k *k, const gf__moc_wn *P,
+                                                    const gf__moc_wn *Q, gf__moc_ns *s,
+                                                    gf_real D, gf_real *pn, gf_real *psin,
+                                                    const int axi) {
     gf_real sa2 = s->sa * k->c2e + s->ca * k->s2e, ca2 = s->ca * k->c2e - s->sa * k->s2e;
     gf_real sb2 = s->sb * k->c2e - s->cb * k->s2e, cb2 = s->cb * k->c2e + s->sb * k->s2e;
     gf_real Aa, Ab, qa, qb;
     gf__moc_chords(P, Q, s, D, NULL, NULL);                /* (4.28), (4.29) */
     Aa = (k->X * sa2 - k->Y * ca2) * s->s_a;               /* right side of (4.30) / c_alpha1 */
     Ab = (k->Y * cb2 - k->X * sb2) * s->s_b;               /* right side of (4.31) / c_beta2 */
-    if (k->axi) { /* the hoop sources at the current iterate */
+    if (axi) { /* the hoop sources at the current iterate */
         gf_real dg, HR = k->hk * s->p * gf__moc_hoop_g(P, s, GF_R(0.0), &dg);
         Aa += GF_R(0.5) * s->s_a * (P->hs + HR);
         Ab += GF_R(0.5) * s->s_b * (Q->hs + HR);
@@ -1098,9 +1100,11 @@ GF__PRIVATE void gf__moc_fixed_point_step(const gf__moc_k *k, const gf__moc_wn *
    Stops when the estimated remaining error (from the last two updates: quadratic for Newton,
    linear for the fixed point) is below tol. Returns GF_OK, GF_ENOCONV, GF_ESINGULAR or
    GF_ENONFINITE. */
-GF__PRIVATE gf_status gf__moc_interior_solve(const gf__moc_k *k, const gf__moc_wn *P,
-                                             const gf__moc_wn *Q, gf_real p0, gf_real psi0,
-                                             gf__moc_wn *R, int *iters) {
+GF__PRIVATE GF__INLINE gf_status gf__moc_interior_solve_g(const gf__moc_k *k,
+                                                          const gf__moc_wn *P,
+                                                          const gf__moc_wn *Q, gf_real p0,
+                                                          gf_real psi0, gf__moc_wn *R,
+                                                          int *iters, const int axi) {
     gf__moc_ns s;
     gf_real a, b, D, e_prev = GF_R(0.0);
     int it;
@@ -1115,9 +1119,23 @@ GF__PRIVATE gf_status gf__moc_interior_solve(const gf__moc_k *k, const gf__moc_w
     D = s.sa * s.cb - s.ca * s.sb; /* sin(a - b), independent of psi_R */
     s.cr = GF_R(1.0);
     s.sr = GF_R(0.0);
-    if (k->axi) {
-        s.cr = GF_COS(s.psi);
-        s.sr = GF_SIN(s.psi);
+    if (axi) { /* cos, sin psi_R without a libm call: sin psi_P from P's hoop source (off the
+                  axis H = hk p sin psi / y at every node; on it psi = 0), turned by psi_R - psi_P */
+        gf_real cd, sd, t, c2 = GF_R(1.0);
+        if (P->y > GF_R(0.0)) {
+            s.sr = P->hs * P->y / (k->hk * P->p);
+            c2 = GF_R(1.0) - s.sr * s.sr;
+            s.cr = GF_SQRT(c2 > GF_R(0.0) ? c2 : GF_R(0.0));
+        }
+        if (c2 > GF_R(0.0) && GF_ISFINITE(s.sr)) {
+            gf__moc_cis(s.psi - P->psi, &cd, &sd);
+            t = s.cr * cd - s.sr * sd;
+            s.sr = s.sr * cd + s.cr * sd;
+            s.cr = t;
+        } else { /* not a state of the march (|sin psi| >= 1): from libm */
+            s.cr = GF_COS(s.psi);
+            s.sr = GF_SIN(s.psi);
+        }
     }
     *iters = 0;
     if (!(GF_FABS(D) > GF_R(1e-3))) return GF_ESINGULAR;
@@ -1125,12 +1143,12 @@ GF__PRIVATE gf_status gf__moc_interior_solve(const gf__moc_k *k, const gf__moc_w
         gf_real dp, dpsi, e, est, cd, sd, t;
         if (k->solver == GF_MOC_FIXED_POINT) {
             gf_real pn, psin;
-            gf__moc_fixed_point_step(k, P, Q, &s, D, &pn, &psin);
+            gf__moc_fixed_point_step(k, P, Q, &s, D, &pn, &psin, axi);
             dp = pn - s.p;
             dpsi = psin - s.psi;
         } else { /* Newton: J (dp, dpsi) = -F by Cramer's rule */
             gf_real F[2], J[4], det;
-            gf__moc_interior_residual(k, P, Q, &s, D, F, J);
+            gf__moc_interior_residual(k, P, Q, &s, D, F, J, axi);
             det = J[0] * J[3] - J[1] * J[2];
             if (!(GF_FABS(det) > GF_REAL_EPSILON * (GF_FABS(J[0] * J[3]) + GF_FABS(J[1] * J[2]))))
                 return GF_ESINGULAR;
@@ -1147,7 +1165,7 @@ GF__PRIVATE gf_status gf__moc_interior_solve(const gf__moc_k *k, const gf__moc_w
         t = s.cb * cd - s.sb * sd;
         s.sb = s.sb * cd + s.cb * sd;
         s.cb = t;
-        if (k->axi) { /* psi_R itself turns by dpsi */
+        if (axi) { /* psi_R itself turns by dpsi */
             gf_real c2 = cd * cd - sd * sd, s2 = GF_R(2.0) * sd * cd;
             t = s.cr * c2 - s.sr * s2;
             s.sr = s.sr * c2 + s.cr * s2;
@@ -1170,10 +1188,9 @@ GF__PRIVATE gf_status gf__moc_interior_solve(const gf__moc_k *k, const gf__moc_w
             R->psi = s.psi;
             R->sf = s.s_a; /* caller swaps sf/so by family */
             R->so = s.s_b;
-            if (k->axi) {
-                gf_real dg;
-                R->hs = k->hk * s.p * gf__moc_hoop_g(P, &s, GF_R(0.0), &dg);
-            } else
+            if (axi) /* y_R = y_P + s_a sin a, as in gf__moc_hoop_g */
+                R->hs = k->hk * s.p * (s.sr / R->y);
+            else
                 R->hs = GF_R(0.0);
             *iters = it;
             if (!GF_ISFINITE(R->x) || !GF_ISFINITE(R->y)) return GF_ENONFINITE;
@@ -1182,6 +1199,27 @@ GF__PRIVATE gf_status gf__moc_interior_solve(const gf__moc_k *k, const gf__moc_w
     }
     *iters = k->max_iter;
     return GF_ENOCONV;
+}
+
+/* The plane and the cone each get their own function of the solve (axi a constant in each), so
+   the plane march carries none of the cone's hoop-source work. */
+GF__PRIVATE gf_status gf__moc_interior_solve_plane(const gf__moc_k *k, const gf__moc_wn *P,
+                                                   const gf__moc_wn *Q, gf_real p0, gf_real psi0,
+                                                   gf__moc_wn *R, int *iters) {
+    return gf__moc_interior_solve_g(k, P, Q, p0, psi0, R, iters, 0);
+}
+
+GF__PRIVATE gf_status gf__moc_interior_solve_cone(const gf__moc_k *k, const gf__moc_wn *P,
+                                                  const gf__moc_wn *Q, gf_real p0, gf_real psi0,
+                                                  gf__moc_wn *R, int *iters) {
+    return gf__moc_interior_solve_g(k, P, Q, p0, psi0, R, iters, 1);
+}
+
+GF__PRIVATE gf_status gf__moc_interior_solve(const gf__moc_k *k, const gf__moc_wn *P,
+                                             const gf__moc_wn *Q, gf_real p0, gf_real psi0,
+                                             gf__moc_wn *R, int *iters) {
+    if (k->axi) return gf__moc_interior_solve_cone(k, P, Q, p0, psi0, R, iters);
+    return gf__moc_interior_solve_plane(k, P, Q, p0, psi0, R, iters);
 }
 
 GF__PRIVATE gf_status gf__moc_interior_node(const gf__moc_k *k, const gf__moc_wn *P,

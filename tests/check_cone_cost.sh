@@ -3,8 +3,8 @@
 # the wedge's (the same angles, the default domain): callgrind instructions of
 # `build/moc_bench --only CASE:N:CONFIG`, per node as the difference between N = 160 and N = 80
 # (the radial field and process start cancel), case 1 (wedge) against case 3 (its cone), stress
-# only (newton) and with velocity (newton+v2). Measured: 1334 / 1061 = 1.26x and 1688 / 1336 =
-# 1.26x (docs/conical.md). Four callgrind runs (~40 s): make check only (GF_TEST_TIER=check).
+# only (newton) and with velocity (newton+v2). Measured: 1284 / 1001 = 1.283x and 1673 / 1312 =
+# 1.275x (docs/conical.md sec. 9). Four callgrind runs (~40 s): make check only (GF_TEST_TIER=check).
 # gf-test-tier: check
 cd "$(dirname "$0")/.." || exit 2
 if [ "${GF_TEST_TIER:-test}" != check ]; then echo "skipped: cone cost per node (callgrind, make check only)"; exit 0; fi

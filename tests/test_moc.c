@@ -117,7 +117,7 @@ static void test_node_solvers(void) {
         a = 0.5 * (P.psi + s.psi) - k.eps; b = 0.5 * (Q.psi + s.psi) + k.eps;
         s.ca = cos(a); s.sa = sin(a); s.cb = cos(b); s.sb = sin(b);
         D = sin(a - b);
-        gf__moc_interior_residual(&k, &P, &Q, &s, D, F, NULL);
+        gf__moc_interior_residual(&k, &P, &Q, &s, D, F, NULL, 0);
         GFT_NEAR(F[0] / Rn.p, 0.0, 1e-14, "F1 = 0");
         GFT_NEAR(F[1] / Rn.p, 0.0, 1e-14, "F2 = 0");
         /* R is on both chords */
