@@ -170,9 +170,9 @@
    outputs being the nested ones (moc.refine; the workspace reserves that front: (K N + 1)
    working nodes; a refined march at most 5e7 nodes, all the marches together at most
    max_nodes). The first K that finishes is checked on 2K where the bounds allow; the 2K run is
-   returned, with moc.est_rel_err_p = max |p_2K - p_K| / p_2K over the wall profile (its true
-   error measured 0.5 to 1.8 times that: docs/moc.md sec. 12; a refined run can be several per
-   cent off: read it). Where even that crosses, or where the crossing moves too little per doubling to
+   returned, with moc.est_rel_err_p = max |p_2K - p_K| / (3 p_2K) along the wall (Richardson,
+   at the same points of the wall; measured against the radial field: docs/moc.md sec. 12). A
+   refined run can be several per cent off: read it. Where even that crosses, or where the crossing moves too little per doubling to
    leave the domain within those bounds (it stops early then, saying how many regions a doubling
    gained), GF_EMESH / GF_EDOMAIN say that the march loses the smooth field. A
    crossing on a caller's curve is its data's (a discontinuity: GF_EMESH saying so). Coarse meshes
@@ -332,8 +332,8 @@
             renamed: gf_moc_disc_top_curve(scene, ...) -> (par, cfg, ...)
             renamed: gf_moc_trans_plane_point(scene, ...) -> (par, ...)
             renamed: gf_moc.scene, gf_moc_disc.scene, gf_moc_trans.scene -> .par and .cfg
-            added: gf_moc.est_rel_err_p (a refined run checked on twice its nodes: the change of
-            the wall pressure, its error estimate)
+            added: gf_moc.est_rel_err_p (a refined run checked on twice its nodes: the Richardson
+            estimate of its wall pressure's error)
      0.1.0  first release.
 */
 #ifndef GRANFLOW_MOC_H
@@ -419,9 +419,10 @@ typedef struct gf_moc {
     size_t nodes;       /* nodes computed (initial curve included) in the N run */
     int refine;         /* 1, or K: the N run's characteristics crossed on the radial field's
                            smooth data, the march ran on K times the nodes (outputs: every K-th) */
-    gf_real est_rel_err_p; /* refine > 1: the error estimate of the outputs' p, max over the wall
-                              profile of |p_K - p_K/2| / p_K (the first K/2 that finished checked
-                              on K); -1 for refine 1 and where K would exceed the bounds */
+    gf_real est_rel_err_p; /* refine > 1: the Richardson estimate of the relative error of p on the
+                              wall, max |p_K - p_K/2| / (3 p_K) at the K/2 run's wall nodes (the
+                              first K/2 that finished, checked on K); -1 for refine 1 and where
+                              K would exceed the bounds */
     /* outputs (NULL / 0 when not asked for) */
     gf_moc_node *wall, *axis, *mesh;
     int n_wall, n_axis;
@@ -2162,7 +2163,7 @@ GF__PRIVATE gf_status gf__moc_plan(const gf_moc_params *phys, const gf_moc_confi
        the previous march's wall pressures, wprev) */
     if (!gf__moc_add(&at, (cfg->outputs & GF_MOC_OUT_WALL) || cfg->richardson || L->refine_max ? per : 0,
                      sizeof(gf_moc_node), &L->wall)) goto overflow;
-    if (!gf__moc_add(&at, L->refine_max ? per : 0, sizeof(gf_real), &L->wprev)) goto overflow;
+    if (!gf__moc_add(&at, L->refine_max ? 2 * per : 0, sizeof(gf_real), &L->wprev)) goto overflow;
     if (!gf__moc_add(&at, (cfg->outputs & GF_MOC_OUT_AXIS) || cfg->richardson ? per : 0, sizeof(gf_moc_node), &L->axis)) goto overflow;
     if (!gf__moc_add(&at, nm, sizeof(gf_moc_node), &L->mesh)) goto overflow;
     {
@@ -2561,6 +2562,26 @@ GF__PRIVATE int gf__moc_refine_stop(const gf_moc *moc, int K, int kmax, int fr, 
     return need > 2 * kmax ? 2 : 0;
 }
 
+/* The change of the wall pressure from one march (xp: x and p of its m wall entries) to the
+   next, at the same points of the wall: max |p_b(x_i) - p_i| / p_b(x_i), p_b linear in x between
+   the finer profile's entries (x is monotonic along both profiles, the same way). Nested entries
+   are the same points only in the limit: the node positions move along the wall as much as p. */
+GF__PRIVATE gf_real gf__moc_wall_change(const gf_real *xp, int m, const gf_moc_node *b, int nb) {
+    int i, j = 0;
+    gf_real e = GF_R(0.0), sg;
+    if (nb < 2 || m < 1) return GF_R(0.0);
+    sg = b[nb - 1].x > b[0].x ? GF_R(1.0) : GF_R(-1.0);
+    for (i = 0; i < m; i++) {
+        gf_real x = xp[2 * i], t, pb;
+        while (j < nb - 2 && sg * (b[j + 1].x - x) < GF_R(0.0)) j++;
+        if (sg * (x - b[j].x) < GF_R(0.0) || sg * (x - b[j + 1].x) > GF_R(0.0)) continue; /* outside */
+        t = b[j + 1].x != b[j].x ? (x - b[j].x) / (b[j + 1].x - b[j].x) : GF_R(0.0);
+        pb = b[j].p + t * (b[j + 1].p - b[j].p);
+        e = gf__moc_max(e, GF_FABS(pb - xp[2 * i + 1]) / GF_FABS(pb));
+    }
+    return e;
+}
+
 /* the nodes of a march on K n nodes (initial curve included) */
 GF__PRIVATE double gf__moc_refine_nodes(const gf_moc *moc, int K) {
     double nf = (double)K * (double)moc->cfg.n;
@@ -2615,7 +2636,7 @@ GF__PRIVATE gf_status gf__moc_refine_run(gf_moc *moc, const gf__moc_layout *L, u
    region where the top-start problem amplifies them (narrow hoppers, phi_w near phi: docs/moc.md
    sec. 12); refining makes them smaller where the field exists. The first K that finishes is
    checked by one more march on 2K where the bounds allow: its outputs are returned, with the
-   change max |p_2K - p_K| / p_2K over the wall profile as the error estimate (est_rel_err_p);
+   Richardson estimate of their wall error, the change of p along the wall / 3 (est_rel_err_p);
    where 2K crosses again, K is marched once more and returned without one. st: the N run's
    status. */
 GF__PRIVATE gf_status gf__moc_init_refine(gf_moc *moc, const gf__moc_layout *L, unsigned char *base,
@@ -2644,13 +2665,13 @@ GF__PRIVATE gf_status gf__moc_init_refine(gf_moc *moc, const gf__moc_layout *L, 
             work + gf__moc_refine_nodes(moc, 2 * K) + gf__moc_refine_nodes(moc, K) <= (double)c->max_nodes) {
             /* the check on 2K (and, should it cross, K once more) within the bounds */
             int nw = run->n_wall;
-            gf_real e = GF_R(0.0);
-            for (i = 0; i < nw; i++) wprev[i] = run->wall[i].p;
+            for (i = 0; i < nw; i++) {
+                wprev[2 * i] = run->wall[i].x;
+                wprev[2 * i + 1] = run->wall[i].p;
+            }
             st = gf__moc_refine_run(moc, L, base, k, prsf, r0, run, 2 * K, &fine);
             if (st == GF_OK) {
-                for (i = 0; i < nw && i < run->n_wall; i++)
-                    e = gf__moc_max(e, GF_FABS(run->wall[i].p - wprev[i]) / GF_FABS(run->wall[i].p));
-                moc->est_rel_err_p = e;
+                moc->est_rel_err_p = gf__moc_wall_change(wprev, nw, run->wall, run->n_wall) / GF_R(3.0);
                 return GF_OK;
             }
             st = gf__moc_refine_run(moc, L, base, k, prsf, r0, run, K, &fine);

@@ -547,19 +547,84 @@ static void test_robustness_sweep(void) {
    ~2^9 x the nodes, and the refinement stops after two doublings saying so (not after
    the bound: before, 2, 4 and 8 x were marched), never GF_OK on a crossed mesh. A real crossing (the incompatible top curve
    of the switch scene as the caller's curve) is refused at once, with its reason. */
-/* A refined run's error estimate (the change of p on the wall from K/2 to K times the nodes)
-   against its true wall error (the radial field): measured ratios true/estimate 0.49-1.81 over
-   the refined runs below (n 40 and 80), so both within a factor 2 / 4 of each other. */
+/* A refined run's error estimate (Richardson: the change of p along the wall from K/2 to K times
+   the nodes, / 3) against its true wall error (the radial field, an exact solution): measured
+   ratios true/estimate 0.91-1.2 over the 22 refined runs below (n 40 sample, the two scenes at
+   n 80, make check's 300 draws at n 80); required within 1/2 .. 2. No estimate
+   only where twice the nodes exceed the reserved front (K n <= 2560). */
+static double est_lo = 1e30, est_hi = 0; /* the ratios seen */
 static void est_check(const gf_moc *m) {
+    if (m->est_rel_err_p == -1) {
+        GFT_CHECK(2 * m->refine * m->n > 2560, "refine %d at n %d: no estimate", m->refine, m->n);
+        return;
+    }
     GFT_CHECK(m->est_rel_err_p > 0 && m->max_rel_err_p_wall <= 2 * m->est_rel_err_p &&
-              m->est_rel_err_p <= 4 * m->max_rel_err_p_wall,
+              m->est_rel_err_p <= 2 * m->max_rel_err_p_wall,
               "refine %d: estimated %g, true %g (wall)", m->refine, (double)m->est_rel_err_p, (double)m->max_rel_err_p_wall);
+    if (m->est_rel_err_p > 0) {
+        double q = (double)m->max_rel_err_p_wall / (double)m->est_rel_err_p;
+        if (q < est_lo) est_lo = q;
+        if (q > est_hi) est_hi = q;
+    }
+}
+
+#define BIG_STOPS 4 /* measured: docs/moc.md sec. 12 */
+
+/* Random hoppers (theta_w 1-70, phi 10-50, phi_w < phi deg, `draws` draws from `seed`) at n: each
+   with a radial field finishes, or stops saying the march loses the smooth field; a stop only in
+   the two kinds docs/moc.md sec. 12 measured (the narrowest hoppers, theta_w < 3.7 deg; phi_w
+   within 1% of phi); every refined run's estimate checked. Counts into done/refined/stopped. */
+static void smooth_sample(unsigned long long seed, int draws, int n, int verbose, int *done, int *refined, int *stopped) {
+    int i;
+    for (i = 0; i < draws; i++) {
+        double tw = 1 + 69 * gft_rand(&seed), ph = 10 + 40 * gft_rand(&seed), pw = ph * gft_rand(&seed);
+        moc_case s = moc_case_defaults();
+        gf_rsf_params rp = gf_rsf_params_defaults();
+        gf_rsf r;
+        gf_moc m;
+        gf_status st;
+        rp.theta_w = gf_rad(tw); rp.phi = gf_rad(ph); rp.phi_w = gf_rad(pw);
+        st = gf_rsf_create(&rp, NULL, NULL, &r);
+        gf_rsf_destroy(&r);
+        if (st != GF_OK) continue;
+        s.par.theta_w = rp.theta_w; s.par.phi = rp.phi; s.par.phi_w = rp.phi_w;
+        s.cfg.n = n;
+        s.cfg.outputs = GF_MOC_OUT_WALL | GF_MOC_OUT_EXACT_ERROR;
+        st = gf_moc_create(&s.par, &s.cfg, NULL, &m);
+        if (st == GF_OK) {
+            (*done)++;
+            *refined += m.refine > 1;
+            if (m.refine > 1) {
+                if (verbose)
+                    printf("#   finishes with %d x the nodes: theta_w %.4f phi %.4f phi_w %.4f, max rel err p %.3g (wall "
+                           "%.3g, estimated %.3g)\n", m.refine, tw, ph, pw, (double)m.max_rel_err_p,
+                           (double)m.max_rel_err_p_wall, (double)m.est_rel_err_p);
+                est_check(&m);
+            } else
+                GFT_CHECK(m.est_rel_err_p == -1, "no estimate without refinement: %g", (double)m.est_rel_err_p);
+        } else {
+            (*stopped)++;
+            GFT_CHECK(strstr(m.why, "loses the smooth radial field") != NULL, "theta_w %.4f phi %.4f phi_w %.4f: %s (%s)",
+                      tw, ph, pw, gf_status_name(st), m.why);
+            GFT_CHECK(tw < 3.7 || pw > 0.99 * ph, "a stop of a measured kind: theta_w %.4f phi %.4f phi_w %.4f: %s", tw, ph,
+                      pw, m.why);
+            if (verbose == 1) /* the test's own sample: only its narrowest hopper stops, after two doublings */
+                GFT_CHECK(tw < 2.1 && m.refine <= 4 && strstr(m.why, "regions per doubling") != NULL,
+                          "only the narrowest hopper stops, after two doublings: theta_w %.4f, %d x: %s", tw, m.refine, m.why);
+            printf("#   stops: theta_w %.4f phi %.4f phi_w %.4f: %s\n", tw, ph, pw, m.why);
+        }
+        gf_moc_destroy(&m);
+    }
 }
 
 static void test_smooth_data_refined(void) {
     static const double sc[2][3] = {{9.5359, 22.9654, 24.0587}, {19.2775, 44.7421, 45.339}};
     unsigned long long seed = 20260;
     int i, done = 0, refined = 0, stopped = 0;
+    /* the 300-draw sweep: make check's -O2 pass only (the same code as the 40-draw sample on
+       more scenes; ~85 CPU s) */
+    const char *tier = getenv("GF_TEST_TIER"), *pass = getenv("GF_TEST_PASS");
+    int big = tier && strcmp(tier, "check") == 0 && !(pass && strcmp(pass, "san") == 0) && !GFT_IS_FLOAT;
     for (i = 0; i < 2; i++) {
         moc_case s = moc_case_defaults();
         gf_moc m, f;
@@ -588,43 +653,17 @@ static void test_smooth_data_refined(void) {
         }
         gf_moc_destroy(&m);
     }
-    for (i = 0; i < 40; i++) {
-        double tw = 1 + 69 * gft_rand(&seed), ph = 10 + 40 * gft_rand(&seed), pw = ph * gft_rand(&seed);
-        moc_case s = moc_case_defaults();
-        gf_rsf_params rp = gf_rsf_params_defaults();
-        gf_rsf r;
-        gf_moc m;
-        gf_status st;
-        rp.theta_w = gf_rad(tw); rp.phi = gf_rad(ph); rp.phi_w = gf_rad(pw);
-        st = gf_rsf_create(&rp, NULL, NULL, &r);
-        gf_rsf_destroy(&r);
-        if (st != GF_OK) continue;
-        s.par.theta_w = rp.theta_w; s.par.phi = rp.phi; s.par.phi_w = rp.phi_w;
-        s.cfg.n = 40;
-        s.cfg.outputs = GF_MOC_OUT_WALL | GF_MOC_OUT_EXACT_ERROR;
-        st = gf_moc_create(&s.par, &s.cfg, NULL, &m);
-        if (st == GF_OK) {
-            done++;
-            refined += m.refine > 1;
-            if (m.refine > 1) {
-                printf("#   finishes with %d x the nodes: theta_w %.4f phi %.4f phi_w %.4f, max rel err p %.3g (wall %.3g, "
-                       "estimated %.3g)\n", m.refine, tw, ph, pw, (double)m.max_rel_err_p, (double)m.max_rel_err_p_wall,
-                       (double)m.est_rel_err_p);
-                est_check(&m);
-            } else
-                GFT_CHECK(m.est_rel_err_p == -1, "no estimate without refinement: %g", (double)m.est_rel_err_p);
-        } else {
-            stopped++;
-            GFT_CHECK(strstr(m.why, "loses the smooth radial field") != NULL, "theta_w %.4f phi %.4f phi_w %.4f: %s (%s)",
-                      tw, ph, pw, gf_status_name(st), m.why);
-            GFT_CHECK(tw < 2.1 && m.refine <= 4 && strstr(m.why, "regions per doubling") != NULL,
-                      "only the narrowest hopper stops, after two doublings: theta_w %.4f, %d x: %s", tw, m.refine, m.why);
-            printf("#   stops: theta_w %.4f phi %.4f phi_w %.4f: %s\n", tw, ph, pw, m.why);
-        }
-        gf_moc_destroy(&m);
-    }
-    printf("#   seeded sample: %d finished (%d of them refined), %d stop with the reason\n", done, refined, stopped);
+    smooth_sample(seed, 40, 40, 1, &done, &refined, &stopped);
+    printf("#   seeded sample: %d finished (%d of them refined), %d stop with the reason; true/estimated wall error "
+           "%.3g .. %.3g\n", done, refined, stopped, est_lo, est_hi);
     GFT_CHECK(done + stopped == 36 && stopped <= 1, "%d of %d stop", stopped, done + stopped);
+    if (big) { /* make check (o2 pass): 300 draws at n 80 */
+        done = refined = stopped = 0;
+        smooth_sample(12345, 300, 80, getenv("GFT_VERBOSE") ? 2 : 0, &done, &refined, &stopped);
+        printf("#   300 draws at n 80: %d with a field, %d finished (%d of them refined), %d stop with the reason; "
+               "true/estimated wall error %.3g .. %.3g (both samples)\n", done + stopped, done, refined, stopped, est_lo, est_hi);
+        GFT_CHECK(stopped <= BIG_STOPS, "%d of %d stop (measured %d)", stopped, done + stopped, BIG_STOPS);
+    }
     {   /* a real crossing: the switch scene's incompatible top curve as the caller's curve */
         gf_moc_disc_params dp = gf_moc_disc_params_defaults();
         gf_moc_config dc;
