@@ -1071,9 +1071,12 @@ typedef struct gf_fem_static {
     int *slip_sign_;          /* nwall: s = +-1 for SLIP nodes */
     gf_real *fext_, *fint_, *du_, *rhs_, *u0_, *sigma0_, *work_, *sigma_hoop0_;
     gf_real *ax_, *hist_; /* the iterate and a copy; the Anderson ring (gf__anderson) */
-    gf_real *ctan_;           /* 81 * nelems: the consistent tangent of every Gauss point */
+    gf_real *ctan_;           /* 81 * nelems (axisymmetric 144): the consistent tangent of every
+                                 Gauss point */
     gf_real *kel_;            /* 64 * nelems (Newton): the elastic element matrices */
-    gf_real *geo_;            /* 117 * nelems: shape functions, derivatives, |J| w per point */
+    gf_real *geo_;            /* 117 * nelems: shape functions, derivatives, |J| w per point
+                                 (axisymmetric r |J| w) */
+    gf_real *rgp_;            /* 9 * nelems: r of every Gauss point (axisymmetric only) */
     unsigned char *plastic0_;
     gf_fem_pattern pattern_;
     gf_fem_matrix a_;
@@ -4153,25 +4156,45 @@ GF__PRIVATE void gf__fem_geo_internal(const gf_real *geo, const gf_real sigma[27
 }
 
 /* K_e = sum_gp B^T C_gp B |J| w (5.53) from the cached geometry, using the two non-zeros of each
-   column of B: C_gp at cs + gp * stride (stride 0: one C). */
-GF__PRIVATE void gf__fem_geo_stiffness(const gf_real *geo, const gf_real *cs, int stride,
-                                       gf_real ke[64]) {
+   column of B: C_gp (nc x nc) at cs + gp * stride (stride 0: one C). rgp != NULL (axisymmetric,
+   nc = 4): the hoop row (N_b / r, 0) of B too, r = rgp[gp], and |J| w of the cache is r |J| w.
+   One worker, compiled for the plane (nc 3, rgp NULL) and the axisymmetric element. */
+GF__PRIVATE GF__INLINE void gf__fem_geo_stiffness_g(const gf_real *geo, const gf_real *rgp,
+                                                   const gf_real *cs, int stride, const int nc,
+                                                   gf_real ke[64]) {
     int gp, a, b, r;
     for (r = 0; r < 64; r++) ke[r] = GF_R(0.0);
     for (gp = 0; gp < 9; gp++) {
         const gf_real *g = geo + 13 * gp, *c = cs + gp * stride, *dx = g + 4, *dy = g + 8;
-        gf_real cb[24]; /* C B (3 x 8) */
-        for (r = 0; r < 3; r++)
-            for (b = 0; b < 4; b++) { /* column 2b: (dx, 0, dy); 2b+1: (0, dy, dx) */
-                cb[8 * r + 2 * b] = (c[3 * r] * dx[b] + c[3 * r + 2] * dy[b]) * g[12];
-                cb[8 * r + 2 * b + 1] = (c[3 * r + 1] * dy[b] + c[3 * r + 2] * dx[b]) * g[12];
+        gf_real cb[32], hb[4]; /* C B (nc x 8); the hoop row N_b / r */
+        if (nc == 4)
+            for (b = 0; b < 4; b++) hb[b] = g[b] / rgp[gp];
+        for (r = 0; r < nc; r++)
+            for (b = 0; b < 4; b++) { /* column 2b: (dx, 0, dy[, N/r]); 2b+1: (0, dy, dx[, 0]) */
+                gf_real c0 = c[nc * r] * dx[b] + c[nc * r + 2] * dy[b];
+                if (nc == 4) c0 += c[nc * r + 3] * hb[b];
+                cb[8 * r + 2 * b] = c0 * g[12];
+                cb[8 * r + 2 * b + 1] = (c[nc * r + 1] * dy[b] + c[nc * r + 2] * dx[b]) * g[12];
             }
         for (a = 0; a < 4; a++)
-            for (b = 0; b < 8; b++) { /* row 2a: dx cb0 + dy cb2; row 2a+1: dy cb1 + dx cb2 */
-                ke[8 * (2 * a) + b] += dx[a] * cb[b] + dy[a] * cb[16 + b];
+            for (b = 0; b < 8; b++) { /* row 2a: dx cb0 + dy cb2 [+ N/r cb3]; 2a+1: dy cb1 + dx cb2 */
+                gf_real k0 = dx[a] * cb[b] + dy[a] * cb[16 + b];
+                if (nc == 4) k0 += hb[a] * cb[24 + b];
+                ke[8 * (2 * a) + b] += k0;
                 ke[8 * (2 * a + 1) + b] += dy[a] * cb[8 + b] + dx[a] * cb[16 + b];
             }
     }
+}
+
+GF__PRIVATE void gf__fem_geo_stiffness(const gf_real *geo, const gf_real *cs, int stride,
+                                       gf_real ke[64]) {
+    gf__fem_geo_stiffness_g(geo, NULL, cs, stride, 3, ke);
+}
+
+/* The axisymmetric element (4 x 4 C_gp, stride 16 or 0): int B^T C B r dA. */
+GF__PRIVATE void gf__fem_geo_stiffness_axi(const gf_real *geo, const gf_real *rgp,
+                                           const gf_real *cs, int stride, gf_real ke[64]) {
+    gf__fem_geo_stiffness_g(geo, rgp, cs, stride, 4, ke);
 }
 
 GFDEF gf_fem_static_params gf_fem_static_params_defaults(void) {
@@ -4259,9 +4282,7 @@ GF__PRIVATE gf_status gf__fem_static_config_resolve(const gf_fem_static_config *
     }
     if (c.load_steps == 0) c.load_steps = par->elastic ? 1 : 10;
     if (c.max_iter == 0)
-        c.max_iter = c.solver == GF_FEM_SOLVER_NEWTON && par->geometry != GF_GEOMETRY_AXISYMMETRIC
-                         ? 50
-                         : 2000;
+        c.max_iter = c.solver == GF_FEM_SOLVER_NEWTON ? 50 : 2000;
     if (c.max_passes == 0) c.max_passes = 20;
     if (c.substeps == 0) c.substeps = 8;
     if (c.anderson == 0) c.anderson = 5;
@@ -4494,8 +4515,9 @@ GF__PRIVATE gf_status gf__fem_static_layout(gf_fem_static *s, unsigned char *bas
     if (axi) {
         GF__FEM_CARVE(sigma_hoop, gf_real, 9 * ne);
         GF__FEM_CARVE(sigma_hoop0_, gf_real, 9 * ne);
+        GF__FEM_CARVE(rgp_, gf_real, 9 * ne);
     }
-    GF__FEM_CARVE(ctan_, gf_real, c->solver == GF_FEM_SOLVER_NEWTON ? 81 * ne : 0);
+    GF__FEM_CARVE(ctan_, gf_real, c->solver == GF_FEM_SOLVER_NEWTON ? (axi ? 144 : 81) * ne : 0);
     GF__FEM_CARVE(kel_, gf_real, c->solver == GF_FEM_SOLVER_NEWTON ? 64 * ne : 0);
     GF__FEM_CARVE(geo_, gf_real, 117 * ne);
     GF__FEM_CARVE(plastic, unsigned char, 9 * ne);
@@ -4733,13 +4755,18 @@ GFDEF gf_status gf_fem_static_init(const gf_fem_mesh *m, const gf_fem_static_par
         gf__why(s->why, "loads: bad element");
         return st;
     }
-    st = gf__fem_geometry(m, s->geo_, NULL, s->why);
+    st = gf__fem_geometry(m, s->geo_, s->rgp_, s->why); /* rgp_ NULL in the plane */
     if (st == GF_OK && s->kel_) { /* the elastic element matrices, for the elastic elements */
-        gf_real dmat[9];
+        gf_real dmat[16];
         int e;
-        st = gf_elastic_matrix(par->E, par->poisson, dmat);
+        st = s->rgp_ ? gf_elastic_matrix_axi(par->E, par->poisson, dmat)
+                     : gf_elastic_matrix(par->E, par->poisson, dmat);
         for (e = 0; st == GF_OK && e < m->nelems; e++)
-            gf__fem_geo_stiffness(s->geo_ + 117 * e, dmat, 0, s->kel_ + 64 * e);
+            if (s->rgp_)
+                gf__fem_geo_stiffness_axi(s->geo_ + 117 * e, s->rgp_ + 9 * e, dmat, 0,
+                                          s->kel_ + 64 * e);
+            else
+                gf__fem_geo_stiffness(s->geo_ + 117 * e, dmat, 0, s->kel_ + 64 * e);
     }
     return st;
 }
@@ -4829,13 +4856,42 @@ GF__PRIVATE gf_real gf__fem_wall_mu(const gf_fem_static *s, int w) {
                                                 : GF_R(0.0);
 }
 
-/* 1 when all 9 tangents of an element equal D (its points elastic): K_e is then the cached
-   elastic one, bit for bit (gf__fem_geo_stiffness of D). */
-GF__PRIVATE int gf__fem_is_elastic(const gf_real *ctan, const gf_real dmat[9]) {
+/* 1 when all 9 tangents (nc x nc) of an element equal D (its points elastic): K_e is then the
+   cached elastic one, bit for bit (gf__fem_geo_stiffness of D). */
+GF__PRIVATE int gf__fem_is_elastic(const gf_real *ctan, const gf_real *dmat, int nc) {
     int k;
-    for (k = 0; k < 81; k++)
-        if (ctan[k] != dmat[k % 9]) return 0;
+    for (k = 0; k < 9 * nc * nc; k++)
+        if (ctan[k] != dmat[k % (nc * nc)]) return 0;
     return 1;
+}
+
+/* The element matrix of gf__fem_static_matrix before the wall frames: K_D (ctan NULL), the
+   cached elastic one where every tangent is D, or int B^T (C_gp + beta D) B (r) dA. d holds
+   the elastic matrix (3 x 3, axisymmetric 4 x 4). The axisymmetric K_D is
+   gf_fem_q4_axi_stiffness's (the modified solver's matrix as before Newton existed there). */
+GF__PRIVATE gf_status gf__fem_static_element_matrix(const gf_fem_static *s, int e,
+                                                    const gf_real *d, const gf_real *ctan,
+                                                    gf_real beta, gf_real ke[64]) {
+    int r, nc = s->rgp_ ? 4 : 3, n2 = nc * nc, stride = n2;
+    const gf_real *geo = s->geo_ + 117 * e, *cs = ctan ? ctan + 9 * n2 * e : d;
+    gf_real cb[144];
+    if (ctan && beta > GF_R(0.0)) { /* C_gp + beta D: towards the elastic matrix */
+        for (r = 0; r < 9 * n2; r++) cb[r] = cs[r] + beta * d[r % n2];
+        cs = cb;
+    } else if (ctan && s->kel_ && gf__fem_is_elastic(cs, d, nc)) {
+        for (r = 0; r < 64; r++) ke[r] = s->kel_[64 * e + r]; /* the same sums */
+        return GF_OK;
+    } else if (!ctan && s->rgp_) {
+        gf_real xe[4], ye[4];
+        gf__fem_elem_xy(s->mesh, e, xe, ye);
+        return gf_fem_q4_axi_stiffness(xe, ye, d, ke);
+    } else if (!ctan)
+        stride = 0;
+    if (s->rgp_)
+        gf__fem_geo_stiffness_axi(geo, s->rgp_ + 9 * e, cs, stride, ke);
+    else
+        gf__fem_geo_stiffness(geo, cs, stride, ke);
+    return GF_OK;
 }
 
 /* Iteration matrix: the elastic K (ctan NULL) or the consistent tangent K_T = int B^T C_gp B
@@ -4849,31 +4905,23 @@ GF__PRIVATE int gf__fem_is_elastic(const gf_real *ctan, const gf_real dmat[9]) {
 GF__PRIVATE gf_status gf__fem_static_matrix(gf_fem_static *s, const gf_real dmat[9],
                                             const gf_real *ctan, gf_real beta) {
     const gf_fem_mesh *m = s->mesh;
-    int e, a, b, r, axi = s->par.geometry == GF_GEOMETRY_AXISYMMETRIC;
+    int e, a, b, r;
     gf_real d16[16];
     gf_status st;
-    if (axi) gf_elastic_matrix_axi(s->par.E, s->par.poisson, d16); /* checked with dmat */
+    const gf_real *d = dmat;
+    if (s->rgp_) { /* axisymmetric: the 4 x 4 D (checked with dmat) */
+        gf_elastic_matrix_axi(s->par.E, s->par.poisson, d16);
+        d = d16;
+    }
     gf_fem_matrix_zero(&s->a_);
     for (e = 0; e < m->nelems; e++) {
-        gf_real ke[64], kr[64], cb[81];
+        gf_real ke[64], kr[64];
         int eqs[8];
-        if (axi) {
-            gf_real xe[4], ye[4];
-            gf__fem_elem_xy(m, e, xe, ye);
-            st = gf_fem_q4_axi_stiffness(xe, ye, d16, ke);
-            if (st != GF_OK) {
-                gf__why(s->why, "element %d: det J <= 0", e);
-                return st;
-            }
-        } else if (ctan && beta > GF_R(0.0)) { /* C_gp + beta D: towards the elastic matrix */
-            for (r = 0; r < 81; r++) cb[r] = ctan[81 * e + r] + beta * dmat[r % 9];
-            gf__fem_geo_stiffness(s->geo_ + 117 * e, cb, 9, ke);
-        } else if (ctan && s->kel_ && gf__fem_is_elastic(ctan + 81 * e, dmat)) {
-            for (r = 0; r < 64; r++) ke[r] = s->kel_[64 * e + r]; /* the same sums */
-        } else if (ctan)
-            gf__fem_geo_stiffness(s->geo_ + 117 * e, ctan + 81 * e, 9, ke);
-        else
-            gf__fem_geo_stiffness(s->geo_ + 117 * e, dmat, 0, ke);
+        st = gf__fem_static_element_matrix(s, e, d, ctan, beta, ke);
+        if (st != GF_OK) {
+            gf__why(s->why, "element %d: det J <= 0", e);
+            return st;
+        }
         /* K' = T^T K T, T = diag(T_a), T_a = [n t] at wall nodes, I elsewhere */
         for (r = 0; r < 64; r++) kr[r] = ke[r];
         gf_fem_q4_rotate(m->elem + 4 * e, s->kind_, s->nrm_, kr, NULL);
@@ -5017,7 +5065,8 @@ GF__PRIVATE gf_status gf__fem_static_internal_axi(gf_fem_static *s) {
             gf_real s0[4], s1[4], tol;
             for (c = 0; c < 3; c++) s0[c] = s->sigma0_[3 * g + c];
             s0[3] = s->sigma_hoop0_[g];
-            pl = gf_fem_stress_update_axi(&s->par, d16, s0, eps + 4 * gp, s1, NULL);
+            pl = gf_fem_stress_update_axi(&s->par, d16, s0, eps + 4 * gp, s1,
+                                          s->ctan_ ? s->ctan_ + 16 * g : NULL);
             if (pl < 0) return (gf_status)pl;
             for (c = 0; c < 3; c++) s->sigma[3 * g + c] = s36[4 * gp + c] = s1[c];
             s->sigma_hoop[g] = s36[4 * gp + 3] = s1[3];
@@ -5418,9 +5467,7 @@ GFDEF gf_status gf_fem_static_solve(gf_fem_static *s) {
     if (!s || !s->mesh) return GF_EINVAL;
     m = s->mesh;
     nn2 = 2 * m->nnodes;
-    /* axisymmetric: the modified solver (the tangent of the three-principal-stress returns is
-       not assembled into K_T yet) */
-    newton = s->cfg.solver == GF_FEM_SOLVER_NEWTON && s->par.geometry != GF_GEOMETRY_AXISYMMETRIC;
+    newton = s->cfg.solver == GF_FEM_SOLVER_NEWTON;
     st = gf_elastic_matrix(s->par.E, s->par.poisson, dmat);
     if (st != GF_OK) {
         gf__why(s->why, "elastic matrix: bad E or poisson");
