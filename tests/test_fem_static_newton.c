@@ -10,7 +10,7 @@
    issue (the default fill in at most 100 iterations under either rule); and a seeded sweep of
    realistic silos (b 0.5-5 m, bin 2-30 m, flat or 10-60 deg hopper, phi 20-45 deg,
    mu_w <= 0.9 tan phi, outlet 5-40 % of b) that must fill.
-   Cost: 3.4 CPU s at -O2 (the sweep on nx 4 x ny 20 meshes); GF_TEST_TIER=check runs the sweep
+   Cost: 3.4 CPU s at -O2 (the circular default fills 1.5 CPU s more) (the sweep on nx 4 x ny 20 meshes); GF_TEST_TIER=check runs the sweep
    on the default 8 x 40 mesh too (13 CPU s more). */
 #ifndef GFT_SHARED_IMPL /* tests/run_job.sh links the implementation built once */
 #define GRANFLOW_IMPLEMENTATION
@@ -59,11 +59,14 @@ static void release(gf_fem_mesh *m, gf_fem_static *s) {
     gf_fem_mesh_destroy(m);
 }
 
-/* The default silo (thesis Fig. 5.8, Table 5.2) under both rules: at most 100 Newton iterations
-   (the modified solver needs 497 / 272), wall pressures equal to the modified solver's within
-   1e-7 of the largest (both converge the residual to 1e-10 of the load), quadratic convergence. */
+/* The default silo (thesis Fig. 5.8, Table 5.2) under both rules and in both geometries (the
+   circular silo: the same mesh as the meridian half-plane, the r-weighted K_T with the hoop
+   row): at most 100 Newton iterations (the modified solver needs 497 / 272 plane, 410 / 226
+   circular), wall pressures equal to the modified solver's within 1e-7 of the largest (both
+   converge the residual to 1e-10 of the load), quadratic convergence. */
 static void test_default_fill(void) {
-    int rule;
+    int rule, geo;
+    for (geo = 0; geo < 2; geo++)
     for (rule = 0; rule < 2; rule++) {
         gf_fem_silo_params g = gf_fem_silo_params_defaults();
         gf_fem_static_params p = gf_fem_static_params_defaults();
@@ -74,40 +77,46 @@ static void test_default_fill(void) {
         int w, k, pairs = 0, bad = 0;
         double dmax = 0.0, smax = 0.0, worst = 0.0;
         p.flow_rule = rule ? GF_FEM_FLOW_COAXIAL : GF_FEM_FLOW_DOUBLE_SHEARING;
+        p.geometry = geo ? GF_GEOMETRY_AXISYMMETRIC : GF_GEOMETRY_PLANE;
         s1 = fill(&g, NULL, &p, GF_FEM_SOLVER_NEWTON, &h, &m1, &a);
         s2 = fill(&g, NULL, &p, GF_FEM_SOLVER_MODIFIED, NULL, &m2, &b);
-        GFT_CHECK(s1 == GF_OK && s2 == GF_OK, "rule %d: Newton %d (%s), modified %d (%s)", rule,
-                  (int)s1, a.why, (int)s2, b.why);
-        GFT_CHECK(a.iterations <= 100, "rule %d: %d Newton iterations > 100", rule, a.iterations);
+        GFT_CHECK(s1 == GF_OK && s2 == GF_OK, "geometry %d, rule %d: Newton %d (%s), modified %d "
+                  "(%s)", geo, rule, (int)s1, a.why, (int)s2, b.why);
+        GFT_CHECK(a.iterations <= 100, "geometry %d, rule %d: %d Newton iterations > 100", geo, rule,
+                  a.iterations);
         /* the work: at least 4x fewer linear solves and 4x fewer stress evaluations of the mesh
            than the modified solver on the same equations (measured 10x / 8.5x double shearing,
            5.3x / 4.6x coaxial) */
         GFT_CHECK(s1 != GF_OK || s2 != GF_OK ||
                       (4 * a.iterations <= b.iterations &&
                        4 * a.residual_evaluations <= b.residual_evaluations),
-                  "rule %d: Newton %d solves / %d residuals, modified %d / %d", rule, a.iterations,
-                  a.residual_evaluations, b.iterations, b.residual_evaluations);
+                  "geometry %d, rule %d: Newton %d solves / %d residuals, modified %d / %d", geo,
+                  rule, a.iterations, a.residual_evaluations, b.iterations, b.residual_evaluations);
         for (w = 0; s1 == GF_OK && s2 == GF_OK && w < a.nwall; w++) {
             double d = fabs((double)a.wall_sigma_n[w] - (double)b.wall_sigma_n[w]);
             if (d > dmax) dmax = d;
             if (fabs((double)b.wall_sigma_n[w]) > smax) smax = fabs((double)b.wall_sigma_n[w]);
         }
-        GFT_CHECK(dmax <= GFT_TOL(1e-7, 1e-3) * smax, "rule %d: wall pressure differs by %g Pa "
-                                                       "(of %g)", rule, dmax, smax);
-        for (k = 1; k < h.n; k++) /* quadratic: r_k+1 <= r_k^2 (units of the load) */
+        GFT_CHECK(dmax <= GFT_TOL(1e-7, 1e-3) * smax, "geometry %d, rule %d: wall pressure differs "
+                  "by %g Pa (of %g)", geo, rule, dmax, smax);
+        /* quadratic: r_k+1 <= cq r_k^2 (units of the load), cq 1 plane; circular cq 10: its
+           Newton constant in these units is larger (measured 3.15 at r_k 6.4e-7), while a linear
+           rate c gives c / r_k: > 10 wherever r_k < c / 10 (c 1e-2: r_k < 1e-3, 7 of its 11
+           pairs) */
+        for (k = 1; k < h.n; k++)
             if (h.step[k] == h.step[k - 1] && h.res[k - 1] < 1e-2 && h.res[k] > 1e-12) {
                 double r = h.res[k] / (h.res[k - 1] * h.res[k - 1]);
                 pairs++;
                 if (r > worst) worst = r;
-                if (r > 1.0) bad++;
+                if (r > (geo ? 10.0 : 1.0)) bad++;
             }
         GFT_CHECK(GFT_IS_FLOAT || (bad == 0 && pairs >= 5),
-                  "rule %d: %d of %d residual pairs not quadratic (worst r_k+1/r_k^2 %.3g)", rule,
-                  bad, pairs, worst);
-        printf("#   %s: Newton %d iterations (%d residuals, %d factorizations), modified %d; "
+                  "geometry %d, rule %d: %d of %d residual pairs not quadratic (worst r_k+1/r_k^2 "
+                  "%.3g)", geo, rule, bad, pairs, worst);
+        printf("#   %s, %s: Newton %d iterations (%d residuals, %d factorizations), modified %d; "
                "wall pressures within %.2g Pa of %.0f; %d pairs, worst r_k+1/r_k^2 %.3g; modified "
                "residuals %d\n",
-               rule ? "coaxial" : "double shearing", a.iterations, a.residual_evaluations,
+               geo ? "circular" : "plane", rule ? "coaxial" : "double shearing", a.iterations, a.residual_evaluations,
                a.factorizations, b.iterations, dmax, smax, pairs, worst, b.residual_evaluations);
         release(&m1, &a);
         release(&m2, &b);
