@@ -5681,9 +5681,11 @@ GF__PRIVATE gf_status gf__fem_dis_config_resolve(const gf_fem_discharge_config *
     if (c.dt_min == GF_R(0.0)) c.dt_min = c.dt / GF_R(1024.0);
     if (gf__fem_solver_resolve(c.solver, &c.ds_update, GF_FEM_DS_FROZEN, why) != GF_OK)
         return GF_EINVAL;
-    if (s->sigma_hoop) c.solver = GF_FEM_SOLVER_MODIFIED; /* axisymmetric: no K_T assembled */
-    if (c.ds_update == GF_FEM_DS_FROZEN && s->par.flow_rule == GF_FEM_FLOW_DOUBLE_SHEARING)
-        c.solver = GF_FEM_SOLVER_MODIFIED; /* no consistent tangent of the frozen update */
+    /* no consistent tangent of the frozen update (the axisymmetric discharge returns every
+       point implicitly, whichever ds_update) */
+    if (c.ds_update == GF_FEM_DS_FROZEN && s->par.flow_rule == GF_FEM_FLOW_DOUBLE_SHEARING &&
+        !s->sigma_hoop)
+        c.solver = GF_FEM_SOLVER_MODIFIED;
     if (c.max_iter == 0) c.max_iter = c.solver == GF_FEM_SOLVER_NEWTON ? 50 : 300;
 #ifdef GRANFLOW_REAL_FLOAT /* precision-aware (see the defaults table in the manual) */
     if (c.rtol == GF_R(0.0)) c.rtol = GF_R(10.0) * GF_SQRT(GF_REAL_EPSILON); /* 3.45e-3 */
@@ -5776,8 +5778,8 @@ GF__PRIVATE gf_status gf__fem_dis_layout(gf_fem_discharge *d, unsigned char *bas
     GF__DIS_CARVE(sig_s_it_, gf_real, 27 * ne);
     GF__DIS_CARVE(d_it_, gf_real, 27 * ne);
     GF__DIS_CARVE(sig_it_, gf_real, 27 * ne);
-    GF__DIS_CARVE(hmat_, gf_real, 81 * ne);
-    GF__DIS_CARVE(dsdw_, gf_real, 27 * ne);
+    GF__DIS_CARVE(hmat_, gf_real, (axi ? 144 : 81) * ne);
+    GF__DIS_CARVE(dsdw_, gf_real, (axi ? 36 : 27) * ne);
     GF__DIS_CARVE(dsds0_, gf_real, 81 * ne);
     GF__DIS_CARVE(geo_, gf_real, 117 * ne);
     GF__DIS_CARVE(plastic, unsigned char, 9 * ne);
@@ -6371,6 +6373,7 @@ GF__PRIVATE int gf__fem_dis_element_axi(gf_fem_discharge *d, int e, gf_real h, i
         const gf_real *g = d->geo_ + 117 * e + 13 * gp, *nn = g, *dx = g + 4, *dy = g + 8;
         int gi = 9 * e + gp;
         gf_real s0[4], tr[4], sn[4], st[4], vv[2], gv[4], dd[4], cv[4], sw[3], wxy, r, djw = g[12];
+        gf_real *tt = d->hmat_ + 16 * gi, *ww = d->dsdw_ + 4 * gi; /* ds/dtrial, ds/dspin */
         gf_return_branch br = GF_RETURN_ELASTIC;
         gf_status rs = GF_OK;
         gf__fem_dis_kin_axi(d, e, gp, ve, bbar, dvbar, conv, vv, gv, dd, cv);
@@ -6385,11 +6388,13 @@ GF__PRIVATE int gf__fem_dis_element_axi(gf_fem_discharge *d, int e, gf_real h, i
             tr[c] = s0[c] + h * (inc - (c < 3 ? sw[c] : GF_R(0.0)) - cv[c]); /* (5.36) */
             sn[c] = tr[c];
         }
+        for (c = 0; c < 16; c++) tt[c] = c % 5 == 0 ? GF_R(1.0) : GF_R(0.0);
+        for (c = 0; c < 4; c++) ww[c] = GF_R(0.0);
         if (!p->elastic) {
             rs = p->flow_rule == GF_FEM_FLOW_COAXIAL
-                     ? gf_mc_return_axi(tr, p->E, p->poisson, p->phi, p->dilatancy, sn, NULL, &br)
+                     ? gf_mc_return_axi(tr, p->E, p->poisson, p->phi, p->dilatancy, sn, tt, &br)
                      : gf_ds_return_axi(s0, tr, wxy * h, p->E, p->poisson, p->phi, p->dilatancy,
-                                        sn, NULL, NULL, &br);
+                                        sn, tt, ww, &br);
             if (rs != GF_OK)
                 for (c = 0; c < 4; c++) sn[c] = GF_R(1e30); /* shows as a bad residual */
             if (rs != GF_OK || br != GF_RETURN_ELASTIC) returns++;
@@ -6733,15 +6738,19 @@ GF__PRIVATE void gf__fem_dis_bbar_matrix_axi(const gf_fem_discharge *d, int e, c
     }
 }
 
-/* Newton's element matrix -dPsi/da of the step at the iterate (plane), the exact linearisation
-   of gf__fem_dis_element: int B^T (ds/dtrial dtrial/da + ds/dspin h W + Gv Bbar) with
-   dtrial/da = h (D Bbar - (ds_w/dw) W - N grad sigma^n) (the spin term sw = 2 q^n b^n w_xy, the
-   convective v.grad sigma^n), W = dw_xy/da, + ds/ds0 d(s^n - h v.grad sigma^n)/da (the
-   double-shearing reference is the advected step-start stress), plus the mass rho N N/h and the
-   convective mass of the iterate rho N (v.grad N + N grad v). hmat_, dsdw_, dsds0_ hold the
-   returns' derivatives of the last residual. */
-GF__PRIVATE void gf__fem_dis_jacobian_element(const gf_fem_discharge *d, int e, gf_real h,
-                                              int moving, const gf_real dmat[9], gf_real ke[64]) {
+/* Newton's element matrix -dPsi/da of the step at the iterate, the exact linearisation of
+   gf__fem_dis_element (nc 3) and gf__fem_dis_element_axi (nc 4: the hoop row N/r of B, the
+   mean dilatation over int r dA shared by rr, zz, tt, per radian): int B^T (ds/dtrial
+   dtrial/da + ds/dspin h W + Gv Bbar) with dtrial/da = h (D Bbar - (ds_w/dw) W - N grad
+   sigma^n) (the spin term sw = 2 q^n b^n w_xy, in-plane only; the convective v.grad sigma^n),
+   W = dw_xy/da, + ds/ds0 d(s^n - h v.grad sigma^n)/da (plane: the double-shearing reference is
+   the advected step-start stress; the axisymmetric update takes s^n itself), plus the mass
+   rho N N/h and the convective mass of the iterate rho N (v.grad N + N grad v). hmat_, dsdw_,
+   dsds0_ hold the returns' derivatives of the last residual (nc x nc, nc per point). One worker
+   compiled for each geometry (nc constant). */
+GF__PRIVATE GF__INLINE void gf__fem_dis_jacobian_g(const gf_fem_discharge *d, int e, gf_real h,
+                                                  int moving, const gf_real *dm, gf_real ke[64],
+                                                  const int nc) {
     const int *en = d->mesh->elem + 4 * e;
     gf_real ve[8], bx[4] = {0, 0, 0, 0}, by[4] = {0, 0, 0, 0}, area = GF_R(0.0);
     gf_real mu = d->dpar.viscosity, rho = d->par.rho;
@@ -6751,10 +6760,10 @@ GF__PRIVATE void gf__fem_dis_jacobian_element(const gf_fem_discharge *d, int e, 
         ve[2 * a + 1] = d->v[2 * en[a] + 1];
     }
     for (r = 0; r < 64; r++) ke[r] = GF_R(0.0);
-    for (gp = 0; gp < 9 && bbar; gp++) {
+    for (gp = 0; gp < 9 && bbar; gp++) { /* the dilatation row's mean (axisymmetric: + N/r) */
         const gf_real *g = d->geo_ + 117 * e + 13 * gp;
         for (a = 0; a < 4; a++) {
-            bx[a] += g[4 + a] * g[12];
+            bx[a] += (nc == 4 ? g[4 + a] + g[a] / d->rgp_[9 * e + gp] : g[4 + a]) * g[12];
             by[a] += g[8 + a] * g[12];
         }
         area += g[12];
@@ -6766,48 +6775,65 @@ GF__PRIVATE void gf__fem_dis_jacobian_element(const gf_fem_discharge *d, int e, 
     for (gp = 0; gp < 9; gp++) {
         const gf_real *g = d->geo_ + 117 * e + 13 * gp, *nn = g, *dx = g + 4, *dy = g + 8;
         int gi = 9 * e + gp;
-        const gf_real *s0 = d->sigma_s + 3 * gi, *tt = d->hmat_ + 9 * gi, *ww = d->dsdw_ + 3 * gi;
-        const gf_real *t0 = d->dsds0_ + 9 * gi;
-        gf_real bb[24], wr[8], gs[6] = {0, 0, 0, 0, 0, 0}, tr[24], ds[24], swp[3], vx = 0, vy = 0;
-        gf_real gv[4] = {0, 0, 0, 0};
+        const gf_real *s0 = d->sigma_s + 3 * gi, *tt = d->hmat_ + nc * nc * gi;
+        const gf_real *ww = d->dsdw_ + nc * gi, *t0 = d->dsds0_ + 9 * gi;
+        gf_real bb[32], wr[8], gs[8] = {0, 0, 0, 0, 0, 0, 0, 0}, tr[32], ds[32], swp[4];
+        gf_real gv[4] = {0, 0, 0, 0}, hb[4] = {0, 0, 0, 0}, vx = 0, vy = 0;
         for (a = 0; a < 4; a++) { /* Bbar (mean dilatation), W, v and grad v at the point */
-            gf_real cx = bbar ? GF_R(0.5) * (bx[a] - dx[a]) : GF_R(0.0);
-            gf_real cy = bbar ? GF_R(0.5) * (by[a] - dy[a]) : GF_R(0.0);
+            gf_real cx = GF_R(0.0), cy = GF_R(0.0);
+            if (nc == 4) hb[a] = nn[a] / d->rgp_[gi]; /* the hoop row N_a / r */
+            if (bbar && nc == 4) { /* (mean - point) / 3 on rr, zz, tt */
+                cx = (bx[a] - dx[a] - hb[a]) / GF_R(3.0);
+                cy = (by[a] - dy[a]) / GF_R(3.0);
+            } else if (bbar) { /* (mean - point) / 2 on xx, yy */
+                cx = GF_R(0.5) * (bx[a] - dx[a]);
+                cy = GF_R(0.5) * (by[a] - dy[a]);
+            }
             bb[2 * a] = dx[a] + cx, bb[8 + 2 * a] = cx, bb[16 + 2 * a] = dy[a];
             bb[2 * a + 1] = cy, bb[8 + 2 * a + 1] = dy[a] + cy, bb[16 + 2 * a + 1] = dx[a];
+            if (nc == 4) bb[24 + 2 * a] = hb[a] + cx, bb[24 + 2 * a + 1] = cy;
             wr[2 * a] = GF_R(0.5) * dy[a], wr[2 * a + 1] = -GF_R(0.5) * dx[a];
             vx += nn[a] * ve[2 * a], vy += nn[a] * ve[2 * a + 1];
             gv[0] += dx[a] * ve[2 * a], gv[1] += dy[a] * ve[2 * a];
             gv[2] += dx[a] * ve[2 * a + 1], gv[3] += dy[a] * ve[2 * a + 1];
-            for (c = 0; c < 3 && conv; c++) {
-                gs[c] += dx[a] * d->snode_[4 * en[a] + c];
-                gs[3 + c] += dy[a] * d->snode_[4 * en[a] + c];
+            for (c = 0; c < nc && conv; c++) {
+                gf_real sv = c < 3 ? d->snode_[4 * en[a] + c] : d->snode_h_[en[a]];
+                gs[c] += dx[a] * sv;
+                gs[4 + c] += dy[a] * sv;
             }
         }
         swp[0] = -GF_R(2.0) * s0[2], swp[1] = GF_R(2.0) * s0[2], swp[2] = s0[0] - s0[1];
-        for (c = 0; c < 3; c++) /* dtrial/da (3 x 8) */
+        swp[3] = GF_R(0.0); /* the hoop axis does not spin */
+        for (c = 0; c < nc; c++) /* dtrial/da (nc x 8) */
             for (k = 0; k < 8; k++) {
-                gf_real v = dmat[3 * c] * bb[k] + dmat[3 * c + 1] * bb[8 + k] +
-                            dmat[3 * c + 2] * bb[16 + k] - swp[c] * wr[k];
-                if (conv) v -= nn[k / 2] * gs[(k % 2) * 3 + c];
+                gf_real v = dm[nc * c] * bb[k] + dm[nc * c + 1] * bb[8 + k] +
+                            dm[nc * c + 2] * bb[16 + k];
+                if (nc == 4) v += dm[nc * c + 3] * bb[24 + k];
+                v -= swp[c] * wr[k];
+                if (conv) v -= nn[k / 2] * gs[(k % 2) * 4 + c];
                 tr[8 * c + k] = h * v;
             }
-        for (c = 0; c < 3; c++) /* dsigma/da = ds/dtrial dtrial/da + ds/dspin h W + Gv Bbar */
-            for (k = 0; k < 8; k++)
-                ds[8 * c + k] = tt[3 * c] * tr[k] + tt[3 * c + 1] * tr[8 + k] +
-                                tt[3 * c + 2] * tr[16 + k] + ww[c] * h * wr[k] +
+        for (c = 0; c < nc; c++) /* dsigma/da = ds/dtrial dtrial/da + ds/dspin h W + Gv Bbar */
+            for (k = 0; k < 8; k++) {
+                gf_real v = tt[nc * c] * tr[k] + tt[nc * c + 1] * tr[8 + k] +
+                            tt[nc * c + 2] * tr[16 + k];
+                if (nc == 4) v += tt[nc * c + 3] * tr[24 + k];
+                ds[8 * c + k] = v + ww[c] * h * wr[k] +
                                 (c == 2 ? mu : GF_R(2.0) * mu) * bb[8 * c + k];
-        if (conv) /* the advected step-start stress s0 - h v.grad sigma^n of the reference */
+            }
+        if (conv && nc == 3) /* the advected step-start stress s0 - h v.grad sigma^n */
             for (c = 0; c < 3; c++)
                 for (k = 0; k < 8; k++) {
                     gf_real sum = GF_R(0.0);
                     int l;
-                    for (l = 0; l < 3; l++) sum += t0[3 * c + l] * nn[k / 2] * gs[(k % 2) * 3 + l];
+                    for (l = 0; l < 3; l++) sum += t0[3 * c + l] * nn[k / 2] * gs[(k % 2) * 4 + l];
                     ds[8 * c + k] -= h * sum;
                 }
         for (a = 0; a < 4; a++)
-            for (k = 0; k < 8; k++) { /* B^T: row 2a (dx, 0, dy), row 2a+1 (0, dy, dx) */
-                ke[8 * (2 * a) + k] += (dx[a] * ds[k] + dy[a] * ds[16 + k]) * g[12];
+            for (k = 0; k < 8; k++) { /* B^T: row 2a (dx, 0, dy[, N/r]), 2a+1 (0, dy, dx[, 0]) */
+                gf_real v = dx[a] * ds[k] + dy[a] * ds[16 + k];
+                if (nc == 4) v += hb[a] * ds[24 + k];
+                ke[8 * (2 * a) + k] += v * g[12];
                 ke[8 * (2 * a + 1) + k] += (dy[a] * ds[8 + k] + dx[a] * ds[16 + k]) * g[12];
             }
         if (!moving) continue;
@@ -6824,6 +6850,16 @@ GF__PRIVATE void gf__fem_dis_jacobian_element(const gf_fem_discharge *d, int e, 
                 ke[8 * (2 * a + 1) + 2 * b + 1] += m0 * nn[b] * gv[3];
             }
     }
+}
+
+/* The plane and the axisymmetric Newton element matrix (d16 the 4 x 4 D). */
+GF__PRIVATE void gf__fem_dis_jacobian_element(const gf_fem_discharge *d, int e, gf_real h,
+                                              int moving, const gf_real dmat[9],
+                                              const gf_real d16[16], gf_real ke[64]) {
+    if (d->rgp_)
+        gf__fem_dis_jacobian_g(d, e, h, moving, d16, ke, 4);
+    else
+        gf__fem_dis_jacobian_g(d, e, h, moving, dmat, ke, 3);
 }
 
 /* The modified solver's element matrix (5.37): dt K_D + C with the strain rate of the stress
@@ -6871,7 +6907,7 @@ GF__PRIVATE gf_status gf__fem_dis_modified_element(gf_fem_discharge *d, int e, g
 GF__PRIVATE gf_status gf__fem_dis_matrix(gf_fem_discharge *d, gf_real h, int open_now, int moving,
                                          const gf_real dmat[9], int jac) {
     const gf_fem_mesh *m = d->mesh;
-    gf_real cm[9], cm16[16], mu = d->dpar.viscosity, eps = d->cfg.smooth_v;
+    gf_real cm[9], cm16[16], d16[16], mu = d->dpar.viscosity, eps = d->cfg.smooth_v;
     int e, a, b, i, w, smooth = d->cfg.friction == GF_FEM_FRICTION_SMOOTH;
     int mc = moving && d->cfg.convective >= 0 && d->cfg.mc_in_matrix >= 0;
     double t0 = gf__fem_dis_clock(d), t1;
@@ -6881,8 +6917,8 @@ GF__PRIVATE gf_status gf__fem_dis_matrix(gf_fem_discharge *d, gf_real h, int ope
     cm[4] += GF_R(2.0) * mu;
     cm[8] += mu;
     if (d->rgp_) { /* axisymmetric: dt D + mu diag(2, 2, 1, 2) on (rr, zz, rz, tt) */
-        gf_elastic_matrix_axi(d->par.E, d->par.poisson, cm16);
-        for (i = 0; i < 16; i++) cm16[i] *= h;
+        gf_elastic_matrix_axi(d->par.E, d->par.poisson, d16);
+        for (i = 0; i < 16; i++) cm16[i] = h * d16[i];
         for (i = 0; i < 4; i++) cm16[5 * i] += (i == 2 ? GF_R(1.0) : GF_R(2.0)) * mu;
     }
     gf_fem_matrix_zero(&d->a_mat_);
@@ -6890,8 +6926,8 @@ GF__PRIVATE gf_status gf__fem_dis_matrix(gf_fem_discharge *d, gf_real h, int ope
         gf_real ke[64];
         const int *en = m->elem + 4 * e;
         int eqs[8];
-        if (jac) /* Newton: the exact Jacobian of the iterate (plane) */
-            gf__fem_dis_jacobian_element(d, e, h, moving, dmat, ke);
+        if (jac) /* Newton: the exact Jacobian of the iterate */
+            gf__fem_dis_jacobian_element(d, e, h, moving, dmat, d16, ke);
         else if ((st = gf__fem_dis_modified_element(d, e, h, cm, cm16, mc, ke)) != GF_OK)
             return st;
         gf_fem_q4_rotate(en, d->kind_, d->nrm_, ke, NULL);
@@ -7186,7 +7222,7 @@ GF__PRIVATE gf_status gf__fem_dis_newton(gf_fem_discharge *d, gf_real h, int ope
                                          gf_real ramp, int moving, const gf_real dmat[9]) {
     int pass, exact = d->cfg.friction == GF_FEM_FRICTION_EXACT;
     int contact = exact && (d->par.mu_w > GF_R(0.0) || (d->cfg.noskip & GF_FEM_NOSKIP_FRICTION));
-    int newton = d->cfg.solver == GF_FEM_SOLVER_NEWTON && !d->rgp_;
+    int newton = d->cfg.solver == GF_FEM_SOLVER_NEWTON;
     gf_real res = GF_R(0.0);
     gf_status st;
     for (pass = 1; pass <= d->cfg.max_passes; pass++) {
