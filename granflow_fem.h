@@ -84,8 +84,8 @@
                              anderson 5; max_passes 10; friction GF_FEM_FRICTION_EXACT;
                              smooth_v 1e-3 m/s; convective on; mc_in_matrix on; bbar on;
                              yield_tol 1e-9 (float 1e-4); noskip 0; clock NULL (no timing);
-                             solver GF_FEM_SOLVER_NEWTON (run: coaxial rule, IMPLICIT update;
-                             the FROZEN update and the axisymmetric geometry run MODIFIED);
+                             solver GF_FEM_SOLVER_NEWTON (run: coaxial rule, IMPLICIT update,
+                             both geometries; the FROZEN update runs MODIFIED);
                              ds_update GF_FEM_DS_FROZEN; monitor NULL
    The descriptions of a matrix (gf_fem_matrix_params: pattern or n and bandwidth, symmetric)
    and of a graph (gf_fem_rcm_params) have no defaults. Physical parameters have no defaults:
@@ -258,7 +258,8 @@
             full Newton (gf_fem_discharge_config.solver, ds_update, monitor: the exact
             Jacobian of the step, a line search, an extrapolated first iterate) for the
             coaxial rule and the IMPLICIT double-shearing update; the FROZEN update (the
-            discharge's default) keeps the modified solver.
+            discharge's default) keeps the modified solver. Full Newton for the
+            axisymmetric static fill and discharge (the r-weighted tangent with the hoop row).
 */
 #ifndef GRANFLOW_FEM_H
 #define GRANFLOW_FEM_H
@@ -992,8 +993,7 @@ GFDEF int gf_fem_stress_return(const gf_fem_static_params *par, const gf_real d[
      node_order   NULL = natural; else new_of_old[nnodes] (e.g. from gf_fem_rcm); the RCM
                   itself is computed by gf_fem_static_create when rcm != 0
      load_steps   1 for elastic, 10 elastic-plastic (gravity and surcharge ramped linearly)
-     max_iter     iterations per load step and contact pass: 50 Newton, 2000 modified NR (and
-                  axisymmetric, which runs the modified solver)
+     max_iter     iterations per load step and contact pass: 50 Newton, 2000 modified NR
      rtol         1e-10 (float 1e-3, the rounding floor of the nodal force sums): converged
                   when ||residual||_inf <= rtol * ||f_ext||_inf
      max_passes   20 stick/slip passes per load step
@@ -1003,8 +1003,9 @@ GFDEF int gf_fem_stress_return(const gf_fem_static_params *par, const gf_real d[
                   (the fixed point u -> u + A^-1 (f_ext - f_int(u))); negative = plain
                   modified NR
      solver       GF_FEM_SOLVER_NEWTON (full Newton with the consistent tangent and a line
-                  search) or GF_FEM_SOLVER_MODIFIED (elastic K + Anderson); the axisymmetric
-                  geometry always runs MODIFIED
+                  search; axisymmetric: the r-weighted K_T with the hoop row, from
+                  gf_fem_stress_update_axi's tangent) or GF_FEM_SOLVER_MODIFIED (elastic K +
+                  Anderson)
      ds_update    GF_FEM_DS_DEFAULT = GF_FEM_DS_IMPLICIT (gf_ds_return) or GF_FEM_DS_FROZEN
                   (`substeps` H sub-increments); the double-shearing rule only. FROZEN has no
                   consistent tangent: with it the NEWTON solver uses the elastic matrix
@@ -1215,7 +1216,9 @@ GFDEF gf_status gf_fem_static_section_centroids(const gf_fem_static *s, int j, g
    trial (5.36) on (rr, zz, rz, tt) (the hoop direction does not spin; its convective term uses
    the nodal hoop stress) and the implicit returns of granflow.h on three principal stresses
    (COAXIAL gf_mc_return_axi; DOUBLE_SHEARING gf_ds_return_axi with the spin w dt: no frozen
-   H), the viscous stress mu (2, 2, 1, 2) d. Per radian: outlet_flow and top_flow in
+   H; full Newton, its Jacobian with the hoop row, for the coaxial rule and with ds_update
+   IMPLICIT), the viscous stress
+   mu (2, 2, 1, 2) d. Per radian: outlet_flow and top_flow in
    m^3/(s rad) (int v.n r ds; the silo discharges 2 pi times), reactions N/rad; wall stresses
    and probes in Pa. The hoop parts: sigma_hoop, sigma_s_hoop, strain_rate_hoop
    (docs/axisymmetric.md).
@@ -1306,9 +1309,12 @@ typedef enum gf_fem_noskip {
                   convective mass of the iterate) refactored every iteration, line search on
                   ||Psi||_2; GF_FEM_SOLVER_MODIFIED: A = M/dt + Mc^n + C + dt K_D kept for the
                   step, Anderson-accelerated (the former default). The axisymmetric geometry
-                  runs MODIFIED
+                  runs NEWTON under the coaxial rule and, with ds_update IMPLICIT, the
+                  double-shearing rule (its returns are implicit whichever ds_update)
      ds_update    GF_FEM_DS_FROZEN (the default): H or D by the step-start loading test, then
-                  the drift return, with the MODIFIED solver (no consistent tangent);
+                  the drift return, with the MODIFIED solver (no consistent tangent; the
+                  axisymmetric discharge returns with gf_ds_return_axi either way and keeps
+                  MODIFIED under FROZEN);
                   GF_FEM_DS_IMPLICIT: gf_ds_return of the elastic trial (the loading decision at
                   the end of the step) from the advected step-start stress, with Newton
      monitor      NULL, or called after each residual of the iterations with the step count,
@@ -5681,10 +5687,11 @@ GF__PRIVATE gf_status gf__fem_dis_config_resolve(const gf_fem_discharge_config *
     if (c.dt_min == GF_R(0.0)) c.dt_min = c.dt / GF_R(1024.0);
     if (gf__fem_solver_resolve(c.solver, &c.ds_update, GF_FEM_DS_FROZEN, why) != GF_OK)
         return GF_EINVAL;
-    /* no consistent tangent of the frozen update (the axisymmetric discharge returns every
-       point implicitly, whichever ds_update) */
-    if (c.ds_update == GF_FEM_DS_FROZEN && s->par.flow_rule == GF_FEM_FLOW_DOUBLE_SHEARING &&
-        !s->sigma_hoop)
+    /* no consistent tangent of the frozen update; the axisymmetric discharge returns every
+       point implicitly whichever ds_update, and FROZEN (its default) keeps the modified solver
+       there too (Newton cuts back where the double-shearing step fails to converge:
+       docs/axisymmetric.md sec. 8) */
+    if (c.ds_update == GF_FEM_DS_FROZEN && s->par.flow_rule == GF_FEM_FLOW_DOUBLE_SHEARING)
         c.solver = GF_FEM_SOLVER_MODIFIED;
     if (c.max_iter == 0) c.max_iter = c.solver == GF_FEM_SOLVER_NEWTON ? 50 : 300;
 #ifdef GRANFLOW_REAL_FLOAT /* precision-aware (see the defaults table in the manual) */

@@ -10,7 +10,7 @@
    the issue's target of at most 5 Newton iterations per step at dt 1e-3 in developed flow.
    Scene: tests/discharge_fixtures.h's (b 1 m, 6 m bin, 30 deg hopper, outlet 0.25 m, nx 4,
    ny = nh = 12, Table 5.2), settle 0, ramp 0.2 s, to t = 0.3 s; "developed" = t in (0.25, 0.3].
-   Cost: 3.7 CPU s at -O2. */
+   Cost: 3.7 CPU s at -O2 (the circular runs 3.1 more). */
 #ifndef GFT_SHARED_IMPL /* tests/run_job.sh links the implementation built once */
 #define GRANFLOW_IMPLEMENTATION
 #endif
@@ -43,8 +43,8 @@ typedef struct run {
 
 #define MID 150 /* the double-shearing comparison: t = 0.15 s, before any cut-back (measured) */
 
-static run discharge(int rule, gf_fem_solver solver, gf_fem_ds_update upd, record *rec,
-                     int nsteps) {
+static run discharge_g(int rule, gf_fem_solver solver, gf_fem_ds_update upd, record *rec,
+                       int nsteps, gf_geometry geometry) {
     gf_fem_silo_params g = gf_fem_silo_params_defaults();
     gf_fem_silo_config mc;
     gf_fem_static_params p = gf_fem_static_params_defaults();
@@ -63,6 +63,7 @@ static run discharge(int rule, gf_fem_solver solver, gf_fem_ds_update upd, recor
     mc.nx = 4;
     mc.ny = mc.nh = 12;
     p.flow_rule = rule ? GF_FEM_FLOW_COAXIAL : GF_FEM_FLOW_DOUBLE_SHEARING;
+    p.geometry = geometry;
     dp.settle_time = 0;
     dp.ramp_time = GF_R(0.2);
     memset(&dc, 0, sizeof dc);
@@ -106,9 +107,15 @@ static run discharge(int rule, gf_fem_solver solver, gf_fem_ds_update upd, recor
     return r;
 }
 
-/* Quadratic pairs of the developed flow: r_k+1 <= r_k^2 where r_k < 1e-2 and r_k+1 is above the
-   rounding floor (1e-11 of the load). Returns the number of pairs; *bad those that fail. */
-static int quadratic_pairs(const record *rec, int first_step, int *bad, double *worst) {
+static run discharge(int rule, gf_fem_solver solver, gf_fem_ds_update upd, record *rec,
+                     int nsteps) {
+    return discharge_g(rule, solver, upd, rec, nsteps, GF_GEOMETRY_PLANE);
+}
+
+/* Quadratic pairs of the developed flow: r_k+1 <= cq r_k^2 where r_k < 1e-2 and r_k+1 is above
+   the rounding floor (1e-11 of the load). Returns the number of pairs; *bad those that fail. */
+static int quadratic_pairs(const record *rec, int first_step, double cq, int *bad,
+                           double *worst) {
     int k, pairs = 0;
     *bad = 0;
     *worst = 0.0;
@@ -118,7 +125,7 @@ static int quadratic_pairs(const record *rec, int first_step, int *bad, double *
             double q = rec->res[k] / (rec->res[k - 1] * rec->res[k - 1]);
             pairs++;
             if (q > *worst) *worst = q;
-            if (q > 1.0) (*bad)++;
+            if (q > cq) (*bad)++;
         }
     return pairs;
 }
@@ -142,7 +149,7 @@ static void test_coaxial_newton(void) {
     GFT_CHECK(a.max_per_step <= 5 && a.developed_iterations <= 3 * a.developed_steps,
               "Newton: %d iterations in the 50 developed steps (max %d per step)",
               a.developed_iterations, a.max_per_step);
-    pairs = quadratic_pairs(&rec, 0, &bad, &worst); /* the whole run: 2 per step leave few */
+    pairs = quadratic_pairs(&rec, 0, 1.0, &bad, &worst); /* the whole run: 2 per step leave few */
     /* quadratic in at least 90 % of the pairs (measured 185 of 196): an iteration in which
        points change branch (elastic <-> plastic, the apex) is only superlinear */
     GFT_CHECK(pairs >= 50 && bad * 10 <= pairs, "%d of %d pairs not quadratic (worst r_k+1/r_k^2 "
@@ -183,6 +190,61 @@ static void test_double_shearing_newton(void) {
            a.mid_flow, b.mid_flow);
 }
 
+/* The circular silo (the same scene as the meridian half-plane; the axisymmetric discharge
+   returns every point implicitly, gf_mc_return_axi / gf_ds_return_axi, whichever ds_update, so
+   ds_update IMPLICIT asks for Newton under the double-shearing rule): the r-weighted Jacobian
+   with the hoop row. Coaxial: Newton and the modified solver give the same flow (1e-5 as in
+   the plane), at most 5 iterations per developed step and 3 on average, quadratic
+   (r_k+1 <= 10 r_k^2: the constant is larger in these units, typically 1-3 as in the circular
+   static fill, where a linear rate c gives c / r_k > 10 wherever r_k < c / 10) in at least
+   90 % of the pairs (measured 225 of 240). Double shearing: at most 5 per developed step on
+   average (measured 3.62), and the probes and outflow at t = 0.15 s within 1e-4 of the
+   modified solver's although Newton cuts back 4 times before then (steps where it does not
+   converge in 50 iterations; the modified solver none). */
+static void test_circular_newton(void) {
+    static record rec;
+    run a = discharge_g(1, GF_FEM_SOLVER_NEWTON, GF_FEM_DS_DEFAULT, &rec, 300,
+                        GF_GEOMETRY_AXISYMMETRIC);
+    run b = discharge_g(1, GF_FEM_SOLVER_MODIFIED, GF_FEM_DS_DEFAULT, NULL, 300,
+                        GF_GEOMETRY_AXISYMMETRIC);
+    run c = discharge_g(0, GF_FEM_SOLVER_NEWTON, GF_FEM_DS_IMPLICIT, NULL, 300,
+                        GF_GEOMETRY_AXISYMMETRIC);
+    run e = discharge_g(0, GF_FEM_SOLVER_MODIFIED, GF_FEM_DS_DEFAULT, NULL, MID,
+                        GF_GEOMETRY_AXISYMMETRIC);
+    int bad = 0, pairs = 0;
+    double worst = 0.0;
+    GFT_CHECK(a.st == GF_OK && b.st == GF_OK && c.st == GF_OK && e.st == GF_OK,
+              "status %d / %d / %d / %d", (int)a.st, (int)b.st, (int)c.st, (int)e.st);
+    if (a.st != GF_OK || b.st != GF_OK || c.st != GF_OK || e.st != GF_OK) return;
+    GFT_REL(a.probe0, b.probe0, 1e-5, "circular coaxial: transition probe");
+    GFT_REL(a.probe1, b.probe1, 1e-5, "circular coaxial: outlet probe");
+    GFT_REL(a.flow, b.flow, 1e-5, "circular coaxial: outflow");
+    GFT_CHECK(a.max_per_step <= 5 && a.developed_iterations <= 3 * a.developed_steps,
+              "circular coaxial Newton: %d iterations in the 50 developed steps (max %d per step)",
+              a.developed_iterations, a.max_per_step);
+    pairs = quadratic_pairs(&rec, 0, 10.0, &bad, &worst);
+    GFT_CHECK(pairs >= 50 && bad * 10 <= pairs, "circular coaxial: %d of %d pairs not quadratic "
+                                                "(worst r_k+1/r_k^2 %.3g)", bad, pairs, worst);
+    GFT_CHECK(c.developed_iterations <= 5 * c.developed_steps,
+              "circular double shearing Newton: %.2f iterations per step",
+              (double)c.developed_iterations / c.developed_steps);
+    GFT_REL(c.mid_probe0, e.mid_probe0, 1e-4, "circular double shearing: transition probe");
+    GFT_REL(c.mid_probe1, e.mid_probe1, 1e-4, "circular double shearing: outlet probe");
+    GFT_REL(c.mid_flow, e.mid_flow, 1e-4, "circular double shearing: outflow");
+    printf("#   circular coaxial: Newton %d iterations in %d steps (developed: %.2f per step, max "
+           "%d), modified %d (%.2f per step); probes %.1f / %.1f Pa vs %.1f / %.1f; %d quadratic "
+           "pairs (%d not), worst r_k+1/r_k^2 %.3g\n",
+           a.iterations, a.steps, (double)a.developed_iterations / a.developed_steps,
+           a.max_per_step, b.iterations, (double)b.iterations / b.steps, a.probe0, a.probe1,
+           b.probe0, b.probe1, pairs, bad, worst);
+    printf("#   circular double shearing: Newton %d iterations in %d steps (developed: %.2f per "
+           "step, max %d, %d cut-backs, %d before 0.15 s); at t = 0.15 s Newton / modified: probes %.3f / %.3f vs "
+           "%.3f / %.3f Pa, flow %.8f vs %.8f (modified %d iterations in %d steps)\n",
+           c.iterations, c.steps, (double)c.developed_iterations / c.developed_steps,
+           c.max_per_step, c.cutbacks, c.mid_cutbacks, c.mid_probe0, c.mid_probe1, e.mid_probe0, e.mid_probe1,
+           c.mid_flow, e.mid_flow, e.iterations, e.steps);
+}
+
 static void test_bad_config(void) {
     gf_fem_silo_params g = gf_fem_silo_params_defaults();
     gf_fem_silo_config mc;
@@ -218,6 +280,7 @@ static void test_bad_config(void) {
 int main(void) {
     GFT_RUN(test_coaxial_newton);
     GFT_RUN(test_double_shearing_newton);
+    GFT_RUN(test_circular_newton);
     GFT_RUN(test_bad_config);
     return gft_summary("test_fem_discharge_newton");
 }
