@@ -130,36 +130,47 @@ static int quadratic_pairs(const record *rec, int first_step, double cq, int *ba
     return pairs;
 }
 
+/* The two probes and the outflow of runs a and b within tol (relative) at t = 0.15 s (mid) or at
+   the end; what names the case in a failure. */
+static void agree(const run *a, const run *b, int mid, double tol, const char *what) {
+    GFT_REL(mid ? a->mid_probe0 : a->probe0, mid ? b->mid_probe0 : b->probe0, tol, what);
+    GFT_REL(mid ? a->mid_probe1 : a->probe1, mid ? b->mid_probe1 : b->probe1, tol, what);
+    GFT_REL(mid ? a->mid_flow : a->flow, mid ? b->mid_flow : b->flow, tol, what);
+}
+
 /* The coaxial rule: Newton and the modified solver give the same flow; Newton converges
    quadratically in at most 3 iterations per developed step (measured 2.0) where the modified solver
    needs 9.1;
    at most 5 per step (the issue's target). */
-static void test_coaxial_newton(void) {
+static void coaxial_case(gf_geometry geometry, double cq, const char *name) {
     static record rec;
-    run a = discharge(1, GF_FEM_SOLVER_NEWTON, GF_FEM_DS_DEFAULT, &rec, 300);
-    run b = discharge(1, GF_FEM_SOLVER_MODIFIED, GF_FEM_DS_DEFAULT, NULL, 300);
+    run a = discharge_g(1, GF_FEM_SOLVER_NEWTON, GF_FEM_DS_DEFAULT, &rec, 300, geometry);
+    run b = discharge_g(1, GF_FEM_SOLVER_MODIFIED, GF_FEM_DS_DEFAULT, NULL, 300, geometry);
     int bad, pairs;
     double worst;
-    GFT_CHECK(a.st == GF_OK && b.st == GF_OK, "status %d / %d", (int)a.st, (int)b.st);
+    GFT_CHECK(a.st == GF_OK && b.st == GF_OK, "%s: status %d / %d", name, (int)a.st, (int)b.st);
     if (a.st != GF_OK || b.st != GF_OK) return;
     /* the same step equations, converged to rtol 1e-6 / vtol 1e-6 by either solver: 1e-5 */
-    GFT_REL(a.probe0, b.probe0, 1e-5, "transition probe");
-    GFT_REL(a.probe1, b.probe1, 1e-5, "outlet probe");
-    GFT_REL(a.flow, b.flow, 1e-5, "outflow");
+    agree(&a, &b, 0, 1e-5, name);
     GFT_CHECK(a.max_per_step <= 5 && a.developed_iterations <= 3 * a.developed_steps,
-              "Newton: %d iterations in the 50 developed steps (max %d per step)",
+              "%s Newton: %d iterations in the 50 developed steps (max %d per step)", name,
               a.developed_iterations, a.max_per_step);
-    pairs = quadratic_pairs(&rec, 0, 1.0, &bad, &worst); /* the whole run: 2 per step leave few */
-    /* quadratic in at least 90 % of the pairs (measured 185 of 196): an iteration in which
-       points change branch (elastic <-> plastic, the apex) is only superlinear */
-    GFT_CHECK(pairs >= 50 && bad * 10 <= pairs, "%d of %d pairs not quadratic (worst r_k+1/r_k^2 "
-                                                "%.3g)", bad, pairs, worst);
-    printf("#   coaxial: Newton %d iterations in %d steps (developed: %.2f per step, max %d), "
+    pairs = quadratic_pairs(&rec, 0, cq, &bad, &worst); /* the whole run: 2 per step leave few */
+    /* quadratic in at least 90 % of the pairs (measured 185 of 196 plane, 225 of 240 circular
+       at cq 10): an iteration in which points change branch (elastic <-> plastic, the apex)
+       is only superlinear */
+    GFT_CHECK(pairs >= 50 && bad * 10 <= pairs, "%s: %d of %d pairs not quadratic (worst "
+                                                "r_k+1/r_k^2 %.3g)", name, bad, pairs, worst);
+    printf("#   %s: Newton %d iterations in %d steps (developed: %.2f per step, max %d), "
            "modified %d (%.2f per step); probes %.1f / %.1f Pa vs %.1f / %.1f; %d quadratic "
            "pairs (%d not), worst r_k+1/r_k^2 %.3g\n",
-           a.iterations, a.steps, (double)a.developed_iterations / a.developed_steps,
+           name, a.iterations, a.steps, (double)a.developed_iterations / a.developed_steps,
            a.max_per_step, b.iterations, (double)b.iterations / b.steps, a.probe0, a.probe1,
            b.probe0, b.probe1, pairs, bad, worst);
+}
+
+static void test_coaxial_newton(void) {
+    coaxial_case(GF_GEOMETRY_PLANE, 1.0, "coaxial");
 }
 
 /* The double-shearing rule with the implicit update (ds_update IMPLICIT; the discharge's default
@@ -179,9 +190,7 @@ static void test_double_shearing_newton(void) {
               (double)a.developed_iterations / a.developed_steps);
     GFT_CHECK(a.mid_cutbacks == 0 && b.mid_cutbacks == 0,
               "cut-backs before t = 0.15 s: %d / %d", a.mid_cutbacks, b.mid_cutbacks);
-    GFT_REL(a.mid_probe0, b.mid_probe0, 1e-4, "transition probe at 0.15 s");
-    GFT_REL(a.mid_probe1, b.mid_probe1, 1e-4, "outlet probe at 0.15 s");
-    GFT_REL(a.mid_flow, b.mid_flow, 1e-4, "outflow at 0.15 s");
+    agree(&a, &b, 1, 1e-4, "transition probe, outlet probe, outflow at 0.15 s");
     printf("#   double shearing: Newton %d iterations in %d steps (developed: %.2f per step, max "
            "%d, %d cut-backs); at t = 0.15 s Newton / modified: probes %.3f / %.3f vs %.3f / "
            "%.3f Pa, flow %.8f vs %.8f\n",
@@ -202,47 +211,25 @@ static void test_double_shearing_newton(void) {
    modified solver's although Newton cuts back 4 times before then (steps where it does not
    converge in 50 iterations; the modified solver none). */
 static void test_circular_newton(void) {
-    static record rec;
-    run a = discharge_g(1, GF_FEM_SOLVER_NEWTON, GF_FEM_DS_DEFAULT, &rec, 300,
-                        GF_GEOMETRY_AXISYMMETRIC);
-    run b = discharge_g(1, GF_FEM_SOLVER_MODIFIED, GF_FEM_DS_DEFAULT, NULL, 300,
-                        GF_GEOMETRY_AXISYMMETRIC);
     run c = discharge_g(0, GF_FEM_SOLVER_NEWTON, GF_FEM_DS_IMPLICIT, NULL, 300,
                         GF_GEOMETRY_AXISYMMETRIC);
     run e = discharge_g(0, GF_FEM_SOLVER_MODIFIED, GF_FEM_DS_DEFAULT, NULL, MID,
                         GF_GEOMETRY_AXISYMMETRIC);
-    int bad = 0, pairs = 0;
-    double worst = 0.0;
-    GFT_CHECK(a.st == GF_OK && b.st == GF_OK && c.st == GF_OK && e.st == GF_OK,
-              "status %d / %d / %d / %d", (int)a.st, (int)b.st, (int)c.st, (int)e.st);
-    if (a.st != GF_OK || b.st != GF_OK || c.st != GF_OK || e.st != GF_OK) return;
-    GFT_REL(a.probe0, b.probe0, 1e-5, "circular coaxial: transition probe");
-    GFT_REL(a.probe1, b.probe1, 1e-5, "circular coaxial: outlet probe");
-    GFT_REL(a.flow, b.flow, 1e-5, "circular coaxial: outflow");
-    GFT_CHECK(a.max_per_step <= 5 && a.developed_iterations <= 3 * a.developed_steps,
-              "circular coaxial Newton: %d iterations in the 50 developed steps (max %d per step)",
-              a.developed_iterations, a.max_per_step);
-    pairs = quadratic_pairs(&rec, 0, 10.0, &bad, &worst);
-    GFT_CHECK(pairs >= 50 && bad * 10 <= pairs, "circular coaxial: %d of %d pairs not quadratic "
-                                                "(worst r_k+1/r_k^2 %.3g)", bad, pairs, worst);
+    coaxial_case(GF_GEOMETRY_AXISYMMETRIC, 10.0, "circular coaxial");
+    GFT_CHECK(c.st == GF_OK && e.st == GF_OK, "circular double shearing: status %d / %d",
+              (int)c.st, (int)e.st);
+    if (c.st != GF_OK || e.st != GF_OK) return;
     GFT_CHECK(c.developed_iterations <= 5 * c.developed_steps,
               "circular double shearing Newton: %.2f iterations per step",
               (double)c.developed_iterations / c.developed_steps);
-    GFT_REL(c.mid_probe0, e.mid_probe0, 1e-4, "circular double shearing: transition probe");
-    GFT_REL(c.mid_probe1, e.mid_probe1, 1e-4, "circular double shearing: outlet probe");
-    GFT_REL(c.mid_flow, e.mid_flow, 1e-4, "circular double shearing: outflow");
-    printf("#   circular coaxial: Newton %d iterations in %d steps (developed: %.2f per step, max "
-           "%d), modified %d (%.2f per step); probes %.1f / %.1f Pa vs %.1f / %.1f; %d quadratic "
-           "pairs (%d not), worst r_k+1/r_k^2 %.3g\n",
-           a.iterations, a.steps, (double)a.developed_iterations / a.developed_steps,
-           a.max_per_step, b.iterations, (double)b.iterations / b.steps, a.probe0, a.probe1,
-           b.probe0, b.probe1, pairs, bad, worst);
+    agree(&c, &e, 1, 1e-4, "circular double shearing: probes, outflow at 0.15 s");
     printf("#   circular double shearing: Newton %d iterations in %d steps (developed: %.2f per "
-           "step, max %d, %d cut-backs, %d before 0.15 s); at t = 0.15 s Newton / modified: probes %.3f / %.3f vs "
-           "%.3f / %.3f Pa, flow %.8f vs %.8f (modified %d iterations in %d steps)\n",
+           "step, max %d, %d cut-backs, %d before 0.15 s); at t = 0.15 s Newton / modified: "
+           "probes %.3f / %.3f vs %.3f / %.3f Pa, flow %.8f vs %.8f (modified %d iterations in "
+           "%d steps)\n",
            c.iterations, c.steps, (double)c.developed_iterations / c.developed_steps,
-           c.max_per_step, c.cutbacks, c.mid_cutbacks, c.mid_probe0, c.mid_probe1, e.mid_probe0, e.mid_probe1,
-           c.mid_flow, e.mid_flow, e.iterations, e.steps);
+           c.max_per_step, c.cutbacks, c.mid_cutbacks, c.mid_probe0, c.mid_probe1, e.mid_probe0,
+           e.mid_probe1, c.mid_flow, e.mid_flow, e.iterations, e.steps);
 }
 
 static void test_bad_config(void) {
