@@ -170,8 +170,8 @@
    outputs being the nested ones (moc.refine; the workspace reserves that front: (K N + 1)
    working nodes; a refined march at most 5e7 nodes, all the marches together at most
    max_nodes). The first K that finishes is checked on 2K where the bounds allow; the 2K run is
-   returned, with moc.est_rel_err_p = max |p_2K - p_K| / (3 p_2K) along the wall (Richardson,
-   at the same points of the wall; measured against the radial field: docs/moc.md sec. 12). A
+   returned, with moc.est_rel_err_p = max |p_2K - p_K| / (3 p_2K) along the wall and the axis
+   (Richardson, at the same points; measured against the radial field: docs/moc.md sec. 12). A
    refined run can be several per cent off: read it. Where even that crosses, or where the crossing moves too little per doubling to
    leave the domain within those bounds (it stops early then, saying how many regions a doubling
    gained), GF_EMESH / GF_EDOMAIN say that the march loses the smooth field. A
@@ -333,7 +333,7 @@
             renamed: gf_moc_trans_plane_point(scene, ...) -> (par, ...)
             renamed: gf_moc.scene, gf_moc_disc.scene, gf_moc_trans.scene -> .par and .cfg
             added: gf_moc.est_rel_err_p (a refined run checked on twice its nodes: the Richardson
-            estimate of its wall pressure's error)
+            estimate of its pressure's error on the wall and the axis)
      0.1.0  first release.
 */
 #ifndef GRANFLOW_MOC_H
@@ -420,9 +420,9 @@ typedef struct gf_moc {
     int refine;         /* 1, or K: the N run's characteristics crossed on the radial field's
                            smooth data, the march ran on K times the nodes (outputs: every K-th) */
     gf_real est_rel_err_p; /* refine > 1: the Richardson estimate of the relative error of p on the
-                              wall, max |p_K - p_K/2| / (3 p_K) at the K/2 run's wall nodes (the
-                              first K/2 that finished, checked on K); -1 for refine 1 and where
-                              K would exceed the bounds */
+                              wall and the axis, max |p_K - p_K/2| / (3 p_K) at the K/2 run's
+                              wall and axis nodes (the first K/2 that finished, checked on K); -1
+                              for refine 1 and where K would exceed the bounds */
     /* outputs (NULL / 0 when not asked for) */
     gf_moc_node *wall, *axis, *mesh;
     int n_wall, n_axis;
@@ -2159,12 +2159,13 @@ GF__PRIVATE gf_status gf__moc_plan(const gf_moc_params *phys, const gf_moc_confi
     if (!gf__moc_add(&at, L->rsf_bytes, 1, &L->rsf)) goto overflow;
     if (!gf__moc_add(&at, nw, sizeof(gf__moc_wn), &L->w)) goto overflow;
     if (!gf__moc_add(&at, 3 * n1, sizeof(gf_real), &L->tmp)) goto overflow;
-    /* the wall profile: asked for, for Richardson, or for a refined march's error estimate (with
-       the previous march's wall pressures, wprev) */
+    /* the profiles: asked for, for Richardson, or for a refined march's error estimate (with
+       the previous march's x and p on them, wprev) */
     if (!gf__moc_add(&at, (cfg->outputs & GF_MOC_OUT_WALL) || cfg->richardson || L->refine_max ? per : 0,
                      sizeof(gf_moc_node), &L->wall)) goto overflow;
-    if (!gf__moc_add(&at, L->refine_max ? 2 * per : 0, sizeof(gf_real), &L->wprev)) goto overflow;
-    if (!gf__moc_add(&at, (cfg->outputs & GF_MOC_OUT_AXIS) || cfg->richardson ? per : 0, sizeof(gf_moc_node), &L->axis)) goto overflow;
+    if (!gf__moc_add(&at, L->refine_max ? 4 * per : 0, sizeof(gf_real), &L->wprev)) goto overflow;
+    if (!gf__moc_add(&at, (cfg->outputs & GF_MOC_OUT_AXIS) || cfg->richardson || L->refine_max ? per : 0,
+                     sizeof(gf_moc_node), &L->axis)) goto overflow;
     if (!gf__moc_add(&at, nm, sizeof(gf_moc_node), &L->mesh)) goto overflow;
     {
         size_t per2 = cfg->richardson ? 2 * per : 0;
@@ -2510,7 +2511,7 @@ GF__PRIVATE gf_status gf__moc_init_run(gf_moc *moc, const gf__moc_layout *L, uns
     run->w = (gf__moc_wn *)(base + L->w);
     run->tmp = (gf_real *)(base + L->tmp);
     if ((c->outputs & GF_MOC_OUT_WALL) || c->richardson || L->refine_max) run->wall = (gf_moc_node *)(base + L->wall);
-    if ((c->outputs & GF_MOC_OUT_AXIS) || c->richardson) run->axis = (gf_moc_node *)(base + L->axis);
+    if ((c->outputs & GF_MOC_OUT_AXIS) || c->richardson || L->refine_max) run->axis = (gf_moc_node *)(base + L->axis);
     if (c->outputs & GF_MOC_OUT_MESH) run->mesh = (gf_moc_node *)(base + L->mesh);
     if (run->velocity && run->track) {
         st = gf__moc_htable(prsf, (gf_real *)(base + L->htab));
@@ -2562,11 +2563,12 @@ GF__PRIVATE int gf__moc_refine_stop(const gf_moc *moc, int K, int kmax, int fr, 
     return need > 2 * kmax ? 2 : 0;
 }
 
-/* The change of the wall pressure from one march (xp: x and p of its m wall entries) to the
-   next, at the same points of the wall: max |p_b(x_i) - p_i| / p_b(x_i), p_b linear in x between
-   the finer profile's entries (x is monotonic along both profiles, the same way). Nested entries
-   are the same points only in the limit: the node positions move along the wall as much as p. */
-GF__PRIVATE gf_real gf__moc_wall_change(const gf_real *xp, int m, const gf_moc_node *b, int nb) {
+/* The change of the pressure on the wall or the axis from one march (xp: x and p of its m profile
+   entries) to the next, at the same points: max |p_b(x_i) - p_i| / p_b(x_i), p_b linear in x
+   between the finer profile's entries (x is monotonic along both profiles, the same way). Nested
+   entries are the same points only in the limit: the nodes move along the boundary as much as
+   p changes. */
+GF__PRIVATE gf_real gf__moc_profile_change(const gf_real *xp, int m, const gf_moc_node *b, int nb) {
     int i, j = 0;
     gf_real e = GF_R(0.0), sg;
     if (nb < 2 || m < 1) return GF_R(0.0);
@@ -2636,7 +2638,8 @@ GF__PRIVATE gf_status gf__moc_refine_run(gf_moc *moc, const gf__moc_layout *L, u
    region where the top-start problem amplifies them (narrow hoppers, phi_w near phi: docs/moc.md
    sec. 12); refining makes them smaller where the field exists. The first K that finishes is
    checked by one more march on 2K where the bounds allow: its outputs are returned, with the
-   Richardson estimate of their wall error, the change of p along the wall / 3 (est_rel_err_p);
+   Richardson estimate of their error, the change of p along the wall and the axis / 3
+   (est_rel_err_p);
    where 2K crosses again, K is marched once more and returned without one. st: the N run's
    status. */
 GF__PRIVATE gf_status gf__moc_init_refine(gf_moc *moc, const gf__moc_layout *L, unsigned char *base,
@@ -2664,14 +2667,20 @@ GF__PRIVATE gf_status gf__moc_init_refine(gf_moc *moc, const gf__moc_layout *L, 
         if (st == GF_OK && 2 * K <= L->refine_max && gf__moc_refine_nodes(moc, 2 * K) <= GF__MOC_REFINE_NODES &&
             work + gf__moc_refine_nodes(moc, 2 * K) + gf__moc_refine_nodes(moc, K) <= (double)c->max_nodes) {
             /* the check on 2K (and, should it cross, K once more) within the bounds */
-            int nw = run->n_wall;
+            int nw = run->n_wall, na = run->n_axis;
+            gf_real *aprev = wprev + 2 * nw;
             for (i = 0; i < nw; i++) {
                 wprev[2 * i] = run->wall[i].x;
                 wprev[2 * i + 1] = run->wall[i].p;
             }
+            for (i = 0; i < na; i++) {
+                aprev[2 * i] = run->axis[i].x;
+                aprev[2 * i + 1] = run->axis[i].p;
+            }
             st = gf__moc_refine_run(moc, L, base, k, prsf, r0, run, 2 * K, &fine);
             if (st == GF_OK) {
-                moc->est_rel_err_p = gf__moc_wall_change(wprev, nw, run->wall, run->n_wall) / GF_R(3.0);
+                moc->est_rel_err_p = gf__moc_max(gf__moc_profile_change(wprev, nw, run->wall, run->n_wall),
+                                                 gf__moc_profile_change(aprev, na, run->axis, run->n_axis)) / GF_R(3.0);
                 return GF_OK;
             }
             st = gf__moc_refine_run(moc, L, base, k, prsf, r0, run, K, &fine);

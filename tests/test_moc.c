@@ -547,22 +547,24 @@ static void test_robustness_sweep(void) {
    ~2^9 x the nodes, and the refinement stops after two doublings saying so (not after
    the bound: before, 2, 4 and 8 x were marched), never GF_OK on a crossed mesh. A real crossing (the incompatible top curve
    of the switch scene as the caller's curve) is refused at once, with its reason. */
-/* A refined run's error estimate (Richardson: the change of p along the wall from K/2 to K times
-   the nodes, / 3) against its true wall error (the radial field, an exact solution): measured
-   ratios true/estimate 0.91-1.2 over the 22 refined runs below (n 40 sample, the two scenes at
-   n 80, make check's 300 draws at n 80); required within 1/2 .. 2. No estimate
+/* A refined run's error estimate (Richardson: the change of p along the wall and the axis from K/2
+   to K times the nodes, / 3) against its true error there (the radial field, an exact solution):
+   measured ratios true/estimate 0.86-1.22 over the 22 refined runs below (n 40 sample, the two
+   scenes at n 80, make check's 300 draws at n 80); required within 1/2 .. 2. No estimate
    only where twice the nodes exceed the reserved front (K n <= 2560). */
 static double est_lo = 1e30, est_hi = 0; /* the ratios seen */
+static double prof_err(const gf_moc *m) { /* the true error of p on the wall and the axis */
+    return m->max_rel_err_p_wall > m->max_rel_err_p_axis ? (double)m->max_rel_err_p_wall : (double)m->max_rel_err_p_axis;
+}
 static void est_check(const gf_moc *m) {
     if (m->est_rel_err_p == -1) {
         GFT_CHECK(2 * m->refine * m->n > 2560, "refine %d at n %d: no estimate", m->refine, m->n);
         return;
     }
-    GFT_CHECK(m->est_rel_err_p > 0 && m->max_rel_err_p_wall <= 2 * m->est_rel_err_p &&
-              m->est_rel_err_p <= 2 * m->max_rel_err_p_wall,
-              "refine %d: estimated %g, true %g (wall)", m->refine, (double)m->est_rel_err_p, (double)m->max_rel_err_p_wall);
+    GFT_CHECK(m->est_rel_err_p > 0 && prof_err(m) <= 2 * m->est_rel_err_p && m->est_rel_err_p <= 2 * prof_err(m),
+              "refine %d: estimated %g, true %g (wall and axis)", m->refine, (double)m->est_rel_err_p, prof_err(m));
     if (m->est_rel_err_p > 0) {
-        double q = (double)m->max_rel_err_p_wall / (double)m->est_rel_err_p;
+        double q = prof_err(m) / (double)m->est_rel_err_p;
         if (q < est_lo) est_lo = q;
         if (q > est_hi) est_hi = q;
     }
@@ -589,7 +591,7 @@ static void smooth_sample(unsigned long long seed, int draws, int n, int verbose
         if (st != GF_OK) continue;
         s.par.theta_w = rp.theta_w; s.par.phi = rp.phi; s.par.phi_w = rp.phi_w;
         s.cfg.n = n;
-        s.cfg.outputs = GF_MOC_OUT_WALL | GF_MOC_OUT_EXACT_ERROR;
+        s.cfg.outputs = GF_MOC_OUT_WALL | GF_MOC_OUT_AXIS | GF_MOC_OUT_EXACT_ERROR;
         st = gf_moc_create(&s.par, &s.cfg, NULL, &m);
         if (st == GF_OK) {
             (*done)++;
@@ -597,8 +599,8 @@ static void smooth_sample(unsigned long long seed, int draws, int n, int verbose
             if (m.refine > 1) {
                 if (verbose)
                     printf("#   finishes with %d x the nodes: theta_w %.4f phi %.4f phi_w %.4f, max rel err p %.3g (wall "
-                           "%.3g, estimated %.3g)\n", m.refine, tw, ph, pw, (double)m.max_rel_err_p,
-                           (double)m.max_rel_err_p_wall, (double)m.est_rel_err_p);
+                           "%.3g, axis %.3g, estimated %.3g)\n", m.refine, tw, ph, pw, (double)m.max_rel_err_p,
+                           (double)m.max_rel_err_p_wall, (double)m.max_rel_err_p_axis, (double)m.est_rel_err_p);
                 est_check(&m);
             } else
                 GFT_CHECK(m.est_rel_err_p == -1, "no estimate without refinement: %g", (double)m.est_rel_err_p);
@@ -631,7 +633,7 @@ static void test_smooth_data_refined(void) {
         gf_status st;
         s.par.theta_w = gf_rad(sc[i][0]); s.par.phi_w = gf_rad(sc[i][1]); s.par.phi = gf_rad(sc[i][2]);
         s.cfg.n = 80;
-        s.cfg.outputs = GF_MOC_OUT_WALL | GF_MOC_OUT_EXACT_ERROR;
+        s.cfg.outputs = GF_MOC_OUT_WALL | GF_MOC_OUT_AXIS | GF_MOC_OUT_EXACT_ERROR;
         st = gf_moc_create(&s.par, &s.cfg, NULL, &m);
         GFT_CHECK(st == GF_OK && m.refine > 1, "%g/%g/%g n 80: %s (%s), refine %d", sc[i][0], sc[i][1], sc[i][2],
                   gf_status_name(st), m.why, m.refine);
@@ -645,23 +647,24 @@ static void test_smooth_data_refined(void) {
             }
             GFT_CHECK(same && m.n_wall == 80 * ((m.regions + 1) / 2) + 1, "nested wall profile of the refined run: %d entries",
                       m.n_wall);
-            printf("#   %g/%g/%g n 80: refined x%d (%lu nodes), max rel err p %.3g (wall %.3g, estimated %.3g), the wall "
-                   "profile = n %d's nested entries\n", sc[i][0], sc[i][1], sc[i][2], m.refine, (unsigned long)m.nodes,
-                   (double)m.max_rel_err_p, (double)m.max_rel_err_p_wall, (double)m.est_rel_err_p, s.cfg.n);
+            printf("#   %g/%g/%g n 80: refined x%d (%lu nodes), max rel err p %.3g (wall %.3g, axis %.3g, estimated %.3g), "
+                   "the wall profile = n %d's nested entries\n", sc[i][0], sc[i][1], sc[i][2], m.refine, (unsigned long)m.nodes,
+                   (double)m.max_rel_err_p, (double)m.max_rel_err_p_wall, (double)m.max_rel_err_p_axis,
+                   (double)m.est_rel_err_p, s.cfg.n);
             est_check(&m);
             gf_moc_destroy(&f);
         }
         gf_moc_destroy(&m);
     }
     smooth_sample(seed, 40, 40, 1, &done, &refined, &stopped);
-    printf("#   seeded sample: %d finished (%d of them refined), %d stop with the reason; true/estimated wall error "
+    printf("#   seeded sample: %d finished (%d of them refined), %d stop with the reason; true/estimated error (wall, axis) "
            "%.3g .. %.3g\n", done, refined, stopped, est_lo, est_hi);
     GFT_CHECK(done + stopped == 36 && stopped <= 1, "%d of %d stop", stopped, done + stopped);
     if (big) { /* make check (o2 pass): 300 draws at n 80 */
         done = refined = stopped = 0;
         smooth_sample(12345, 300, 80, getenv("GFT_VERBOSE") ? 2 : 0, &done, &refined, &stopped);
         printf("#   300 draws at n 80: %d with a field, %d finished (%d of them refined), %d stop with the reason; "
-               "true/estimated wall error %.3g .. %.3g (both samples)\n", done + stopped, done, refined, stopped, est_lo, est_hi);
+               "true/estimated error (wall, axis) %.3g .. %.3g (both samples)\n", done + stopped, done, refined, stopped, est_lo, est_hi);
         GFT_CHECK(stopped <= BIG_STOPS, "%d of %d stop (measured %d)", stopped, done + stopped, BIG_STOPS);
     }
     {   /* a real crossing: the switch scene's incompatible top curve as the caller's curve */
