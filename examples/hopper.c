@@ -1066,6 +1066,16 @@ int main(int argc, char **argv) {
     gfio_csv_num(stdout, m.r_bottom > 0 ? (double)m.r_bottom : (double)NAN);
     gfio_csv_num(stdout, (double)m.lambda);
     printf("\n");
+    if (m.refine > 1) { /* the outputs are every K-th node of a finer march: say so, with its error estimate */
+        if (m.est_rel_err_p >= 0)
+            fprintf(stderr, "note: the characteristics crossed at n %d on the smooth radial field; marched on %d x the "
+                    "nodes (outputs every %d-th), estimated max rel error of p on the wall and the axis %.3g\n",
+                    m.n, m.refine, m.refine, (double)m.est_rel_err_p);
+        else
+            fprintf(stderr, "note: the characteristics crossed at n %d on the smooth radial field; marched on %d x the "
+                    "nodes (outputs every %d-th), its error not estimated (twice those nodes exceed the bounds)\n",
+                    m.n, m.refine, m.refine);
+    }
     rc = 0;
     if (o.out) {
         if (write_nodes(&o, &m, have_rsf ? &rsf : NULL) || write_profiles(&o, &m, have_rsf ? &rsf : NULL) ||

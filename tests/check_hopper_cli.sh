@@ -40,6 +40,20 @@ else
   nok "default scene exits non-zero"; cat $B/default.err
 fi
 
+# a scene whose march crosses at n 80 on the smooth radial field (phi_w near phi): it runs on more
+# nodes, says so on stderr with the estimated error, and that estimate matches the true error on
+# the wall and the axis (the radial field) within a factor 2 (measured 1.08: 0.0189 against 0.0175)
+if $EXE --theta-w 19.2775 --phi-w 44.7421 --phi 45.339 > $B/refined.out 2> $B/refined.err; then
+  est=$(sed -n 's/.*estimated max rel error of p on the wall and the axis \([0-9.e+-]*\).*/\1/p' $B/refined.err)
+  ew=$(col $B/refined.out max_rel_err_p_wall); ea=$(col $B/refined.out max_rel_err_p_axis)
+  if [ "$(wc -l < $B/refined.out)" -eq 2 ] && [ -n "$est" ] &&
+     awk -v e="$est" -v w="$ew" -v a="$ea" 'BEGIN { t = w > a ? w : a; exit !(e > 0 && t <= 2 * e && e <= 2 * t) }'; then
+    ok "refined scene (19.2775/44.7421/45.339): one data line, the note on stderr, estimate $est against $ew / $ea"
+  else nok "refined scene: $(cat $B/refined.err) / wall $ew axis $ea"; fi
+else
+  nok "refined scene exits non-zero: $(cat $B/refined.err)"
+fi
+
 # --velocity fills max_rel_err_v; --no-exact empties the error columns
 $EXE --n 20 --velocity > $B/vel.out 2>&1 || nok "--velocity fails"
 v=$(col $B/vel.out max_rel_err_v)
