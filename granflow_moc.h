@@ -860,7 +860,8 @@ extern "C" {
 #define GF__MOC_HTAB 1024 /* intervals of the exact-velocity table (EXACT_ERROR) */
 #define GF__MOC_MAX_NODES 100000000 /* default cfg.max_nodes (a 4.8 GB mesh with MESH) */
 #define GF__MOC_COARSE_STEPS 64
-#define GF__DISC_RETRY_STRIPS 4 /* a switch scene stopping in strip <= 4 is run at half the step */
+#define GF__DISC_SNAP GF_R(1e-4) /* a node this close (in target steps) to its end boundary is the corner */
+#define GF__DISC_RETRY_STRIPS 4 /* a tracking stopping in strip <= 4 is run at half the step first */
 #define GF__MOC_REFINE 8 /* refinements up to K = 8 always have their front reserved */
 #define GF__MOC_REFINE_TOP 32 /* from the top: up to K = 32 */
 #define GF__MOC_REFINE_NF 2560 /* while K n <= 2560 intervals */
@@ -3674,6 +3675,18 @@ GF__PRIVATE gf_status gf__disc_strip_node(gf__disc_run *run, gf__disc_walk *w, i
             else if (normal_ok && out <= GF_R(0.0)) { /* near but not past: keep the plain step */
                 st = GF_OK;
                 cx->hit = 0;
+                /* ... unless it is within GF__DISC_SNAP target steps of the boundary: a
+                   discontinuity whose rows collapse onto the boundary it approaches takes steps
+                   in proportion to its distance from it and never reaches it (the corner
+                   discontinuity of a wide transition scene reaching the axis, its rows ending
+                   on the axis at once); the node is the corner, moved onto the boundary */
+                if (out > -GF__DISC_SNAP * w->target) {
+                    *hitting = 1;
+                    if (!w->rg.wall) {
+                        s->x += out * k->stw;
+                        s->y -= out * k->ctw;
+                    }
+                }
             }
         }
     }
@@ -4412,23 +4425,36 @@ GF__PRIVATE gf_status gf__disc_init_once(const gf_moc_disc_params *par, const gf
     return GF_OK;
 }
 
-/* A run whose tracking stops (GF_ENOCONV, GF_EDOMAIN) in one of its first strips with the
-   default step along the discontinuities is run again with half that step (cfg.step_ratio 0.5,
-   recorded in d->cfg): in wide hoppers with phi > 40 deg the standard step overshoots where a
-   reflected discontinuity leaves the axis or the wall at a small angle to the "-"
-   characteristics (docs/moc.md sec. 11). A run that finishes with the default step is
-   unchanged; the narrow hoppers that stop in a later strip are not retried (measured: none of
-   them finishes at half the step, and their second run would cost as much as the first). */
+/* The step ratios a tracking with the default step along the discontinuities tries in turn
+   (docs/moc.md sec. 11): after the default (1) stopped in one of the first GF__DISC_RETRY_STRIPS
+   strips, half the step (wide hoppers with phi > 40 deg, where the standard step overshoots where
+   a reflected discontinuity leaves the axis or the wall at a small angle to the "-"
+   characteristics); after any other stop, or a half-step run that stops too, twice the step
+   (narrow hoppers with phi > 39 deg, many reflections: a discontinuity whose jump decays below
+   the two discrete fields' mismatch, or whose steps stall along the edge of its "+" field).
+   Returns the next ratio after a stop in fail_strip at ratio done, 0 when none is left. */
+GF__PRIVATE gf_real gf__disc_retry_ratio(gf_real done, int fail_strip) {
+    if (done == GF_R(1.0) && fail_strip <= GF__DISC_RETRY_STRIPS) return GF_R(0.5);
+    if (done != GF_R(2.0)) return GF_R(2.0);
+    return GF_R(0.0);
+}
+
+/* A run whose tracking stops (GF_ENOCONV, GF_EDOMAIN) with the default step is run again with
+   the step ratios of gf__disc_retry_ratio (the one that finished recorded in d->cfg.step_ratio).
+   A run that finishes with the default step is unchanged; a caller's explicit step_ratio is
+   kept. */
 GFDEF gf_status gf_moc_disc_init(const gf_moc_disc_params *par, const gf_moc_config *cfg, void *buf,
                                  size_t bytes, gf_moc_disc *d) {
     int tracked = 0;
     gf_status st = gf__disc_init_once(par, cfg, buf, bytes, d, &tracked);
-    if ((st == GF_ENOCONV || st == GF_EDOMAIN) && tracked && d->fail_strip <= GF__DISC_RETRY_STRIPS &&
-        (!cfg || cfg->step_ratio == GF_R(0.0))) {
-        gf_moc_config c2;
-        if (cfg) c2 = *cfg;
-        else memset(&c2, 0, sizeof c2);
-        c2.step_ratio = GF_R(0.5);
+    gf_moc_config c2;
+    if (cfg) c2 = *cfg;
+    else memset(&c2, 0, sizeof c2);
+    c2.step_ratio = GF_R(1.0);
+    while ((st == GF_ENOCONV || st == GF_EDOMAIN) && tracked && (!cfg || cfg->step_ratio == GF_R(0.0))) {
+        c2.step_ratio = gf__disc_retry_ratio(c2.step_ratio, d->fail_strip);
+        if (c2.step_ratio == GF_R(0.0)) break;
+        tracked = 0;
         st = gf__disc_init_once(par, &c2, buf, bytes, d, &tracked);
     }
     return st;
@@ -4843,6 +4869,31 @@ GF__PRIVATE gf_status gf__trans_track(gf_moc_trans *t, const gf__moc_k *k, unsig
     return GF_OK;
 }
 
+/* The tracking of the corner discontinuity (what was tracked is kept, also on failure: have_track)
+   and its checks; a tracking with the default step that stops (GF_ENOCONV, GF_EDOMAIN) is run
+   again with the step ratios of gf__disc_retry_ratio (the one that finished in t->cfg.step_ratio;
+   the Cauchy march is not repeated). */
+GF__PRIVATE gf_status gf__trans_track_steps(gf_moc_trans *t, const gf__moc_k *k, unsigned char *base,
+                                            const gf__trans_layout *L, int retry) {
+    gf_real trac = t->max_rel_traction, yield = t->max_yield;
+    gf_status st;
+    for (;;) {
+        gf_real next;
+        int i;
+        t->max_rel_traction = trac;
+        t->max_yield = yield;
+        st = gf__trans_track(t, k, base, L);
+        t->have_track = 1;
+        if (t->track.max_rel_traction > t->max_rel_traction) t->max_rel_traction = t->track.max_rel_traction;
+        for (i = 0; i < t->track.n_disc; i++)
+            gf__trans_check(&t->track.disc[i], t->par.base.phi, &t->max_rel_traction, &t->max_yield);
+        if (!retry || !(st == GF_ENOCONV || st == GF_EDOMAIN)) return st;
+        next = gf__disc_retry_ratio(t->cfg.step_ratio, t->track.fail_strip);
+        if (next == GF_R(0.0)) return st;
+        t->cfg.step_ratio = next;
+    }
+}
+
 /* gf_moc_trans_init, the wall corner L_N: compatible (psi-(L_N) = psi_w within corner_tol), or
    the beta-type corner discontinuity (4.94), refused (before the Cauchy march) where it is a fan
    (psi-(L_N) > psi_w) or where its slope would take it at or above the plane, into the bin. */
@@ -4940,11 +4991,7 @@ GFDEF gf_status gf_moc_trans_init(const gf_moc_trans_params *par, const gf_moc_c
     for (b = 0; b <= n; b++) t->axis[b] = t->cauchy[gf_moc_trans_index(n, -b, b)];
     t->n_axis = n + 1;
     if (L.tracked) { /* 4a. the corner discontinuity and its reflections, down to r_out */
-        st = gf__trans_track(t, &k, base, &L);
-        t->have_track = 1; /* what was tracked is kept, also on failure */
-        if (t->track.max_rel_traction > t->max_rel_traction) t->max_rel_traction = t->track.max_rel_traction;
-        for (i = 0; i < (size_t)t->track.n_disc; i++)
-            gf__trans_check(&t->track.disc[i], s.base.phi, &t->max_rel_traction, &t->max_yield);
+        st = gf__trans_track_steps(t, &k, base, &L, !cfg || cfg->step_ratio == GF_R(0.0));
         if (st != GF_OK) {
             gf__why(t->why, "corner discontinuity: %s", t->track.why);
             return st;
