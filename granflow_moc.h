@@ -3680,7 +3680,7 @@ GF__PRIVATE gf_status gf__disc_strip_node(gf__disc_run *run, gf__disc_walk *w, i
                    in proportion to its distance from it and never reaches it (the corner
                    discontinuity of a wide transition scene reaching the axis, its rows ending
                    on the axis at once); the node is the corner, moved onto the boundary */
-                if (out > -GF__DISC_SNAP * w->target) {
+                if (run->robust && out > -GF__DISC_SNAP * w->target) {
                     *hitting = 1;
                     if (!w->rg.wall) {
                         s->x += out * k->stw;
@@ -4431,11 +4431,15 @@ GF__PRIVATE gf_status gf__disc_init_once(const gf_moc_disc_params *par, const gf
    a reflected discontinuity leaves the axis or the wall at a small angle to the "-"
    characteristics); after any other stop, or a half-step run that stops too, twice the step
    (narrow hoppers with phi > 39 deg, many reflections: a discontinuity whose jump decays below
-   the two discrete fields' mismatch, or whose steps stall along the edge of its "+" field).
+   the two discrete fields' mismatch, or whose steps stall along the edge of its "+" field);
+   where that stops in one of the first strips too, a quarter of the step (a strong reflected
+   discontinuity running nearly along the axis whose "-" state oscillates from row to row).
    Returns the next ratio after a stop in fail_strip at ratio done, 0 when none is left. */
 GF__PRIVATE gf_real gf__disc_retry_ratio(gf_real done, int fail_strip) {
-    if (done == GF_R(1.0) && fail_strip <= GF__DISC_RETRY_STRIPS) return GF_R(0.5);
-    if (done != GF_R(2.0)) return GF_R(2.0);
+    int early = fail_strip <= GF__DISC_RETRY_STRIPS;
+    if (done == GF_R(1.0) && early) return GF_R(0.5);
+    if (done == GF_R(1.0) || done == GF_R(0.5)) return GF_R(2.0);
+    if (done == GF_R(2.0) && early) return GF_R(0.25);
     return GF_R(0.0);
 }
 
