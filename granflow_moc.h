@@ -3605,6 +3605,41 @@ GF__PRIVATE int gf__disc_strip_hit(gf__disc_run *run, gf__disc_walk *w, gf_real 
     return 1;
 }
 
+/* A discontinuity node within GF__DISC_SNAP target steps of its end boundary (the axis when
+   axis_end, else the wall; out < 0 its signed distance) taken as the corner there: moved onto
+   the boundary, its "+" state located there, eta re-solved from (4.88) with psi- kept (the root
+   next to the node's eta, modulo pi) and p- from (4.83), so that the jump conditions hold to
+   rounding at the corner. 1 with *s changed, 0 (s unchanged) where that fails. */
+GF__PRIVATE int gf__disc_snap(gf__disc_ctx *cx, const gf__moc_k *k, int axis_end, gf_real out, gf__disc_state *s) {
+    gf__disc_state h = *s;
+    gf_real a, best = GF_R(0.0), dbest = GF_R(1e30), d2m;
+    int r;
+    if (axis_end) h.y = GF_R(0.0);
+    else {
+        h.x += out * k->stw;
+        h.y -= out * k->ctw;
+    }
+    if (gf__disc_locate(cx->plus, h.x, GF_FABS(h.y), &h.pp, &h.psip, NULL, NULL) != GF_OK) return 0;
+    a = k->sphi * GF_COS(h.psip - h.psim);
+    if (!(GF_FABS(a) <= GF_R(1.0))) return 0;
+    a = GF_ACOS(a);
+    for (r = -1; r <= 1; r += 2) {
+        gf_real e = GF_R(0.5) * (h.psip + h.psim + (gf_real)r * a);
+        e += GF_PI * GF_FLOOR((s->eta - e) / GF_PI + GF_R(0.5)); /* eta is defined modulo pi */
+        if (GF_FABS(e - s->eta) < dbest) {
+            dbest = GF_FABS(e - s->eta);
+            best = e;
+        }
+    }
+    h.eta = best;
+    d2m = GF_SIN(GF_R(2.0) * (h.psim - h.eta));
+    if (!(GF_FABS(d2m) > GF_R(1e-9))) return 0;
+    h.pm = h.pp * GF_SIN(GF_R(2.0) * (h.psip - h.eta)) / d2m; /* (4.83) */
+    if (!(h.pm > GF_R(0.0))) return 0;
+    *s = h;
+    return 1;
+}
+
 /* Strip phase 2: the discontinuity node of row i+1 from row `row` (P_I control, Newton, and the
    boundary hit); *hitting = 1 when it is the node on the other boundary. The node is the
    intersection of the discontinuity's chord with the chord from P_I; where they meet at a small
@@ -3680,13 +3715,7 @@ GF__PRIVATE gf_status gf__disc_strip_node(gf__disc_run *run, gf__disc_walk *w, i
                    in proportion to its distance from it and never reaches it (the corner
                    discontinuity of a wide transition scene reaching the axis, its rows ending
                    on the axis at once); the node is the corner, moved onto the boundary */
-                if (run->robust && out > -GF__DISC_SNAP * w->target) {
-                    *hitting = 1;
-                    if (!w->rg.wall) {
-                        s->x += out * k->stw;
-                        s->y -= out * k->ctw;
-                    }
-                }
+                if (run->robust && out > -GF__DISC_SNAP * w->target) *hitting = gf__disc_snap(cx, k, w->rg.wall, out, s);
             }
         }
     }

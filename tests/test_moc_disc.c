@@ -512,6 +512,40 @@ static void test_half_step_retry(void) {
     gf_moc_disc_destroy(&d);
 }
 
+/* The twice-the-step run: seed 19's hopper 12 of build/hopper_study --sweep (theta_w 12.27,
+   phi 43.71, phi_w 22.31, psi_A 1.995 deg), a narrow hopper where the discontinuity reflects 18
+   times: its jump decays (|psi+ - psi-| at the wall corners 1.375, 0.780, ... 0.028 deg) below
+   the mismatch of the two discrete fields and changes sign, and the standard step stopped with
+   GF_ENOCONV in strip 17 (half the step is not tried: the stop is not in the first four strips).
+   With the default step it is now run again at twice the step and finishes, tractions
+   continuous, wall profile down to r_out. Its wall point D agrees with the failed standard run's
+   (kept: every strip before the failure) to 1e-4 relative (measured 7e-6); an explicit
+   step_ratio 1 is kept and stops as before. ~1.5 CPU s. */
+static void test_double_step_retry(void) {
+    disc_case s = scene(12.267978568800739, 43.705741856086725, 22.312360155332943, 1.995044253843121, 40);
+    gf_moc_disc d;
+    double xd = 0, rw = 1e9;
+    gf_status st = gf_moc_disc_create(&s.par, &s.cfg, NULL, &d);
+    GFT_CHECK(st == GF_OK && d.cfg.step_ratio == 2 && d.max_rel_traction < 1e-10, "default step: %s (%s), step_ratio %g, traction %g",
+              gf_status_name(st), d.why, (double)d.cfg.step_ratio, (double)d.max_rel_traction);
+    if (st == GF_OK && d.n_corners > 1 && d.n_wall > 0) {
+        xd = (double)d.corner[1].x;
+        rw = hypot((double)d.wall[d.n_wall - 1].x, (double)d.wall[d.n_wall - 1].y);
+    }
+    GFT_CHECK(rw <= (double)d.par.base.r_out, "wall profile ends at r %g (r_out %g)", rw, (double)d.par.base.r_out);
+    printf("#   12.27/43.71/22.31, psi_A 1.995 deg: %s at step_ratio %g, %d strips, traction %.2g, x_D %.6f\n", gf_status_name(st),
+           (double)d.cfg.step_ratio, d.n_strips, (double)d.max_rel_traction, xd);
+    gf_moc_disc_destroy(&d);
+    s.cfg.step_ratio = 1;
+    st = gf_moc_disc_create(&s.par, &s.cfg, NULL, &d);
+    GFT_CHECK(st == GF_ENOCONV && d.cfg.step_ratio == 1 && d.why[0] && d.fail_strip == 17, "explicit step_ratio 1: %s (%s), strip %d",
+              gf_status_name(st), d.why, d.fail_strip);
+    GFT_CHECK(d.n_corners > 1 && fabs((double)d.corner[1].x - xd) < 1e-4 * xd, "D at x %.9g (step 1) vs %.9g (step 2)",
+              d.n_corners > 1 ? (double)d.corner[1].x : 0.0, xd);
+    printf("#   the same at step_ratio 1: %s (%s)\n", gf_status_name(st), d.why);
+    gf_moc_disc_destroy(&d);
+}
+
 int main(void) {
     GFT_RUN(test_top_curve_radial);
     GFT_RUN(test_psi_a_zero_is_the_plain_march);
@@ -526,5 +560,6 @@ int main(void) {
     GFT_RUN(test_printed_jacobians);
     GFT_RUN(test_velocity);
     GFT_RUN(test_half_step_retry);
+    GFT_RUN(test_double_step_retry);
     return gft_summary("test_moc_disc");
 }

@@ -672,6 +672,87 @@ static void test_wall_characteristic(void) {
     gf_moc_trans_destroy(&t);
 }
 
+/* Two random hoppers of build/hopper_study --sweep 100 (bin wall friction phi_w, K Rankine
+   active, as the sweep) that stopped in the march before (docs/moc.md sec. 11):
+   - seed 3's hopper 91 (theta_w 40.68, phi 26.60, phi_w 19.54 deg) at n 80: the corner
+     discontinuity reaches the axis with its rows ending on the axis at once, in steps that shrink
+     with its distance to it (y 8e-6 ... 1e-7 m); it stopped with GF_ENOCONV in strip 0, row 187.
+     Now the node within 1e-4 target steps of the axis is the corner E: tracked at the default
+     step.
+   - seed 3's hopper 74 (theta_w 44.66, phi 30.09, phi_w 20.25 deg) at n 40: the reflected
+     discontinuity runs nearly along the axis, its "-" state oscillating row to row; it stopped
+     with GF_EDOMAIN in strip 1 at the default, half and twice the step, and finishes at a
+     quarter (cfg.step_ratio 0.25). Its E agrees with the n 80 run's (default step: a different
+     step and mesh) to 1e-3 relative (measured 1.3e-4).
+   Each (check_random): every discontinuity node continuous in the tractions (4.75) and on yield
+   both sides, wall entries at psi_w and axis entries on the axis at psi = 0 (the corner E that
+   was snapped onto the axis included), every strip node above the outlet inside the hopper, the
+   tracking down to r_out. (Below the outlet, where the field is not part of the answer, the last
+   strip's rows of these scenes have nodes past the axis and the apex, as the same strip of
+   seed 19's hopper 34 at n 40 on the code before: not checked here.) ~0.4 CPU s. */
+static void check_random(const gf_moc_trans *t, const char *name) {
+    const gf_moc_disc *d = &t->track;
+    double phi = (double)t->par.base.phi, worst_t = 0, worst_y = 0, tw = tan((double)t->par.base.theta_w);
+    double r_out = (double)t->par.base.r_out;
+    size_t i;
+    int k, bad = 0;
+    for (k = 0; k < d->n_disc; k++) {
+        double tr, yi;
+        node_jump(&d->disc[k], phi, &tr, &yi);
+        worst_t = fmax(worst_t, tr);
+        worst_y = fmax(worst_y, yi);
+    }
+    GFT_CHECK(worst_t < TOL_JUMP && worst_y < TOL_ROUND, "%s: %d discontinuity nodes: traction mismatch %.3g, yield %.3g", name,
+              d->n_disc, worst_t, worst_y);
+    for (i = 0; i < d->n_strip_nodes; i++) {
+        const gf_moc_node *v = &d->strip_nodes[i];
+        if (hypot((double)v->x, (double)v->y) >= r_out &&
+            !(GF_ISFINITE(v->p) && v->p > 0 && (double)v->y >= -TOL_POS * (double)v->x && (double)v->y <= (double)v->x * tw * (1 + TOL_POS)))
+            bad++;
+    }
+    GFT_CHECK(bad == 0, "%s: %d strip nodes above the outlet outside the hopper or p <= 0", name, bad);
+    for (k = 1, bad = 0; k < d->n_wall; k++) bad += fabs((double)(d->wall[k].psi - t->psi_w)) > TOL_INTERP;
+    GFT_CHECK(bad == 0, "%s: %d wall entries off psi_w", name, bad);
+    for (k = 0, bad = 0; k < d->n_axis; k++) bad += fabs((double)d->axis[k].y) > TOL_ROUND || fabs((double)d->axis[k].psi) > TOL_INTERP;
+    GFT_CHECK(bad == 0, "%s: %d axis entries off the axis or psi != 0", name, bad);
+    GFT_CHECK((double)d->corner[d->n_corners - 1].x < r_out * 1.0001, "%s: tracked down to r_out", name);
+}
+
+static void test_random_hoppers(void) {
+    static const double H[2][3] = {{40.679015190516211, 26.596728884378788, 19.542682708025339},
+                                   {44.664910583642289, 30.090157218054628, 20.250269876736333}};
+    double e[2] = {0, 0};
+    int h, n;
+    if (GFT_IS_FLOAT) GFT_SKIP("float: the tracker beyond n 40 ends in GF_ESINGULAR (finite-difference Newton tuned for double)");
+    for (h = 0; h < 2; h++)
+        for (n = 40; n <= 80; n *= 2) {
+            trans_case s = trans_case_defaults();
+            gf_moc_trans t;
+            gf_status st;
+            char name[64];
+            if (h == 0 && n == 40) continue;
+            s.par.base.theta_w = gf_rad((gf_real)H[h][0]);
+            s.par.base.phi = gf_rad((gf_real)H[h][1]);
+            s.par.base.phi_w = gf_rad((gf_real)H[h][2]);
+            s.par.phi_wb = s.par.base.phi_w;
+            s.par.k_janssen = (gf_real)((1.0 - sin((double)s.par.base.phi)) / (1.0 + sin((double)s.par.base.phi)));
+            s.cfg.n = n;
+            st = gf_moc_trans_create(&s.par, &s.cfg, NULL, &t);
+            snprintf(name, sizeof name, "theta_w %.2f phi %.2f, n %d", H[h][0], H[h][1], n);
+            GFT_CHECK(st == GF_OK && t.have_track, "%s: %s (%s)", name, gf_status_name(st), t.why);
+            if (st == GF_OK) check_random(&t, name);
+            if (h == 1 && n == 40)
+                GFT_CHECK((double)t.cfg.step_ratio == 0.25, "%s: step_ratio %g", name, (double)t.cfg.step_ratio);
+            else
+                GFT_CHECK((double)t.cfg.step_ratio == 1, "%s: step_ratio %g", name, (double)t.cfg.step_ratio);
+            if (h == 1 && st == GF_OK && t.track.n_corners > 1) e[n / 80] = (double)t.track.corner[1].x;
+            printf("# %s: %s, step_ratio %g, %d strips, %d discontinuity nodes, traction %.2g\n", name, gf_status_name(st),
+                   (double)t.cfg.step_ratio, t.track.n_strips, t.track.n_disc, (double)t.max_rel_traction);
+            gf_moc_trans_destroy(&t);
+        }
+    GFT_CHECK(e[1] > 0 && fabs(e[0] - e[1]) < 1e-3 * e[1], "hopper 74: E at x %.9g (n 40) vs %.9g (n 80)", e[0], e[1]);
+}
+
 /* gf_moc_trans_workspace_size / gf_moc_trans_init with too small a buffer, on both paths: no
    size below the asked one is accepted (0, 1, half, one byte short; NULL), each GF_ETOOSMALL
    naming the sizes, no field; the asked size works also on a misaligned buffer (the 16-byte
@@ -726,5 +807,6 @@ int main(void) {
     GFT_RUN(test_short_buffers);
     GFT_RUN(test_large_step_ratio);
     GFT_RUN(test_wall_characteristic);
+    GFT_RUN(test_random_hoppers);
     return gft_summary("test_moc_transition");
 }
