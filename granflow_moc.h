@@ -522,16 +522,20 @@ GFDEF void gf_moc_velocity_xy(const gf_moc *moc, const gf_moc_node *nd, gf_real 
    outlet (r < r_out) - and the tracking ends where the last discontinuity reaches the outlet
    region; strips[k].row_nodes gives each row's valid nodes. A strip that this layout cannot
    finish is recomputed in a robust one (graded rows, the boundary approached within three
-   steps, the step along a weak discontinuity prescribed); a run the first layout finishes is
-   unchanged by it. A weak discontinuity (psi_A down to 1e-6 deg) is followed to the
-   characteristic it tends to. A run with the default step that stops (GF_ENOCONV, GF_EDOMAIN)
-   in one of its first four strips is run again at half the step (d.cfg.step_ratio = 0.5
-   then): wide hoppers with phi > 40 deg, where the standard step overshoots. NOT
-   REPRESENTED, stopping in the march with a status and the
-   strip and row (the complete rows kept): a fan at a later reflection (GF_EUNSUPPORTED); a
-   discontinuity that runs along the edge of its "+" field, or whose Newton does not converge in
-   a late strip of a narrow hopper (GF_ENOCONV / GF_EDOMAIN; measured on random hoppers with
-   phi > 39 deg only: 1 to 3 runs in 100, docs/moc.md sec. 11).
+   steps, the step along a weak discontinuity prescribed, and a node within 1e-4 target steps of
+   its end boundary whose boundary solve fails taken as the corner there); a run the first
+   layout finishes is unchanged by it. A weak discontinuity (psi_A down to 1e-6 deg) is followed
+   to the characteristic it tends to. A run with the default step that stops (GF_ENOCONV,
+   GF_EDOMAIN) is run again at other steps along the discontinuities, the one that finished in
+   d.cfg.step_ratio: half the step if it stopped in one of its first four strips (wide hoppers
+   with phi > 40 deg, where the standard step overshoots), then twice the step (narrow hoppers
+   with phi > 39 deg: many reflections, the jump decaying below the mesh's resolution, or steps
+   that stall), then a quarter if that stopped in one of the first four strips too. Where the
+   jump has decayed the late corners are ill-conditioned: they depend on the step ratio
+   (docs/moc.md sec. 11). NOT REPRESENTED, stopping in the march with a status and the strip and row (the
+   complete rows kept): a fan at a later reflection (GF_EUNSUPPORTED), and any stop that outlasts
+   those runs (GF_ENOCONV / GF_EDOMAIN; none in 100 random hoppers of seeds 1, 2, 3, 19 at n 40
+   and 80, docs/moc.md sec. 11).
    Accuracy and cost: tests/test_moc_disc.c (the traction mismatch, the order of D),
    docs/bench/REPORT.md (moc_disc_bench) and README.md.
 
@@ -553,8 +557,8 @@ GFDEF void gf_moc_velocity_xy(const gf_moc *moc, const gf_moc_node *nd, gf_real 
      outputs      GF_MOC_OUT_MESH | GF_MOC_OUT_VELOCITY (others ignored)   stress and profiles
      max_rows     rows per strip before GF_ENOCONV ("stalled")              16 n + 64
      max_strips   strips before GF_ENOCONV                                   64
-     step_ratio   target step along a discontinuity / mean top chord        1 (0.5 in the
-                                                                            half-step run)
+     step_ratio   target step along a discontinuity / mean top chord        1 (0.5, 2 or 0.25
+                                                                            in a rerun)
      corner_size  corner start row length / r_corner                        0.1 / n^2
      disc_tol     Newton tolerance of discontinuity nodes (|d psi|, rad)    1e-13 (float 1e-5)
    (Its thesis equations: the equation index at the top of the header.)                    */
@@ -773,9 +777,11 @@ GFDEF void gf_moc_disc_tractions(gf_real p, gf_real psi, gf_real phi, gf_real et
    have the structures of the section DISCONTINUITIES (rows that end on the axis or below the
    outlet, the robust layout): Table 4.1 theta_w 30, phi 20, phi_w 14.5 deg (psi_w 60.8 deg >
    eps 55 deg: the "-" alpha-lines run to the axis next to E, docs/moc.md sec. 8 and 11) is
-   tracked with rows that end on the axis. Stopping in the march with a status: a
-   discontinuity whose Newton does not converge in a later strip (0 to 2 runs in 100 random
-   hoppers, docs/moc.md sec. 11). Passive state below; cohesionless; the float build compiles
+   tracked with rows that end on the axis. A tracking with the default step that stops is run
+   again at other steps (as gf_moc_disc; t->cfg.step_ratio the one that finished, the Cauchy
+   march not repeated). Stopping in the march with a status: a stop that outlasts those runs
+   (none in 100 random hoppers of seeds 1, 2, 3, 19 at n 40 and 80, docs/moc.md sec. 11).
+   Passive state below; cohesionless; the float build compiles
    but the tracker's finite-difference Newton is tuned for double (as gf_moc_disc).
    Accuracy and cost: tests/test_moc_transition.c, tests/check_trans_sweep.sh (the 27 Table 4.1
    cases tracked to r_out), tests/check_disc_random.sh, docs/moc.md sec. 8 and 11,

@@ -2,14 +2,14 @@
 # The discontinuity scenes on random hoppers, not only Table 4.1's: build/hopper_study --sweep N
 # --seed S runs N hoppers (theta_w 10-45, phi 20-45, phi_w 5 .. 0.9 phi deg, each with a radial
 # stress field; psi_A 0.5-10 deg) as the switch scene and as the bin-hopper transition scene.
-# Seed 19, 50 hoppers, n 40 (~2.5 s CPU; the shared build of tests/gft.sh): >= 90% of the runs of
+# Seed 19, 50 hoppers, n 40 (2.1 s CPU; the shared build of tests/gft.sh): >= 90% of the runs of
 # each kind end "ok" (GF_OK, tractions continuous to 1e-10 at every discontinuity node), and NO
 # run stops in the march: every run that is not ok is refused before it with a reason (the
 # transition scene's corner discontinuity leaving up into the bin). A tracking with the default
 # step that stops is run again at other steps (half, twice, a quarter: docs/moc.md sec. 11).
 # The CSV has one line per run and the map file is written.
 # With GF_TEST_TIER=check also 100 hoppers of seed 19 at n 40 and 80 and of seeds 1, 2, 3 at n 40
-# (~45 s CPU), none stopping in the march either (docs/moc.md sec. 11: at 70c3c0a, before the
+# (31 s CPU), none stopping in the march either (docs/moc.md sec. 11: at 70c3c0a, before the
 # twice/quarter-step runs and the corner snap, 1, 1, 2, 3, 1 switch and 0, 2, 1, 0, 1 transition
 # runs of these five sweeps stopped in the march, and 1 switch run of the 50 above).
 # At 5d11529 (before the rows that end early, the robust layout and the bin refusal) the same
