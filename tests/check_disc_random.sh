@@ -9,9 +9,10 @@
 # step that stops is run again at other steps (half, twice, a quarter: docs/moc.md sec. 11).
 # The CSV has one line per run and the map file is written.
 # With GF_TEST_TIER=check also 100 hoppers of seed 19 at n 40 and 80 and of seeds 1, 2, 3 at n 40
-# (31 s CPU), none stopping in the march either (docs/moc.md sec. 11: at 70c3c0a, before the
-# twice/quarter-step runs and the corner snap, 1, 1, 2, 3, 1 switch and 0, 2, 1, 0, 1 transition
-# runs of these five sweeps stopped in the march, and 1 switch run of the 50 above).
+# (39 s CPU with the sweep above), none stopping in the march either (docs/moc.md sec. 11: at
+# 70c3c0a, before the twice/quarter-step runs and the corner snap, 1, 1, 2, 3, 1 switch and
+# 0, 2, 1, 0, 1 transition runs of these five sweeps stopped in the march, and 1 switch run of
+# the 50 above).
 # At 5d11529 (before the rows that end early, the robust layout and the bin refusal) the same
 # seed gave 42 and 39 ok of 50 (8 switch and 11 transition runs stopped in the march).
 cd "$(dirname "$0")/.." || exit 2
