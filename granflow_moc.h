@@ -535,7 +535,8 @@ GFDEF void gf_moc_velocity_xy(const gf_moc *moc, const gf_moc_node *nd, gf_real 
    (docs/moc.md sec. 11). NOT REPRESENTED, stopping in the march with a status and the strip and row (the
    complete rows kept): a fan at a later reflection (GF_EUNSUPPORTED), and any stop that outlasts
    those runs (GF_ENOCONV / GF_EDOMAIN; none in 100 random hoppers of seeds 1, 2, 3, 19 at n 40
-   and 80, docs/moc.md sec. 11).
+   and 80, docs/moc.md sec. 11). Stopping before the tracking: characteristics that cross in
+   region ABC's plain march (GF_EMESH; one of 900 held-out random hoppers, at n 40 not 80).
    Accuracy and cost: tests/test_moc_disc.c (the traction mismatch, the order of D),
    docs/bench/REPORT.md (moc_disc_bench) and README.md.
 
