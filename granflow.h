@@ -138,7 +138,8 @@
      (2.4)         gf_stress_principal, gf_stress_to_pqpsi   p = -(s1 + s2)/2
      (2.5)         gf_stress_principal, gf_stress_to_pqpsi   q = (s1 - s2)/2
      (2.7)         gf_mc_yield, gf_mc_yield_checked, gf_mc_gradient (cohesionless, c = 0),
-                   gf_mc_return (drift correction at fixed p, psi), gf_mc_return_dilatant
+                   gf_mc_return (drift correction at fixed p, psi; gf_mc_return_derivative
+                   with its derivative), gf_mc_return_dilatant
                    (backward-Euler return of the coaxial flow with dilatancy (3.10) on d^p),
                    gf_mc_return_tangent (the same with its consistent tangent);
                    axisymmetric (three principal stresses, the hoop stress one of them):
@@ -291,6 +292,7 @@
             in the one layout of the three headers; the equation index one number per line.
             GF_ISFINITE reads the bits (it held nothing under -ffast-math); the implementation
             stops with an #error under -ffast-math unless GRANFLOW_ALLOW_FAST_MATH.
+            gf_mc_return_derivative (the drift correction with its derivative).
 */
 #ifndef GRANFLOW_H
 #define GRANFLOW_H
@@ -490,6 +492,16 @@ GFDEF gf_status gf_mc_gradient(const gf_real s[3], gf_real phi, gf_real a[3]);
    GF_OK when s was corrected, GF_EINVAL for NaN/Inf or a bad phi, GF_ENONFINITE when the
    corrected state overflows (|s| near the largest gf_real) (s untouched in both). */
 GFDEF gf_status gf_mc_return(gf_real s[3], gf_real phi);
+/* gf_mc_return with its derivative: out = the corrected s (gf_mc_return's numbers, s itself
+   untouched), dsds = d out / d s (3x3 row-major): with (C, S) = (cos, sin) 2 psi of s and
+   q' = p sin phi, out = (-p + q' C, -p - q' C, q' S), so
+   dsds = (-m + sin phi n) dp^T + q' (dC, -dC, dS)^T, m = (1, 1, 0), n = (C, -C, S),
+   dp = -(1, 1, 0)/2, dC = (S^2/2, -S^2/2, -C S)/q, dS = (-C S/2, C S/2, C^2)/q; at the apex
+   (p <= 0) dsds = 0; at q = 0 with p > 0 (psi undefined) the psi part is dropped. The FROZEN
+   double-shearing update's drift (granflow_fem.h). Errors as gf_mc_return (out, dsds
+   untouched). */
+GFDEF gf_status gf_mc_return_derivative(const gf_real s[3], gf_real phi, gf_real out[3],
+                                        gf_real dsds[9]);
 
 /* Backward-Euler return of the COAXIAL plastic-potential flow with dilatancy nu (the plastic
    flow rule of sec. 2.2 with the dilatancy relation (3.10) applied to d^p, no double-shearing
@@ -1551,6 +1563,35 @@ GFDEF gf_status gf_mc_return_ex(gf_real s[3], gf_real phi, int *at_apex) {
 }
 
 GFDEF gf_status gf_mc_return(gf_real s[3], gf_real phi) { return gf_mc_return_ex(s, phi, NULL); }
+
+GFDEF gf_status gf_mc_return_derivative(const gf_real s[3], gf_real phi, gf_real out[3],
+                                        gf_real dsds[9]) {
+    gf_real t[3], p, q, C, S, sp, qn, m[3], n[3], dc[3], ds[3];
+    int i, j, apex = 0;
+    gf_status st;
+    if (!s || !out || !dsds) return GF_EINVAL;
+    for (i = 0; i < 3; i++) t[i] = s[i];
+    st = gf_mc_return_ex(t, phi, &apex);
+    if (st != GF_OK) return st;
+    gf__pq_cs(s, &p, &q, &C, &S);
+    sp = GF_SIN(phi);
+    qn = p * sp;
+    m[0] = m[1] = GF_R(1.0), m[2] = GF_R(0.0);
+    n[0] = C, n[1] = -C, n[2] = S;
+    for (i = 0; i < 3; i++) dc[i] = ds[i] = GF_R(0.0);
+    if (q > GF_R(0.0)) {
+        dc[0] = GF_R(0.5) * S * S / q, dc[1] = -dc[0], dc[2] = -C * S / q;
+        ds[0] = -GF_R(0.5) * C * S / q, ds[1] = -ds[0], ds[2] = C * C / q;
+    }
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            gf_real dpj = j < 2 ? GF_R(-0.5) : GF_R(0.0), dpsi = i == 0 ? dc[j]
+                                                                 : i == 1 ? -dc[j] : ds[j];
+            dsds[3 * i + j] = apex ? GF_R(0.0) : (-m[i] + sp * n[i]) * dpj + qn * dpsi;
+        }
+    for (i = 0; i < 3; i++) out[i] = t[i];
+    return GF_OK;
+}
 
 GFDEF gf_status gf_mc_return_dilatant(gf_real s[3], gf_real E, gf_real poisson, gf_real phi,
                                       gf_real nu, int *at_apex) {

@@ -456,6 +456,61 @@ static void test_ds_reduces_to_coaxial(void) {
                         "= 0) and the coaxial return", bad);
 }
 
+/* gf_mc_return_derivative (the FROZEN double-shearing update's drift return) against
+   Richardson-extrapolated central differences of gf_mc_return (truncation O(h^4), h 1e-4 of
+   |s|): random phi, states with p in [1e2, 1e6] Pa outside the cone (q 1-3 p sin phi), any
+   psi, to 1e-7 of the largest entry; its stress equals gf_mc_return's bit for bit; at p < 0
+   (the apex) the derivative is 0. */
+static void test_drift_derivative_matches_fd(void) {
+    int k, i, j, bad = 0, total = 0;
+    double worst = 0.0;
+    for (k = 0; k < NRAND; k++) {
+        mat m;
+        double s[3], out[3], J[9], ref[3], h, scale = 0.0, err = 0.0;
+        gf_status st;
+        random_mat(&m, k);
+        start_state(&m, urand(1.0, 3.0), s);
+        if (k % 50 == 0)
+            for (i = 0; i < 2; i++) s[i] = -s[i]; /* p < 0: the apex */
+        st = gf_mc_return_derivative(s, m.phi, out, J);
+        for (i = 0; i < 3; i++) ref[i] = s[i];
+        GFT_CHECK(st == GF_OK && gf_mc_return(ref, m.phi) == GF_OK, "k %d: status %d", k,
+                  (int)st);
+        if (st != GF_OK) continue;
+        GFT_CHECK(out[0] == ref[0] && out[1] == ref[1] && out[2] == ref[2],
+                  "k %d: the stress differs from gf_mc_return's", k);
+        h = 1e-4 * (fabs(s[0]) + fabs(s[1]) + fabs(s[2]));
+        for (j = 0; j < 3; j++) {
+            double d[2][3], col[3];
+            int pass;
+            for (pass = 0; pass < 2; pass++) {
+                double hh = pass ? 0.5 * h : h, sp_[3], sm_[3];
+                for (i = 0; i < 3; i++) sp_[i] = sm_[i] = s[i];
+                sp_[j] += hh;
+                sm_[j] -= hh;
+                gf_mc_return(sp_, m.phi);
+                gf_mc_return(sm_, m.phi);
+                for (i = 0; i < 3; i++) d[pass][i] = (sp_[i] - sm_[i]) / (2 * hh);
+            }
+            for (i = 0; i < 3; i++) {
+                col[i] = (4 * d[1][i] - d[0][i]) / 3;
+                if (fabs(J[3 * i + j] - col[i]) > err) err = fabs(J[3 * i + j] - col[i]);
+                if (fabs(col[i]) > scale) scale = fabs(col[i]);
+            }
+        }
+        if (k % 50 == 0) {
+            for (i = 0; i < 9; i++) GFT_CHECK(J[i] == 0.0, "k %d: apex derivative %g", k, J[i]);
+            continue;
+        }
+        total++;
+        if (err / scale > worst) worst = err / scale;
+        if (err > GFT_TOL(1e-7, 1e-2) * scale) bad++;
+    }
+    GFT_CHECK(bad == 0, "%d of %d drift derivatives off finite differences (worst %.3g)", bad,
+              total, worst);
+    printf("#   drift return: %d states, worst |J - FD| %.3g of the largest entry\n", total, worst);
+}
+
 static void test_bad_input_refused(void) {
     double s0[3] = {-1e4, -2e4, 0}, tr[3] = {-1e4, -3e4, 5e3}, s[3] = {7, 7, 7}, T[9], W[3];
     double nan = strtod("nan", NULL);
@@ -476,6 +531,7 @@ int main(void) {
     GFT_RUN(test_ds_branches_are_the_rule);
     GFT_RUN(test_ds_rate_limit_is_thesis_tangent);
     GFT_RUN(test_ds_reduces_to_coaxial);
+    GFT_RUN(test_drift_derivative_matches_fd);
     GFT_RUN(test_bad_input_refused);
     return gft_summary("test_return_tangent");
 }
