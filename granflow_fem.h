@@ -84,8 +84,8 @@
                              anderson 5; max_passes 10; friction GF_FEM_FRICTION_EXACT;
                              smooth_v 1e-3 m/s; convective on; mc_in_matrix on; bbar on;
                              yield_tol 1e-9 (float 1e-4); noskip 0; clock NULL (no timing);
-                             solver GF_FEM_SOLVER_NEWTON (run: coaxial rule, IMPLICIT update,
-                             both geometries; the FROZEN update runs MODIFIED);
+                             solver GF_FEM_SOLVER_NEWTON (run: coaxial rule, IMPLICIT, FROZEN
+                             asked for in the plane; the default update runs MODIFIED);
                              ds_update GF_FEM_DS_FROZEN; monitor NULL
    The descriptions of a matrix (gf_fem_matrix_params: pattern or n and bandwidth, symmetric)
    and of a graph (gf_fem_rcm_params) have no defaults. Physical parameters have no defaults:
@@ -259,7 +259,9 @@
             Jacobian of the step, a line search, an extrapolated first iterate) for the
             coaxial rule and the IMPLICIT double-shearing update; the FROZEN update (the
             discharge's default) keeps the modified solver. Full Newton for the
-            axisymmetric static fill and discharge (the r-weighted tangent with the hoop row).
+            axisymmetric static fill and discharge (the r-weighted tangent with the hoop row),
+            and for the plane FROZEN discharge asked for (ds_update FROZEN; the drift return's
+            derivative); DEFAULT keeps the modified solver.
 */
 #ifndef GRANFLOW_FEM_H
 #define GRANFLOW_FEM_H
@@ -1008,8 +1010,8 @@ GFDEF int gf_fem_stress_return(const gf_fem_static_params *par, const gf_real d[
                   Anderson)
      ds_update    GF_FEM_DS_DEFAULT = GF_FEM_DS_IMPLICIT (gf_ds_return) or GF_FEM_DS_FROZEN
                   (`substeps` H sub-increments); the double-shearing rule only. FROZEN has no
-                  consistent tangent: with it the NEWTON solver uses the elastic matrix
-                  (modified steps)
+                  consistent tangent: it runs the MODIFIED solver (Newton with the elastic
+                  matrix stalled at 50 iterations)
      monitor      NULL, or called after each residual of the iterations with the load step,
                   the contact pass, the iteration and ||residual||_inf / ||f_ext||_inf (the
                   library never prints; a caller may) */
@@ -1141,13 +1143,15 @@ GFDEF gf_status gf_fem_static_section_centroids(const gf_fem_static *s, int j, g
    sigma_s is returned to the yield surface at plastic points (drift) and at elastic points
    whose trial state leaves the cone; Gv d is the viscous stress of (5.3), so the increment of
    sigma is (5.36)'s Hh d dt + G (d^(n+1) - d^n) + tau dt). Solved by full Newton (config
-   solver NEWTON, the default where the update has a consistent tangent: the coaxial rule and
-   the IMPLICIT double-shearing update), A = -dPsi/da at the iterate with the returns'
-   tangents, line search, from an extrapolated first iterate; or by modified Newton-Raphson
+   solver NEWTON, the default where it runs: the coaxial rule, the IMPLICIT double-shearing
+   update and the FROZEN one asked for), A = -dPsi/da at the iterate with the returns'
+   tangents (FROZEN: the drift return's derivative gf_mc_return_derivative times the trial's
+   h (Hh Bbar - dsw/dw W - N grad sigma^n)), line search, from an extrapolated first iterate;
+   or by modified Newton-Raphson
    (5.63) with one matrix per step, A = M/dt + Mc^n + C + dt K_D, C = int B^T Gv B, K_D the
    ELASTIC stiffness (not K from H: H is indefinite, docs/design.md sec. 6), accelerated by
-   Anderson mixing (the FROZEN double-shearing update, the default one, and the axisymmetric
-   geometry); converged on the force residual AND the velocity correction (docs/discharge.md
+   Anderson mixing (the double-shearing rule's default update, ds_update DEFAULT, and the
+   axisymmetric FROZEN one); converged on the force residual AND the velocity correction (docs/discharge.md
    sec. 13).
 
    THE MODEL'S LIMITS (stated, not hidden; the measurements behind each: docs/discharge.md):
@@ -1311,10 +1315,11 @@ typedef enum gf_fem_noskip {
                   step, Anderson-accelerated (the former default). The axisymmetric geometry
                   runs NEWTON under the coaxial rule and, with ds_update IMPLICIT, the
                   double-shearing rule (its returns are implicit whichever ds_update)
-     ds_update    GF_FEM_DS_FROZEN (the default): H or D by the step-start loading test, then
-                  the drift return, with the MODIFIED solver (no consistent tangent; the
-                  axisymmetric discharge returns with gf_ds_return_axi either way and keeps
-                  MODIFIED under FROZEN);
+     ds_update    GF_FEM_DS_DEFAULT = GF_FEM_DS_FROZEN: H or D by the step-start loading test,
+                  then the drift return; DEFAULT runs the MODIFIED solver (the former results;
+                  docs/discharge.md sec. 14 says why), FROZEN asked for runs `solver` (Newton:
+                  its Jacobian through the drift's derivative; the axisymmetric discharge
+                  returns with gf_ds_return_axi either way and keeps MODIFIED under FROZEN);
                   GF_FEM_DS_IMPLICIT: gf_ds_return of the elastic trial (the loading decision at
                   the end of the step) from the advected step-start stress, with Newton
      monitor      NULL, or called after each residual of the iterations with the step count,
@@ -1397,7 +1402,8 @@ typedef struct gf_fem_discharge {
     unsigned char *probe_mask_;  /* nwall: 1 = in probe 0's segment */
     gf_real *nrm_, *len_, *fext_, *geo_, *hmat_, *snode_, *sig_s_it_, *d_it_, *sig_it_;
     gf_real *dsdw_, *dsds0_;     /* 27, 81 nelems: ds/dspin, ds/ds0 of the double-shearing
-                                    returns (Newton); hmat_ holds ds/dtrial then (H if FROZEN) */
+                                    returns (Newton); hmat_ holds ds/dtrial then; FROZEN: hmat_
+                                    the step-start H, dsds0_ the drift's ds/dtrial (Newton) */
     gf_real *sig_s_it_h_, *d_it_h_, *sig_it_h_, *snode_h_, *rgp_; /* axisymmetric: hoop, r */
     gf_real *force_, *a_, *da_, *psi_, *a0_, *hist_, *wall_fn0_, *vtmp_, *reaction0_;
     gf_real *vfeed_;             /* 2 nnodes: velocity of the feeder nodes at full speed */
@@ -4287,6 +4293,10 @@ GF__PRIVATE gf_status gf__fem_static_config_resolve(const gf_fem_static_config *
         return GF_EINVAL;
     }
     if (c.load_steps == 0) c.load_steps = par->elastic ? 1 : 10;
+    if (gf__fem_solver_resolve(c.solver, &c.ds_update, GF_FEM_DS_IMPLICIT, why) != GF_OK)
+        return GF_EINVAL;
+    if (c.ds_update == GF_FEM_DS_FROZEN && par->flow_rule == GF_FEM_FLOW_DOUBLE_SHEARING)
+        c.solver = GF_FEM_SOLVER_MODIFIED; /* no consistent tangent of the frozen sub-steps */
     if (c.max_iter == 0)
         c.max_iter = c.solver == GF_FEM_SOLVER_NEWTON ? 50 : 2000;
     if (c.max_passes == 0) c.max_passes = 20;
@@ -4304,8 +4314,6 @@ GF__PRIVATE gf_status gf__fem_static_config_resolve(const gf_fem_static_config *
     if (c.rtol == GF_R(0.0)) c.rtol = GF_R(1e-10);
     if (c.yield_tol == GF_R(0.0)) c.yield_tol = GF_R(1e-9);
 #endif
-    if (gf__fem_solver_resolve(c.solver, &c.ds_update, GF_FEM_DS_IMPLICIT, why) != GF_OK)
-        return GF_EINVAL;
     if (c.load_steps < 1 || c.max_iter < 1 || c.max_passes < 1 || c.substeps < 1 ||
         !GF_ISFINITE(c.rtol) || !(c.rtol > GF_R(0.0)) || !GF_ISFINITE(c.yield_tol) ||
         !(c.yield_tol > GF_R(0.0))) {
@@ -5674,6 +5682,7 @@ GF__PRIVATE gf_status gf__fem_dis_config_resolve(const gf_fem_discharge_config *
                                                  const gf_fem_static *s,
                                                  gf_fem_discharge_config *out, char *why) {
     gf_fem_discharge_config c;
+    int asked;
     if (in)
         c = *in;
     else
@@ -5685,13 +5694,16 @@ GF__PRIVATE gf_status gf__fem_dis_config_resolve(const gf_fem_discharge_config *
     }
     if (c.dt == GF_R(0.0)) c.dt = GF_R(1e-3);
     if (c.dt_min == GF_R(0.0)) c.dt_min = c.dt / GF_R(1024.0);
+    asked = c.ds_update != GF_FEM_DS_DEFAULT;
     if (gf__fem_solver_resolve(c.solver, &c.ds_update, GF_FEM_DS_FROZEN, why) != GF_OK)
         return GF_EINVAL;
-    /* no consistent tangent of the frozen update; the axisymmetric discharge returns every
-       point implicitly whichever ds_update, and FROZEN (its default) keeps the modified solver
-       there too (Newton cuts back where the double-shearing step fails to converge:
-       docs/axisymmetric.md sec. 8) */
-    if (c.ds_update == GF_FEM_DS_FROZEN && s->par.flow_rule == GF_FEM_FLOW_DOUBLE_SHEARING)
+    /* the default update (DEFAULT = FROZEN) keeps the modified solver (docs/discharge.md sec.
+       14: a check of the default scene holds only at the modified solver's tolerance); FROZEN
+       asked for runs the solver asked for. The axisymmetric discharge returns every point
+       implicitly whichever ds_update and keeps the modified solver under FROZEN (Newton cuts
+       back where the double-shearing step fails to converge: docs/axisymmetric.md sec. 8) */
+    if (c.ds_update == GF_FEM_DS_FROZEN && s->par.flow_rule == GF_FEM_FLOW_DOUBLE_SHEARING &&
+        (s->sigma_hoop || !asked))
         c.solver = GF_FEM_SOLVER_MODIFIED;
     if (c.max_iter == 0) c.max_iter = c.solver == GF_FEM_SOLVER_NEWTON ? 50 : 300;
 #ifdef GRANFLOW_REAL_FLOAT /* precision-aware (see the defaults table in the manual) */
@@ -6450,7 +6462,8 @@ GF__PRIVATE int gf__fem_dis_element_axi(gf_fem_discharge *d, int e, gf_real h, i
    double-shearing rule with ds_update IMPLICIT) return it with gf_mc_return_tangent /
    gf_ds_return and keep ds/dtrial in hmat_ and ds/dspin in dsdw_ (Newton's Jacobian); FROZEN:
    s^n + h (H d - sw - cv) with the step-start H or D, then the drift return where it leaves
-   the cone. Returns 1 when the point was returned. */
+   the cone (with Newton its derivative in dsds0_: gf_mc_return_derivative, I where the point
+   is not returned). Returns 1 when the point was returned. */
 GF__PRIVATE int gf__fem_dis_point(gf_fem_discharge *d, int gi, gf_real h, const gf_real dmat[9],
                                   const gf_real dd[3], gf_real wxy, const gf_real cv[3],
                                   gf_real sn[3]) {
@@ -6495,6 +6508,15 @@ GF__PRIVATE int gf__fem_dis_point(gf_fem_discharge *d, int gi, gf_real h, const 
     tol = d->cfg.yield_tol * GF_R(2.0) * pm;
     ret = pm <= GF_R(0.0) ? (sn[0] != GF_R(0.0) || sn[1] != GF_R(0.0) || sn[2] != GF_R(0.0))
                           : (d->plastic[gi] ? GF_FABS(f) > tol : f > tol);
+    if (d->cfg.solver == GF_FEM_SOLVER_NEWTON) { /* ds/dtrial for the Jacobian: the drift's */
+        gf_real *pj = d->dsds0_ + 9 * gi, s1[3];
+        ww[0] = ww[1] = ww[2] = GF_R(0.0);
+        for (c = 0; c < 9; c++) pj[c] = c % 4 == 0 ? GF_R(1.0) : GF_R(0.0);
+        if (ret && gf_mc_return_derivative(sn, p->phi, s1, pj) == GF_OK) {
+            for (c = 0; c < 3; c++) sn[c] = s1[c];
+            return ret;
+        }
+    }
     if (ret && gf_mc_return(sn, p->phi) != GF_OK)
         for (c = 0; c < 3; c++) sn[c] = GF_R(1e30);
     return ret;
@@ -6762,6 +6784,8 @@ GF__PRIVATE GF__INLINE void gf__fem_dis_jacobian_g(const gf_fem_discharge *d, in
     gf_real ve[8], bx[4] = {0, 0, 0, 0}, by[4] = {0, 0, 0, 0}, area = GF_R(0.0);
     gf_real mu = d->dpar.viscosity, rho = d->par.rho;
     int a, b, gp, r, c, k, conv = moving && d->cfg.convective >= 0, bbar = d->cfg.bbar >= 0;
+    int frozen = nc == 3 && !d->par.elastic && d->par.flow_rule == GF_FEM_FLOW_DOUBLE_SHEARING &&
+                 d->cfg.ds_update == GF_FEM_DS_FROZEN; /* elastic: hmat_ = I, as implicit */
     for (a = 0; a < 4; a++) {
         ve[2 * a] = d->v[2 * en[a]];
         ve[2 * a + 1] = d->v[2 * en[a] + 1];
@@ -6782,7 +6806,11 @@ GF__PRIVATE GF__INLINE void gf__fem_dis_jacobian_g(const gf_fem_discharge *d, in
     for (gp = 0; gp < 9; gp++) {
         const gf_real *g = d->geo_ + 117 * e + 13 * gp, *nn = g, *dx = g + 4, *dy = g + 8;
         int gi = 9 * e + gp;
-        const gf_real *s0 = d->sigma_s + 3 * gi, *tt = d->hmat_ + nc * nc * gi;
+        /* FROZEN: sn = drift(s^n + h (H d - sw - cv)), H (or D) of the step start in hmat_,
+           the drift's derivative in dsds0_ (no ds/ds0 term) */
+        const gf_real *s0 = d->sigma_s + 3 * gi;
+        const gf_real *dmg = frozen && d->plastic[gi] ? d->hmat_ + 9 * gi : dm;
+        const gf_real *tt = frozen ? d->dsds0_ + 9 * gi : d->hmat_ + nc * nc * gi;
         const gf_real *ww = d->dsdw_ + nc * gi, *t0 = d->dsds0_ + 9 * gi;
         gf_real bb[32], wr[8], gs[8] = {0, 0, 0, 0, 0, 0, 0, 0}, tr[32], ds[32], swp[4];
         gf_real gv[4] = {0, 0, 0, 0}, hb[4] = {0, 0, 0, 0}, vx = 0, vy = 0;
@@ -6813,9 +6841,9 @@ GF__PRIVATE GF__INLINE void gf__fem_dis_jacobian_g(const gf_fem_discharge *d, in
         swp[3] = GF_R(0.0); /* the hoop axis does not spin */
         for (c = 0; c < nc; c++) /* dtrial/da (nc x 8) */
             for (k = 0; k < 8; k++) {
-                gf_real v = dm[nc * c] * bb[k] + dm[nc * c + 1] * bb[8 + k] +
-                            dm[nc * c + 2] * bb[16 + k];
-                if (nc == 4) v += dm[nc * c + 3] * bb[24 + k];
+                gf_real v = dmg[nc * c] * bb[k] + dmg[nc * c + 1] * bb[8 + k] +
+                            dmg[nc * c + 2] * bb[16 + k];
+                if (nc == 4) v += dmg[nc * c + 3] * bb[24 + k];
                 v -= swp[c] * wr[k];
                 if (conv) v -= nn[k / 2] * gs[(k % 2) * 4 + c];
                 tr[8 * c + k] = h * v;
@@ -6828,7 +6856,7 @@ GF__PRIVATE GF__INLINE void gf__fem_dis_jacobian_g(const gf_fem_discharge *d, in
                 ds[8 * c + k] = v + ww[c] * h * wr[k] +
                                 (c == 2 ? mu : GF_R(2.0) * mu) * bb[8 * c + k];
             }
-        if (conv && nc == 3) /* the advected step-start stress s0 - h v.grad sigma^n */
+        if (conv && nc == 3 && !frozen) /* the advected step-start stress s0 - h v.grad s^n */
             for (c = 0; c < 3; c++)
                 for (k = 0; k < 8; k++) {
                     gf_real sum = GF_R(0.0);

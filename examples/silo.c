@@ -77,9 +77,10 @@ static void usage(FILE *f) {
             "                         Anderson mixing, the former default); fill and discharge\n"
             "  --ds-update U          implicit (gf_ds_return: the loading decision at the end\n"
             "                         of each step) | frozen (H or D decided at the start of\n"
-            "                         each step, the former update; the discharge then uses the\n"
-            "                         modified solver); the double-shearing rule only; default:\n"
-            "                         implicit in the fill, frozen in the discharge\n"
+            "                         each step, the former update, by --solver; a circular\n"
+            "                         discharge uses the modified solver); the double-shearing\n"
+            "                         rule only; default: implicit in the fill, in the\n"
+            "                         discharge frozen with the modified solver\n"
             "  --anderson N           Anderson acceleration depth of the modified Newton-\n"
             "                         Raphson iterations, 1..10; -1 = off (default 5)\n");
     fprintf(f,

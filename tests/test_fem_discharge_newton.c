@@ -10,7 +10,7 @@
    the issue's target of at most 5 Newton iterations per step at dt 1e-3 in developed flow.
    Scene: tests/discharge_fixtures.h's (b 1 m, 6 m bin, 30 deg hopper, outlet 0.25 m, nx 4,
    ny = nh = 12, Table 5.2), settle 0, ramp 0.2 s, to t = 0.3 s; "developed" = t in (0.25, 0.3].
-   Cost: 3.7 CPU s at -O2 (the circular runs 3.1 more). */
+   Cost: 3.7 CPU s at -O2 (the circular runs 3.1 more, the frozen update's 0.9). */
 #ifndef GFT_SHARED_IMPL /* tests/run_job.sh links the implementation built once */
 #define GRANFLOW_IMPLEMENTATION
 #endif
@@ -173,8 +173,40 @@ static void test_coaxial_newton(void) {
     coaxial_case(GF_GEOMETRY_PLANE, 1.0, "coaxial");
 }
 
-/* The double-shearing rule with the implicit update (ds_update IMPLICIT; the discharge's default
-   is FROZEN, which runs the modified solver): at most 5 Newton iterations per developed
+/* The double-shearing rule with the discharge's default update asked for (ds_update FROZEN:
+   s^n + h (H d - sw - cv) with the step-start H or D, then the drift return where the point
+   leaves the cone; DEFAULT, the same update, keeps the modified solver) by Newton, the Jacobian the drift's derivative (gf_mc_return_derivative, tests/
+   test_return_tangent.c) times h (H Bbar - dsw/dw W - N grad s^n): at most 5 iterations in
+   every developed step and 3 on average (the issue's target; measured 2.58 mean, 4 the most,
+   where the modified solver needs 20.4), the probes and outflow equal to the modified solver's
+   to 1e-5 (both converge to rtol / vtol 1e-6), and quadratic (r_k+1 <= r_k^2) in at least 80 %
+   of the pairs (measured 182 of 209: an iteration in which a point's drift decision flips, its
+   f crossing the yield tolerance, is not). */
+static void test_frozen_newton(void) {
+    static record rec;
+    run a = discharge(0, GF_FEM_SOLVER_NEWTON, GF_FEM_DS_FROZEN, &rec, 300);
+    run b = discharge(0, GF_FEM_SOLVER_MODIFIED, GF_FEM_DS_FROZEN, NULL, 300);
+    int bad, pairs;
+    double worst;
+    GFT_CHECK(a.st == GF_OK && b.st == GF_OK, "status %d / %d", (int)a.st, (int)b.st);
+    if (a.st != GF_OK || b.st != GF_OK) return;
+    agree(&a, &b, 0, 1e-5, "frozen: probes, outflow");
+    GFT_CHECK(a.max_per_step <= 5 && a.developed_iterations <= 3 * a.developed_steps,
+              "frozen Newton: %d iterations in the 50 developed steps (max %d per step)",
+              a.developed_iterations, a.max_per_step);
+    pairs = quadratic_pairs(&rec, 0, 1.0, &bad, &worst);
+    GFT_CHECK(pairs >= 50 && bad * 5 <= pairs, "frozen: %d of %d pairs not quadratic (worst "
+                                               "r_k+1/r_k^2 %.3g)", bad, pairs, worst);
+    printf("#   double shearing, frozen: Newton %d iterations in %d steps (developed: %.2f per "
+           "step, max %d, %d cut-backs), modified %d (developed %.2f per step, max %d); probes "
+           "%.3f / %.3f Pa vs %.3f / %.3f, flow %.9f vs %.9f; %d quadratic pairs (%d not)\n",
+           a.iterations, a.steps, (double)a.developed_iterations / a.developed_steps,
+           a.max_per_step, a.cutbacks, b.iterations,
+           (double)b.developed_iterations / b.developed_steps, b.max_per_step, a.probe0, a.probe1,
+           b.probe0, b.probe1, a.flow, b.flow, pairs, bad);
+}
+
+/* The double-shearing rule with the implicit update (ds_update IMPLICIT): at most 5 Newton iterations per developed
    step (measured 4.18 mean, 11 the most in a step); superlinear, not cleanly quadratic (many
    points move between the PLASTIC and NEUTRAL branches within a step), so no pair test.
    The modified solver on the same step equations agrees to 1e-4 relative at t = 0.15 s (the
@@ -267,6 +299,7 @@ static void test_bad_config(void) {
 int main(void) {
     GFT_RUN(test_coaxial_newton);
     GFT_RUN(test_double_shearing_newton);
+    GFT_RUN(test_frozen_newton);
     GFT_RUN(test_circular_newton);
     GFT_RUN(test_bad_config);
     return gft_summary("test_fem_discharge_newton");
