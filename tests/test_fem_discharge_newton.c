@@ -10,7 +10,8 @@
    the issue's target of at most 5 Newton iterations per step at dt 1e-3 in developed flow.
    Scene: tests/discharge_fixtures.h's (b 1 m, 6 m bin, 30 deg hopper, outlet 0.25 m, nx 4,
    ny = nh = 12, Table 5.2), settle 0, ramp 0.2 s, to t = 0.3 s; "developed" = t in (0.25, 0.3].
-   Cost: 3.7 CPU s at -O2 (the circular runs 3.1 more, the frozen update's 0.9). */
+   Cost: 3.7 CPU s at -O2 (the circular and frozen runs add 2.7: 1.4 -> 4.1 s, one run
+   each). */
 #ifndef GFT_SHARED_IMPL /* tests/run_job.sh links the implementation built once */
 #define GRANFLOW_IMPLEMENTATION
 #endif

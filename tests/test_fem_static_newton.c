@@ -10,7 +10,7 @@
    issue (the default fill in at most 100 iterations under either rule); and a seeded sweep of
    realistic silos (b 0.5-5 m, bin 2-30 m, flat or 10-60 deg hopper, phi 20-45 deg,
    mu_w <= 0.9 tan phi, outlet 5-40 % of b) that must fill.
-   Cost: 3.4 CPU s at -O2 (the circular default fills 1.5 CPU s more) (the sweep on nx 4 x ny 20 meshes); GF_TEST_TIER=check runs the sweep
+   Cost: 3.4 CPU s at -O2 (the circular default fills add 0.8: 1.3 -> 2.1 s, one run each) (the sweep on nx 4 x ny 20 meshes); GF_TEST_TIER=check runs the sweep
    on the default 8 x 40 mesh too (13 CPU s more). */
 #ifndef GFT_SHARED_IMPL /* tests/run_job.sh links the implementation built once */
 #define GRANFLOW_IMPLEMENTATION
