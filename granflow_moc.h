@@ -536,7 +536,8 @@ GFDEF void gf_moc_velocity_xy(const gf_moc *moc, const gf_moc_node *nd, gf_real 
    complete rows kept): a fan at a later reflection (GF_EUNSUPPORTED), and any stop that outlasts
    those runs (GF_ENOCONV / GF_EDOMAIN; none in 100 random hoppers of seeds 1, 2, 3, 19 at n 40
    and 80, docs/moc.md sec. 11). Stopping before the tracking: characteristics that cross in
-   region ABC's plain march (GF_EMESH; one of 900 held-out random hoppers, at n 40 not 80).
+   region ABC's plain march (GF_EMESH, the why naming region ABC and n; one of 900 held-out
+   random hoppers, at n 40 not 80).
    Accuracy and cost: tests/test_moc_disc.c (the traction mismatch, the order of D),
    docs/bench/REPORT.md (moc_disc_bench) and README.md.
 
@@ -4393,6 +4394,12 @@ GF__PRIVATE gf_status gf__disc_init_top(gf_moc_disc *d, const gf__disc_layout *L
     }
     tc = gf__disc_top_config(&d->par, c, d->top_x, d->top_y, d->top_p, d->top_psi, d->top_va, d->top_vb, L->regions);
     st = gf_moc_init(&d->par.base, &tc, base + L->top, L->top_bytes, &top);
+    if (st == GF_EMESH) { /* the smooth field above the discontinuity, not a second one */
+        gf__why(d->why, "region ABC, a smooth field: characteristics cross at region %d, row %d, "
+                "node %d at n %d (a finer n may follow it)", top.fail_region, top.fail_row,
+                top.fail_node, n);
+        return st;
+    }
     if (st != GF_OK) {
         gf__why(d->why, "region ABC: %s", top.why);
         return st;

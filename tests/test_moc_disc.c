@@ -546,6 +546,27 @@ static void test_double_step_retry(void) {
     gf_moc_disc_destroy(&d);
 }
 
+/* The one stop of the held-out sweeps (seed 8's hopper 99 of build/hopper_study --sweep 100
+   --seed 8 --n 40: theta_w 42.94, phi 43.35, phi_w 37.89, psi_A 5.68 deg): at n 40 the plain march
+   of region ABC (the smooth field above the discontinuity) crosses in region 0 before the first
+   discontinuity node; the status says where and that it is that march, not a second
+   discontinuity (GF_EMESH, the why naming region ABC and n); at n 80 the scene runs to the outlet
+   with the tractions continuous (granflow_moc.h LIMITS, docs/moc.md sec. 11). */
+static void test_region_abc_crossing(void) {
+    disc_case s = scene(42.935302601364434, 43.352488194068833, 37.886057246377568, 5.6763485611892017, 40);
+    gf_moc_disc d;
+    gf_status st = gf_moc_disc_create(&s.par, &s.cfg, NULL, &d);
+    GFT_CHECK(st == GF_EMESH && strstr(d.why, "region ABC, a smooth field") && strstr(d.why, "at n 40"),
+              "n 40: %s (%s)", gf_status_name(st), d.why);
+    printf("#   42.94/43.35/37.89, psi_A 5.68 deg, n 40: %s (%s)\n", gf_status_name(st), d.why);
+    gf_moc_disc_destroy(&d);
+    s.cfg.n = 80;
+    st = gf_moc_disc_create(&s.par, &s.cfg, NULL, &d);
+    GFT_CHECK(st == GF_OK && d.max_rel_traction < 1e-10, "n 80: %s (%s), traction %g", gf_status_name(st), d.why,
+              (double)d.max_rel_traction);
+    gf_moc_disc_destroy(&d);
+}
+
 int main(void) {
     GFT_RUN(test_top_curve_radial);
     GFT_RUN(test_psi_a_zero_is_the_plain_march);
@@ -561,5 +582,6 @@ int main(void) {
     GFT_RUN(test_velocity);
     GFT_RUN(test_half_step_retry);
     GFT_RUN(test_double_step_retry);
+    GFT_RUN(test_region_abc_crossing);
     return gft_summary("test_moc_disc");
 }
