@@ -334,6 +334,8 @@
             renamed: gf_moc.scene, gf_moc_disc.scene, gf_moc_trans.scene -> .par and .cfg
             added: gf_moc.est_rel_err_p (a refined run checked on twice its nodes: the Richardson
             estimate of its pressure's error on the wall and the axis)
+            changed: gf_moc_disc_create runs a switch scene whose region ABC crosses at n again
+            on 2n (d.n; gf_moc_disc_init keeps GF_EMESH, its why naming region ABC)
      0.1.0  first release.
 */
 #ifndef GRANFLOW_MOC_H
@@ -535,9 +537,10 @@ GFDEF void gf_moc_velocity_xy(const gf_moc *moc, const gf_moc_node *nd, gf_real 
    (docs/moc.md sec. 11). NOT REPRESENTED, stopping in the march with a status and the strip and row (the
    complete rows kept): a fan at a later reflection (GF_EUNSUPPORTED), and any stop that outlasts
    those runs (GF_ENOCONV / GF_EDOMAIN; none in 100 random hoppers of seeds 1, 2, 3, 19 at n 40
-   and 80, docs/moc.md sec. 11). Stopping before the tracking: characteristics that cross in
-   region ABC's plain march (GF_EMESH, the why naming region ABC and n; one of 900 held-out
-   random hoppers, at n 40 not 80).
+   and 80, docs/moc.md sec. 11). Before the tracking, region ABC's plain march can cross on its
+   smooth field at n (one of 900 held-out random hoppers, at n 40 not 80): gf_moc_disc_create
+   then runs the scene on 2n (n <= 320; d.n says which), gf_moc_disc_init returns GF_EMESH,
+   the why naming region ABC and n.
    Accuracy and cost: tests/test_moc_disc.c (the traction mismatch, the order of D),
    docs/bench/REPORT.md (moc_disc_bench) and README.md.
 
@@ -4507,12 +4510,11 @@ GFDEF gf_status gf_moc_disc_init(const gf_moc_disc_params *par, const gf_moc_con
     return st;
 }
 
-GFDEF gf_status gf_moc_disc_create(const gf_moc_disc_params *par, const gf_moc_config *cfg,
-                                   const gf_allocator *alloc, gf_moc_disc *d) {
+GF__PRIVATE gf_status gf__disc_create_once(const gf_moc_disc_params *par, const gf_moc_config *cfg,
+                                           const gf_allocator *alloc, gf_moc_disc *d) {
     size_t bytes = 0;
     void *mem;
     gf_status st;
-    if (!d) return GF_EINVAL;
     memset(d, 0, sizeof *d);
     st = gf_moc_disc_workspace_size(par, cfg, &bytes, NULL);
     if (st != GF_OK) return gf_moc_disc_init(par, cfg, NULL, 0, d);
@@ -4520,6 +4522,25 @@ GFDEF gf_status gf_moc_disc_create(const gf_moc_disc_params *par, const gf_moc_c
     if (st != GF_OK) return st;
     st = gf_moc_disc_init(par, cfg, mem, bytes, d);
     return gf__create_adopt(st, alloc, mem, 1, &d->mem_, &d->alloc_); /* destroy releases it */
+}
+
+#define GF__DISC_RETRY_N 320 /* the largest n run again on 2n (the memory grows like n^2) */
+
+/* As gf_moc_disc_init in a buffer of its own; where region ABC's plain march crosses at n
+   (GF_EMESH before the tracking: the march's error on the smooth field above the
+   discontinuity), the scene is run once more on 2n (d.n says which n it ran). */
+GFDEF gf_status gf_moc_disc_create(const gf_moc_disc_params *par, const gf_moc_config *cfg,
+                                   const gf_allocator *alloc, gf_moc_disc *d) {
+    gf_status st;
+    gf_moc_config c2;
+    if (!d) return GF_EINVAL;
+    st = gf__disc_create_once(par, cfg, alloc, d);
+    if (st != GF_EMESH || d->fail_strip >= 0 || d->n < 1 || d->n > GF__DISC_RETRY_N) return st;
+    if (cfg) c2 = *cfg; /* the caller's numerics (an explicit step_ratio stays explicit) */
+    else memset(&c2, 0, sizeof c2);
+    c2.n = 2 * d->n;
+    gf_moc_disc_destroy(d);
+    return gf__disc_create_once(par, &c2, alloc, d);
 }
 
 GFDEF void gf_moc_disc_destroy(gf_moc_disc *d) {

@@ -11,6 +11,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
+#include <stdlib.h>
 #include "moc_cases.h"
 
 static disc_case scene(double tw, double phi, double phiw, double psi_a, int n) {
@@ -549,21 +550,33 @@ static void test_double_step_retry(void) {
 /* The one stop of the held-out sweeps (seed 8's hopper 99 of build/hopper_study --sweep 100
    --seed 8 --n 40: theta_w 42.94, phi 43.35, phi_w 37.89, psi_A 5.68 deg): at n 40 the plain march
    of region ABC (the smooth field above the discontinuity) crosses in region 0 before the first
-   discontinuity node; the status says where and that it is that march, not a second
-   discontinuity (GF_EMESH, the why naming region ABC and n); at n 80 the scene runs to the outlet
-   with the tractions continuous (granflow_moc.h LIMITS, docs/moc.md sec. 11). */
+   discontinuity node. In a caller's buffer (gf_moc_disc_init) the status says where and that it
+   is that march, not a second discontinuity (GF_EMESH, the why naming region ABC and n);
+   gf_moc_disc_create runs the scene again on 2n, which reaches the outlet with the tractions
+   continuous, d.n = 80, the same bits as a run asked for at n 80 (x_D, strips, nodes). */
 static void test_region_abc_crossing(void) {
     disc_case s = scene(42.935302601364434, 43.352488194068833, 37.886057246377568, 5.6763485611892017, 40);
-    gf_moc_disc d;
-    gf_status st = gf_moc_disc_create(&s.par, &s.cfg, NULL, &d);
+    gf_moc_disc d, d80;
+    size_t bytes = 0;
+    void *buf;
+    gf_status st = gf_moc_disc_workspace_size(&s.par, &s.cfg, &bytes, NULL);
+    buf = st == GF_OK ? malloc(bytes) : NULL;
+    st = buf ? gf_moc_disc_init(&s.par, &s.cfg, buf, bytes, &d) : GF_ENOMEM;
     GFT_CHECK(st == GF_EMESH && strstr(d.why, "region ABC, a smooth field") && strstr(d.why, "at n 40"),
-              "n 40: %s (%s)", gf_status_name(st), d.why);
-    printf("#   42.94/43.35/37.89, psi_A 5.68 deg, n 40: %s (%s)\n", gf_status_name(st), d.why);
-    gf_moc_disc_destroy(&d);
-    s.cfg.n = 80;
+              "init, n 40: %s (%s)", gf_status_name(st), d.why);
+    printf("#   42.94/43.35/37.89, psi_A 5.68 deg, n 40 in a caller's buffer: %s (%s)\n", gf_status_name(st), d.why);
+    free(buf);
     st = gf_moc_disc_create(&s.par, &s.cfg, NULL, &d);
-    GFT_CHECK(st == GF_OK && d.max_rel_traction < 1e-10, "n 80: %s (%s), traction %g", gf_status_name(st), d.why,
-              (double)d.max_rel_traction);
+    GFT_CHECK(st == GF_OK && d.n == 80 && d.max_rel_traction < 1e-10, "create, n 40: %s (%s), n %d, traction %g",
+              gf_status_name(st), d.why, d.n, (double)d.max_rel_traction);
+    s.cfg.n = 80;
+    if (gf_moc_disc_create(&s.par, &s.cfg, NULL, &d80) == GF_OK && st == GF_OK && d.n_corners > 1 && d80.n_corners > 1)
+        GFT_CHECK(d.corner[1].x == d80.corner[1].x && d.n_strips == d80.n_strips && d.n_disc == d80.n_disc,
+                  "the 2n run = a run at n 80: x_D %.17g / %.17g, strips %d / %d", (double)d.corner[1].x,
+                  (double)d80.corner[1].x, d.n_strips, d80.n_strips);
+    else
+        GFT_CHECK(0, "n 80: %s", d80.why);
+    gf_moc_disc_destroy(&d80);
     gf_moc_disc_destroy(&d);
 }
 
