@@ -320,6 +320,8 @@
 /* a private worker that is specialised at each call (a constant argument selects a branch) */
 #if defined(__GNUC__) || defined(__clang__)
 #define GF__INLINE inline __attribute__((always_inline))
+#elif defined(_MSC_VER) && !defined(__cplusplus)
+#define GF__INLINE __inline /* MSVC's C before C11 */
 #else
 #define GF__INLINE inline
 #endif
