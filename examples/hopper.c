@@ -56,6 +56,10 @@ static void usage(FILE *f) {
             "                       with --out: discontinuity.csv (x_m,y_m,eta_rad,p_plus_Pa,\n"
             "                       psi_plus_rad,p_minus_Pa,psi_minus_rad), wall.csv, axis.csv,\n"
             "                       mesh.svg, stress.svg, velocity.svg (Figs 4.25-4.27)\n"
+            "  --step-ratio R       step along a tracked discontinuity (--switch, transition),\n"
+            "                       R times the mean node spacing, 0 < R <= 100; 0 = default: 1,\n"
+            "                       and a run that stops is run again at 0.5, 2, 0.25 (an explicit\n"
+            "                       R is not)\n"
             "  --scene radial|transition  transition = the bin-hopper transition plane x = r-top:\n"
             "                       Janssen active state above (bin half-width r-top tan theta_w,\n"
             "                       fill --h-bin M above the plane, default 10, K = (1-sin phi)/\n"
@@ -97,6 +101,7 @@ typedef struct options {
     int shear, trans_regions; /* --shear, --regions (transition scene) */
     int geometry;             /* --geometry: 0 plane, 1 axisymmetric */
     double h_bin;             /* --h-bin */
+    double step_ratio;        /* --step-ratio (0: the tracker's default, with its reruns) */
 } options;
 
 static int parse(int argc, char **argv, options *o) {
@@ -128,6 +133,7 @@ static int parse(int argc, char **argv, options *o) {
         if (!r) r = gfio_arg_choice(argc, argv, &i, "--shear", shears, &o->shear);
         if (!r) r = gfio_arg_double(argc, argv, &i, "--h-bin", 0.0, 1, 1e6, 0, &o->h_bin);
         if (!r) r = gfio_arg_int(argc, argv, &i, "--regions", 1, 10000, &o->trans_regions);
+        if (!r) r = gfio_arg_double(argc, argv, &i, "--step-ratio", 0.0, 0, 100.0, 0, &o->step_ratio);
         if (r < 0) return -1;
         if (r == 0) {
             fprintf(stderr, "error: unknown flag '%s' (see --help)\n", argv[i]);
@@ -582,6 +588,7 @@ static int run_switch(const options *o) {
     int i, rc = 0;
     scene_physics(&ds.base, &dc, o);
     ds.psi_a = (gf_real)rad(o->switch_deg);
+    dc.step_ratio = (gf_real)o->step_ratio;
     dc.outputs = GF_MOC_OUT_MESH | (o->out ? GF_MOC_OUT_VELOCITY : 0u);
     t0 = gfio_seconds();
     st = gf_moc_disc_create(&ds, &dc, NULL, &d);
@@ -832,6 +839,7 @@ static int run_transition(const options *o) {
     ts.h_bin = (gf_real)o->h_bin;
     ts.shear = (gf_moc_trans_shear)o->shear;
     tc.regions = o->trans_regions;
+    tc.step_ratio = (gf_real)o->step_ratio;
     if (o->out || o->velocity) tc.outputs = GF_MOC_OUT_VELOCITY;
     t0 = gfio_seconds();
     st = gf_moc_trans_create(&ts, &tc, NULL, &t);

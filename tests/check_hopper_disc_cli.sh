@@ -86,18 +86,21 @@ else
   echo "not ok - --switch 0.001 --n 160: rc $rc, '$tr'"; head -c 300 $B/tiny.err
 fi
 # No data line on failure: a scene refused before the march (the corner discontinuity would leave
-# up into the bin) and one that stops in it, if it does (seed 19's hopper 12, GF_ENOCONV at n 40
-# when this was written): exit != 0, the reason on stderr, nothing on stdout; a run that
-# finishes prints the header and one line.
+# up into the bin) and one that stops in it (test_moc_disc.c's half-step scene with the step
+# ratio 1 given explicitly, so not rerun: GF_ENOCONV at a discontinuity node of strip 2): exit
+# != 0, the reason on stderr, nothing on stdout. Both must fail here (a run of either that
+# finishes fails the check).
 for a in "--scene transition --theta-w 39.829 --phi-w 28.180 --phi 31.329 --n 40" \
-         "--switch 1.995044253843121 --theta-w 12.267978568800739 --phi 43.705741856086725 --phi-w 22.312360155332943 --n 40"; do
+         "--switch 2.6351148698607605 --theta-w 44.441416452744555 --phi 43.367845412957735 --phi-w 34.193883181452968 --n 40 --step-ratio 1"; do
   # shellcheck disable=SC2086
   $EXE $a > $B/fail.out 2> $B/fail.err; rc=$?
   if [ $rc -ne 0 ] && [ ! -s $B/fail.out ] && grep -q '^error: ' $B/fail.err; then
     echo "ok - $a: exit $rc, no data line ($(head -c 90 $B/fail.err))"
-  elif [ $rc -eq 0 ] && [ "$(wc -l < $B/fail.out)" -eq 2 ]; then
-    echo "ok - $a: runs (one data line)"
   else
-    echo "not ok - $a: exit $rc with $(wc -l < $B/fail.out) stdout lines"
+    echo "not ok - $a: exit $rc with $(wc -l < $B/fail.out) stdout lines (a refusal or a stop was expected)"
   fi
 done
+# The same scene with the default step: the stop is rerun at half the step and the run prints
+# the header and one data line.
+$EXE --switch 2.6351148698607605 --theta-w 44.441416452744555 --phi 43.367845412957735 --phi-w 34.193883181452968 --n 40 > $B/rerun.out 2> $B/rerun.err; rc=$?
+[ $rc -eq 0 ] && [ "$(wc -l < $B/rerun.out)" -eq 2 ] && echo "ok - the half-step scene with the default step: rerun, one data line" || echo "not ok - the half-step scene with the default step: exit $rc"
