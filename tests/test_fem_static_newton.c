@@ -166,7 +166,7 @@ static double urand(double a, double b) {
    to 3e-5, 1.4e-6, 3e-10 after 2000 iterations; more load steps, dilatancy 2-10 deg or the
    material spin in the increment do not help; docs/discharge.md): those are reported as a
    visible skip, any other failure fails the test. On the nx 4 x ny 20 mesh only k 50 stalls. */
-static void sweep(int nx, int ny, const int *known, int nknown) {
+static void sweep(int nx, int ny, gf_geometry geo, const int *known, int nknown) {
     int rule, k, fails[2] = {0, 0}, its[2] = {0, 0}, maxit[2] = {0, 0}, skipped = 0;
     char list[256] = "";
     sweep_seed = 20261221ULL;
@@ -182,6 +182,7 @@ static void sweep(int nx, int ny, const int *known, int nknown) {
         g.hopper_angle = hs < 0.25 ? GF_R(0.0) : (gf_real)(urand(10.0, 60.0) * GF_PI / 180.0);
         p0.phi = (gf_real)(urand(20.0, 45.0) * GF_PI / 180.0);
         p0.mu_w = (gf_real)(urand(0.0, 0.9) * tan((double)p0.phi));
+        p0.geometry = geo;
         g.outlet_half_width = (gf_real)(urand(0.05, 0.4) * (double)g.half_width);
         mc.nx = nx;
         mc.ny = ny;
@@ -215,20 +216,21 @@ static void sweep(int nx, int ny, const int *known, int nknown) {
             release(&m, &s);
         }
     }
-    printf("#   %d x %d meshes: double shearing %d of 60 filled (max %d, mean %.1f iterations), "
+    printf("#   %s, %d x %d meshes: double shearing %d of 60 filled (max %d, mean %.1f iterations), "
            "coaxial %d of 60 (max %d, mean %.1f)\n",
-           nx, ny, 60 - fails[0] - skipped, maxit[0], (double)its[0] / (60 - fails[0] - skipped),
+           geo == GF_GEOMETRY_AXISYMMETRIC ? "circular" : "plane", nx, ny, 60 - fails[0] - skipped, maxit[0], (double)its[0] / (60 - fails[0] - skipped),
            60 - fails[1], maxit[1], (double)its[1] / (60 - fails[1]));
     if (skipped)
-        printf("skipped: double-shearing static state not reached for silo(s)%s of the %d x %d "
-               "sweep (no converged equilibrium; see docs/discharge.md)\n",
-               list, nx, ny);
+        printf("skipped: double-shearing static state not reached for silo(s)%s of the %s %d x %d "
+               "sweep (no converged equilibrium; see docs/%s)\n",
+               list, geo == GF_GEOMETRY_AXISYMMETRIC ? "circular" : "plane", nx, ny,
+               geo == GF_GEOMETRY_AXISYMMETRIC ? "axisymmetric.md" : "discharge.md");
 }
 
 static void test_sweep_coarse(void) {
     static const int known[] = {50};
     if (GFT_IS_FLOAT) GFT_SKIP("float: the fill's rtol 1e-3 (the rounding floor) is another test");
-    sweep(4, 20, known, 1);
+    sweep(4, 20, GF_GEOMETRY_PLANE, known, 1);
 }
 
 static void test_sweep_default_mesh(void) {
@@ -236,7 +238,23 @@ static void test_sweep_default_mesh(void) {
     const char *tier = getenv("GF_TEST_TIER");
     if (!tier || strcmp(tier, "check") != 0) GFT_SKIP("the default 8 x 40 mesh runs in make check");
     if (GFT_IS_FLOAT) GFT_SKIP("float: the fill's rtol 1e-3 (the rounding floor) is another test");
-    sweep(8, 40, known, 3);
+    sweep(8, 40, GF_GEOMETRY_PLANE, known, 3);
+}
+
+/* The same 60 silos as circular silos (radius b, conical hopper; make check): the coaxial rule
+   fills every one with Newton (asserted). Under the double-shearing rule (its axisymmetric
+   update: docs/axisymmetric.md) silo 34 (hopper 27.6 deg, b 1.64 m, phi 34.9 deg, mu_w 0.614 =
+   0.88 tan phi) does not: residual 0.029 of the load after the first load step's 50 Newton
+   iterations, the modified solver 0.011 after 2000 (the plane silo fills; so does the circular
+   one at mu_w 0.5 or under the coaxial rule); it is reported as a visible skip, any other
+   failure fails the test. Measured on the 8 x 40 mesh (a driver of this sweep, Newton / modified):
+   5 of 60 each (Newton k 1, 20, 25, 34, 50; modified k 1, 25, 32, 34, 53). */
+static void test_sweep_circular(void) {
+    static const int known[] = {34};
+    const char *tier = getenv("GF_TEST_TIER");
+    if (!tier || strcmp(tier, "check") != 0) GFT_SKIP("the circular sweep runs in make check");
+    if (GFT_IS_FLOAT) GFT_SKIP("float: the fill's rtol 1e-3 (the rounding floor) is another test");
+    sweep(4, 20, GF_GEOMETRY_AXISYMMETRIC, known, 1);
 }
 
 /* Bad solver choices are refused with a reason. */
@@ -266,6 +284,7 @@ int main(void) {
     GFT_RUN(test_example_silo_fills);
     GFT_RUN(test_sweep_coarse);
     GFT_RUN(test_sweep_default_mesh);
+    GFT_RUN(test_sweep_circular);
     GFT_RUN(test_bad_config);
     return gft_summary("test_fem_static_newton");
 }
