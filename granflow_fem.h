@@ -4873,10 +4873,19 @@ GF__PRIVATE gf_real gf__fem_wall_mu(const gf_fem_static *s, int w) {
 /* 1 when all 9 tangents (nc x nc) of an element equal D (its points elastic): K_e is then the
    cached elastic one, bit for bit (gf__fem_geo_stiffness of D). */
 GF__PRIVATE int gf__fem_is_elastic(const gf_real *ctan, const gf_real *dmat, int nc) {
-    int k;
-    for (k = 0; k < 9 * nc * nc; k++)
-        if (ctan[k] != dmat[k % (nc * nc)]) return 0;
+    int gp, k, n2 = nc * nc;
+    for (gp = 0; gp < 9; gp++, ctan += n2)
+        for (k = 0; k < n2; k++)
+            if (ctan[k] != dmat[k]) return 0;
     return 1;
+}
+
+/* ||v||_2 (the Newton line searches of the static fill and the discharge). */
+GF__PRIVATE gf_real gf__fem_norm2(const gf_real *v, int n) {
+    gf_real sum = GF_R(0.0);
+    int i;
+    for (i = 0; i < n; i++) sum += v[i] * v[i];
+    return GF_SQRT(sum);
 }
 
 /* The element matrix of gf__fem_static_matrix before the wall frames: K_D (ctan NULL), the
@@ -5380,8 +5389,6 @@ GF__PRIVATE void gf__fem_static_finish(gf_fem_static *s) {
 /* Stresses, forces and the residual at the unknowns x; ||residual||_2 in *r2. */
 GF__PRIVATE gf_status gf__fem_static_eval(gf_fem_static *s, const gf_real dmat[9], gf_real lambda,
                                          const gf_real *x, gf_real *res, gf_real *r2) {
-    gf_real sum = GF_R(0.0);
-    int k;
     gf_status st;
     gf__fem_u_from_x(s, x);
     st = gf__fem_static_internal(s, dmat);
@@ -5390,8 +5397,7 @@ GF__PRIVATE gf_status gf__fem_static_eval(gf_fem_static *s, const gf_real dmat[9
         return st;
     }
     *res = gf__fem_static_residual(s, lambda);
-    for (k = 0; k < s->ndof; k++) sum += s->rhs_[k] * s->rhs_[k];
-    *r2 = GF_SQRT(sum);
+    *r2 = gf__fem_norm2(s->rhs_, s->ndof);
     if (!GF_ISFINITE(*res) || !GF_ISFINITE(*r2)) return GF_ENONFINITE;
     return GF_OK;
 }
@@ -7111,13 +7117,6 @@ GF__PRIVATE gf_status gf__fem_dis_solve_step(gf_fem_discharge *d) {
     return st;
 }
 
-GF__PRIVATE gf_real gf__fem_dis_norm2(const gf_real *v, int n) {
-    gf_real sum = GF_R(0.0);
-    int i;
-    for (i = 0; i < n; i++) sum += v[i] * v[i];
-    return GF_SQRT(sum);
-}
-
 /* One contact pass of modified Newton-Raphson (5.63): A kept, Anderson mixing. *res_out = the
    last ||Psi||_inf. */
 GF__PRIVATE gf_status gf__fem_dis_pass_modified(gf_fem_discharge *d, gf_real h, int open_now,
@@ -7211,7 +7210,7 @@ GF__PRIVATE gf_status gf__fem_dis_pass_newton(gf_fem_discharge *d, gf_real h, in
         gf__why(d->why, "non-finite residual at t = %g (dt %g)", (double)(d->t + h), (double)h);
         return GF_ENONFINITE;
     }
-    r2 = gf__fem_dis_norm2(d->psi_, n);
+    r2 = gf__fem_norm2(d->psi_, n);
     gf__fem_dis_monitor(d, pass, it, res);
     if (res <= ftol) return GF_OK;
     for (;;) {
@@ -7233,7 +7232,7 @@ GF__PRIVATE gf_status gf__fem_dis_pass_newton(gf_fem_discharge *d, gf_real h, in
             for (i = 0; i < n; i++) d->a_[i] = a0[i] + alpha * d->da_[i];
             gf__fem_dis_scatter(d, d->a_);
             res = gf__fem_dis_residual(d, h, open_now, ramp, moving, dmat);
-            r2n = gf__fem_dis_norm2(d->psi_, n);
+            r2n = gf__fem_norm2(d->psi_, n);
             if (GF_ISFINITE(res) && r2n <= (GF_R(1.0) - GF_R(1e-4) * alpha) * r2) break;
         }
         it++;
@@ -7245,8 +7244,8 @@ GF__PRIVATE gf_status gf__fem_dis_pass_newton(gf_fem_discharge *d, gf_real h, in
                     (double)h, it);
             return GF_ENOCONV;
         }
-        dn = used * gf__fem_dis_norm2(d->da_, n); /* the step taken */
-        an = gf__fem_dis_norm2(d->a_, n);
+        dn = used * gf__fem_norm2(d->da_, n); /* the step taken */
+        an = gf__fem_norm2(d->a_, n);
         r2 = r2n;
         if (res <= ftol && dn <= d->cfg.vtol * an + d->cfg.vabs * GF_SQRT((gf_real)n)) return GF_OK;
     }
