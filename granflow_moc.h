@@ -96,6 +96,7 @@
      config field
      n                intervals on the initial curve (1 .. 1000000)           80
      start            GF_MOC_START_TOP (march down) / GF_MOC_START_OUTLET      TOP
+                      (moc.cfg.start: the one that ran; see LIMITS)
      solver           GF_MOC_NEWTON / GF_MOC_FIXED_POINT (thesis 4.26-4.33)    NEWTON
      velocity_scheme  GF_MOC_VEL_SECOND (docs/design.md sec. 5) / GF_MOC_VEL_THESIS    SECOND
      outputs          OR of gf_moc_output bits (unsigned)                      WALL | AXIS
@@ -104,6 +105,7 @@
      tol              node-solver tolerance: estimated remaining error in      1e-15 (float 2.5e-7)
                       |dp|/p and |dpsi| (rad)
      richardson       != 0: also run 2N, extrapolate wall/axis profiles        0
+                      (a march that needs refining, LIMITS: GF_EUNSUPPORTED)
      panels           Simpson panels per node gap for (4.55), (4.72)           8
      max_nodes        bound on the work (and, with MESH, the memory): the      1e8 (a 4.8 GB
                       nodes regions N(N+1)/2 (+ regions 2N(2N+1)/2 with        mesh)
@@ -174,7 +176,12 @@
    (Richardson, at the same points; measured against the radial field: docs/moc.md sec. 12). A
    refined run can be several per cent off: read it. Where even that crosses, or where the crossing moves too little per doubling to
    leave the domain within those bounds (it stops early then, saying how many regions a doubling
-   gained), GF_EMESH / GF_EDOMAIN say that the march loses the smooth field. A
+   gained), the same field is marched up from the outlet (where the top start's errors grow
+   downward the outlet start's often decay): on K = 1, 2, 4 ... times the nodes within the same
+   bounds, returned (moc.cfg.start = GF_MOC_START_OUTLET, moc.refine K >= 2) once two successive
+   marches finish and moc.est_rel_err_p, the finer one's Richardson estimate, is <= 1e-2
+   (docs/moc.md sec. 13). Else GF_EMESH / GF_EDOMAIN say that the march loses the smooth field,
+   the why naming both starts. A
    crossing on a caller's curve is its data's (a discontinuity: GF_EMESH saying so). Coarse meshes
    with many thin regions (theta_w <= 10 deg, N <= 5) can put a node outside the hopper:
    GF_EDOMAIN names it. Float build: p keeps second order down to float
@@ -336,6 +343,9 @@
             estimate of its pressure's error on the wall and the axis)
             changed: gf_moc_disc_create runs a switch scene whose region ABC crosses at n again
             on 2n (d.n; gf_moc_disc_init keeps GF_EMESH, its why naming region ABC)
+            changed: a top start that loses the radial field's smooth data at every K is marched
+            up from the outlet (moc.cfg.start says which ran); richardson on a march that needs
+            refining is GF_EUNSUPPORTED (it read a 2N run that had crossed)
      0.1.0  first release.
 */
 #ifndef GRANFLOW_MOC_H
@@ -420,7 +430,9 @@ typedef struct gf_moc {
     gf_real r_bottom;   /* axis point of the bottom beta-line (0 when not known) */
     size_t nodes;       /* nodes computed (initial curve included) in the N run */
     int refine;         /* 1, or K: the N run's characteristics crossed on the radial field's
-                           smooth data, the march ran on K times the nodes (outputs: every K-th) */
+                           smooth data, the march ran on K times the nodes (outputs: every K-th);
+                           cfg.start OUTLET where a TOP start asked for was marched from the
+                           outlet instead (LIMITS) */
     gf_real est_rel_err_p; /* refine > 1: the Richardson estimate of the relative error of p on the
                               wall and the axis, max |p_K - p_K/2| / (3 p_K) at the K/2 run's
                               wall and axis nodes (the first K/2 that finished, checked on K); -1
@@ -2656,7 +2668,7 @@ GF__PRIVATE gf_status gf__moc_refine_run(gf_moc *moc, const gf__moc_layout *L, u
    status. */
 GF__PRIVATE gf_status gf__moc_init_refine(gf_moc *moc, const gf__moc_layout *L, unsigned char *base,
                                           const gf__moc_k *k, const gf_rsf *prsf, gf_real r0, gf__moc_run *run,
-                                          gf_status st) {
+                                          gf_status st, double *spent) {
     const gf_moc_config *c = &moc->cfg;
     int K, n = c->n, fr = moc->fail_region, fj = moc->fail_row, fk = moc->fail_node, last = 1, kmax = 1, stop = 0;
     int stuck = 0, dbl = 0, first = moc->fail_region, i;
@@ -2710,6 +2722,7 @@ GF__PRIVATE gf_status gf__moc_init_refine(gf_moc *moc, const gf__moc_layout *L, 
     moc->fail_region = fr;
     moc->fail_row = fj;
     moc->fail_node = fk;
+    *spent = work;
     if ((st == GF_EMESH || st == GF_EDOMAIN) && stop == 1)
         gf__why(moc->why, "%s at region %d with 1 to %d x the nodes, refining does not move it: the march loses the smooth "
                 "radial field", st == GF_EMESH ? "characteristics cross" : "a node leaves the hopper", fr, last);
@@ -2724,6 +2737,81 @@ GF__PRIVATE gf_status gf__moc_init_refine(gf_moc *moc, const gf__moc_layout *L, 
     else if (st == GF_EMESH || st == GF_EDOMAIN)
         gf__why(moc->why, "%s at region %d on the smooth radial field; twice the nodes exceed the work bound",
                 st == GF_EMESH ? "characteristics cross" : "a node leaves the hopper", fr);
+    return st;
+}
+
+#define GF__MOC_OUTLET_EST 1e-2 /* the outlet fallback's accepted error estimate (relative p) */
+
+/* Phase 4c (only where the top start lost the smooth field, phase 4b's stop on the radial
+   field's own data, and the regions end on a beta-line): the same field marched up from the
+   radial field's bottom beta-line, on K = 1, 2, 4 ... times the nodes (the bounds of phase 4b,
+   its marches counted in work), until two successive marches finish and the Richardson
+   estimate of the finer one's error, max |p_2K - p_K| / (3 p_2K) along the wall and the axis,
+   is at most GF__MOC_OUTLET_EST; that run is returned (moc.cfg.start = GF_MOC_START_OUTLET,
+   moc.refine, moc.est_rel_err_p). The top-start problem amplifies the march's error downward
+   where the outlet start's decays (narrow hoppers, phi_w near phi; docs/moc.md sec. 13). Else
+   the top start's stop is returned, its why naming both. st: the top start's status. */
+GF__PRIVATE gf_status gf__moc_init_outlet(gf_moc *moc, const gf__moc_layout *L, unsigned char *base,
+                                          const gf__moc_k *k, const gf_rsf *prsf, gf__moc_run *run, double work,
+                                          gf_status st) {
+    gf_moc_config *c = &moc->cfg;
+    gf_real *wprev = (gf_real *)(base + L->wprev), est = GF_R(-1.0);
+    int K, i, have = 0, nw = 0, na = 0, last = 0, fr = moc->fail_region, top_k = moc->refine;
+    int fj = moc->fail_row, fk = moc->fail_node, ofr = -1;
+    gf_status so = st;
+    const char *tk = st == GF_EMESH ? "cross" : "a node leaves";
+    c->start = GF_MOC_START_OUTLET;
+    for (K = 1; K <= L->refine_max; K *= 2) {
+        double nd = gf__moc_refine_nodes(moc, K);
+        gf__moc_run fine;
+        if ((K > 1 && !(nd <= GF__MOC_REFINE_NODES)) || !(work + nd <= (double)c->max_nodes)) break;
+        work += nd;
+        last = K;
+        so = K == 1 ? gf__moc_init_march(moc, L, base, k, prsf, moc->r_bottom, run)
+                    : gf__moc_refine_run(moc, L, base, k, prsf, moc->r_bottom, run, K, &fine);
+        if (so == GF_EMESH || so == GF_EDOMAIN) {
+            ofr = K == 1 ? moc->fail_region : fine.fail_region;
+            have = 0;
+            continue;
+        }
+        if (so != GF_OK) break;
+        if (have) {
+            est = gf__moc_max(gf__moc_profile_change(wprev, nw, run->wall, run->n_wall),
+                              gf__moc_profile_change(wprev + 2 * nw, na, run->axis, run->n_axis)) / GF_R(3.0);
+            if (est <= GF_R(GF__MOC_OUTLET_EST)) {
+                moc->est_rel_err_p = est;
+                return GF_OK;
+            }
+        }
+        nw = run->n_wall;
+        na = run->n_axis;
+        for (i = 0; i < nw; i++) {
+            wprev[2 * i] = run->wall[i].x;
+            wprev[2 * i + 1] = run->wall[i].p;
+        }
+        for (i = 0; i < na; i++) {
+            wprev[2 * nw + 2 * i] = run->axis[i].x;
+            wprev[2 * nw + 2 * i + 1] = run->axis[i].p;
+        }
+        have = 1;
+    }
+    c->start = GF_MOC_START_TOP; /* the top start's stop, as phase 4b left it */
+    moc->refine = top_k;
+    moc->fail_region = fr;
+    moc->fail_row = fj;
+    moc->fail_node = fk;
+    if (so == GF_OK && est >= GF_R(0.0))
+        gf__why(moc->why, "top: %s at region %d of %d (%d x nodes); outlet: est. error %.2g at %d x; the march loses "
+                "the smooth radial field", tk, fr, moc->regions, top_k, (double)est, last);
+    else if (so == GF_EMESH || so == GF_EDOMAIN)
+        gf__why(moc->why, "top: %s at region %d of %d (%d x nodes); outlet: at region %d (%d x); the march loses the "
+                "smooth radial field", tk, fr, moc->regions, top_k, ofr, last);
+    else if (so == GF_OK)
+        gf__why(moc->why, "top: %s at region %d of %d (%d x nodes); outlet: not estimated; the march loses the smooth "
+                "radial field", tk, fr, moc->regions, top_k);
+    else
+        gf__why(moc->why, "top: %s at region %d of %d (%d x nodes); outlet: %s; the march loses the smooth radial field",
+                tk, fr, moc->regions, top_k, gf_status_string(so));
     return st;
 }
 
@@ -2785,8 +2873,20 @@ GFDEF gf_status gf_moc_init(const gf_moc_params *par, const gf_moc_config *cfg, 
     if (st == GF_OK && moc->cfg.richardson)
         st = gf__moc_init_march2(moc, &L, base, &k, prsf, r0, &n2_wall, &n2_axis);
     if (st == GF_OK) st = gf__moc_init_march(moc, &L, base, &k, prsf, r0, &run);
-    if ((st == GF_EMESH || st == GF_EDOMAIN) && L.refine_max >= 2) /* on smooth data: the march's errors */
-        st = gf__moc_init_refine(moc, &L, base, &k, prsf, r0, &run, st);
+    if ((st == GF_EMESH || st == GF_EDOMAIN) && L.refine_max >= 2 && moc->cfg.richardson) {
+        /* the 2N or the N run crossed on the radial field's smooth data: a refined march has no
+           2N partner of its own */
+        gf__why(moc->why, "richardson: the %s run's characteristics cross on the smooth radial field (region %d); "
+                "without richardson it is refined, moc.est_rel_err_p its estimate", n2_wall ? "N" : "2N",
+                moc->fail_region);
+        return GF_EUNSUPPORTED;
+    }
+    if ((st == GF_EMESH || st == GF_EDOMAIN) && L.refine_max >= 2) { /* on smooth data: the march's errors */
+        double work = 0;
+        st = gf__moc_init_refine(moc, &L, base, &k, prsf, r0, &run, st, &work);
+        if ((st == GF_EMESH || st == GF_EDOMAIN) && moc->cfg.start == GF_MOC_START_TOP && moc->r_bottom > GF_R(0.0))
+            st = gf__moc_init_outlet(moc, &L, base, &k, prsf, &run, work, st);
+    }
     if (st == GF_EMESH && moc->cfg.init_x) /* a real crossing: the caller's data */
         gf__why(moc->why, "characteristics cross at region %d, row %d, node %d: the caller's initial curve is "
                 "incompatible with the boundaries (a stress discontinuity, tracked by gf_moc_disc)",

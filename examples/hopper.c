@@ -1063,7 +1063,7 @@ int main(int argc, char **argv) {
     gfio_csv_num(stdout, o.exact ? (double)m.max_abs_err_psi : (double)NAN);
     gfio_csv_num(stdout, o.exact && o.velocity ? (double)m.max_rel_err_v : (double)NAN);
     gfio_csv_num(stdout, t1 - t0);
-    gfio_csv_str(stdout, o.start ? "outlet" : "top");
+    gfio_csv_str(stdout, m.cfg.start == GF_MOC_START_OUTLET ? "outlet" : "top");
     gfio_csv_str(stdout, o.solver ? "fixed-point" : "newton");
     gfio_csv_num(stdout, m.interior_nodes ? (double)m.iterations / (double)m.interior_nodes : 0.0);
     gfio_csv_num(stdout, o.exact ? (double)m.max_rel_err_p_wall : (double)NAN);
@@ -1074,7 +1074,11 @@ int main(int argc, char **argv) {
     gfio_csv_num(stdout, m.r_bottom > 0 ? (double)m.r_bottom : (double)NAN);
     gfio_csv_num(stdout, (double)m.lambda);
     printf("\n");
-    if (m.refine > 1) { /* the outputs are every K-th node of a finer march: say so, with its error estimate */
+    if (m.cfg.start != cf.start) /* the top start lost the smooth field: the library marched up from the outlet */
+        fprintf(stderr, "note: from the top the characteristics cross on the smooth radial field; marched up from the "
+                "outlet's beta-line on %d x the nodes (outputs every %d-th), estimated max rel error of p on the wall "
+                "and the axis %.3g\n", m.refine, m.refine, (double)m.est_rel_err_p);
+    else if (m.refine > 1) { /* the outputs are every K-th node of a finer march: say so, with its error estimate */
         if (m.est_rel_err_p >= 0)
             fprintf(stderr, "note: the characteristics crossed at n %d on the smooth radial field; marched on %d x the "
                     "nodes (outputs every %d-th), estimated max rel error of p on the wall and the axis %.3g\n",

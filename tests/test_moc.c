@@ -338,6 +338,19 @@ static void test_richardson(void) {
     GFT_CHECK(m.max_rel_err_p_axis_richardson < m.max_rel_err_p_axis / 20, "axis extrapolation");
     GFT_CHECK(m.wall_richardson && m.axis_richardson && m.wall_richardson[3].p > 0, "profiles present");
     gf_moc_destroy(&m);
+    {   /* a scene whose march is refined (docs/moc.md sec. 12) has no 2N partner: a clear status,
+           not the crash of the Richardson profiles read from a 2N run that crossed (seen before) */
+        moc_case r = moc_case_defaults();
+        gf_status st;
+        r.par.theta_w = gf_rad(9.5359); r.par.phi_w = gf_rad(22.9654); r.par.phi = gf_rad(24.0587);
+        r.cfg.n = 40;
+        r.cfg.richardson = 1;
+        r.cfg.outputs = GF_MOC_OUT_WALL | GF_MOC_OUT_EXACT_ERROR;
+        st = gf_moc_create(&r.par, &r.cfg, NULL, &m);
+        GFT_CHECK(st == GF_EUNSUPPORTED && strstr(m.why, "richardson") && !m.wall_richardson && !m.wall,
+                  "richardson on a refined scene: %s (%s)", gf_status_name(st), m.why);
+        gf_moc_destroy(&m);
+    }
 }
 
 /* "ask, then fill"; O(N) without mesh and velocity; failing allocator; too small buffer */
@@ -541,12 +554,14 @@ static void test_robustness_sweep(void) {
    sample of the hoppers of the sweep that found it (theta_w 1-70, phi 10-50, phi_w < phi deg,
    each with a radial field; n 40): 36 have a field; with refinements up to 8 x the nodes 3
    stopped (theta_w 2.05 and 8.78 deg, and phi_w/phi 0.96 at phi 45); from the top up to
-   K n = 1280 x 2 = 2560 intervals the two latter finish (K = 16) and at most one may stop: the
-   narrow hopper theta_w 2.05 deg (66 regions), whose crossing moves ~3 regions per doubling of
-   the nodes (region 35 at n 40, 41 at 160, 47 at 640, 53 at 2560, measured): it would need
-   ~2^9 x the nodes, and the refinement stops after two doublings saying so (not after
-   the bound: before, 2, 4 and 8 x were marched), never GF_OK on a crossed mesh. A real crossing (the incompatible top curve
-   of the switch scene as the caller's curve) is refused at once, with its reason. */
+   K n = 1280 x 2 = 2560 intervals the two latter finish (K = 16); the narrow hopper theta_w
+   2.05 deg (66 regions), whose crossing moves ~3 regions per doubling of the nodes (region 35
+   at n 40, 41 at 160, 47 at 640, 53 at 2560, measured), would need ~2^9 x the nodes: the
+   refinement stops after two doublings and the field is marched up from the outlet, where
+   the errors do not grow as they do downward (docs/moc.md sec. 13): 4 x the nodes, 0.48%
+   (measured). So all 36 finish, never GF_OK on a crossed mesh. A real crossing (the
+   incompatible top curve of the switch scene as the caller's curve) is refused at once, with
+   its reason. */
 /* A refined run's error estimate (Richardson: the change of p along the wall and the axis from K/2
    to K times the nodes, / 3) against its true error there (the radial field, an exact solution):
    measured ratios true/estimate 0.86-1.22 over the 22 refined runs below (n 40 sample, the two
@@ -570,12 +585,13 @@ static void est_check(const gf_moc *m) {
     }
 }
 
-#define BIG_STOPS 4 /* measured: docs/moc.md sec. 12 */
+#define BIG_STOPS 2 /* measured: docs/moc.md sec. 13 (4 before the outlet fallback) */
 
 /* Random hoppers (theta_w 1-70, phi 10-50, phi_w < phi deg, `draws` draws from `seed`) at n: each
    with a radial field finishes, or stops saying the march loses the smooth field; a stop only in
    the two kinds docs/moc.md sec. 12 measured (the narrowest hoppers, theta_w < 3.7 deg; phi_w
    within 1% of phi); every refined run's estimate checked. Counts into done/refined/stopped. */
+static int smooth_outlet; /* runs of smooth_sample that the library finished from the outlet */
 static void smooth_sample(unsigned long long seed, int draws, int n, int verbose, int *done, int *refined, int *stopped) {
     int i;
     for (i = 0; i < draws; i++) {
@@ -594,13 +610,18 @@ static void smooth_sample(unsigned long long seed, int draws, int n, int verbose
         s.cfg.outputs = GF_MOC_OUT_WALL | GF_MOC_OUT_AXIS | GF_MOC_OUT_EXACT_ERROR;
         st = gf_moc_create(&s.par, &s.cfg, NULL, &m);
         if (st == GF_OK) {
+            int up = m.cfg.start == GF_MOC_START_OUTLET;
             (*done)++;
             *refined += m.refine > 1;
+            smooth_outlet += up;
+            GFT_CHECK(!up || (m.refine > 1 && m.est_rel_err_p >= 0 && m.est_rel_err_p <= 1e-2),
+                      "from the outlet: refine %d, estimate %g <= 1e-2", m.refine, (double)m.est_rel_err_p);
             if (m.refine > 1) {
                 if (verbose)
-                    printf("#   finishes with %d x the nodes: theta_w %.4f phi %.4f phi_w %.4f, max rel err p %.3g (wall "
-                           "%.3g, axis %.3g, estimated %.3g)\n", m.refine, tw, ph, pw, (double)m.max_rel_err_p,
-                           (double)m.max_rel_err_p_wall, (double)m.max_rel_err_p_axis, (double)m.est_rel_err_p);
+                    printf("#   finishes with %d x the nodes%s: theta_w %.4f phi %.4f phi_w %.4f, max rel err p %.3g (wall "
+                           "%.3g, axis %.3g, estimated %.3g)\n", m.refine, up ? " from the outlet" : "", tw, ph, pw,
+                           (double)m.max_rel_err_p, (double)m.max_rel_err_p_wall, (double)m.max_rel_err_p_axis,
+                           (double)m.est_rel_err_p);
                 est_check(&m);
             } else
                 GFT_CHECK(m.est_rel_err_p == -1, "no estimate without refinement: %g", (double)m.est_rel_err_p);
@@ -610,9 +631,8 @@ static void smooth_sample(unsigned long long seed, int draws, int n, int verbose
                       tw, ph, pw, gf_status_name(st), m.why);
             GFT_CHECK(tw < 3.7 || pw > 0.99 * ph, "a stop of a measured kind: theta_w %.4f phi %.4f phi_w %.4f: %s", tw, ph,
                       pw, m.why);
-            if (verbose == 1) /* the test's own sample: only its narrowest hopper stops, after two doublings */
-                GFT_CHECK(tw < 2.1 && m.refine <= 4 && strstr(m.why, "regions per doubling") != NULL,
-                          "only the narrowest hopper stops, after two doublings: theta_w %.4f, %d x: %s", tw, m.refine, m.why);
+            GFT_CHECK(verbose != 1, "the test's own sample finishes (its narrowest hopper from the outlet): theta_w %.4f, "
+                      "%d x: %s", tw, m.refine, m.why);
             printf("#   stops: theta_w %.4f phi %.4f phi_w %.4f: %s\n", tw, ph, pw, m.why);
         }
         gf_moc_destroy(&m);
@@ -657,14 +677,19 @@ static void test_smooth_data_refined(void) {
         gf_moc_destroy(&m);
     }
     smooth_sample(seed, 40, 40, 1, &done, &refined, &stopped);
-    printf("#   seeded sample: %d finished (%d of them refined), %d stop with the reason; true/estimated error (wall, axis) "
-           "%.3g .. %.3g\n", done, refined, stopped, est_lo, est_hi);
-    GFT_CHECK(done + stopped == 36 && stopped <= 1, "%d of %d stop", stopped, done + stopped);
+    printf("#   seeded sample: %d finished (%d of them refined, %d from the outlet), %d stop with the reason; true/estimated "
+           "error (wall, axis) %.3g .. %.3g\n", done, refined, smooth_outlet, stopped, est_lo, est_hi);
+    /* the narrowest (theta_w 2.05 deg, 66 regions) crosses from the top at every K; up from the
+       outlet it finishes on 4 x the nodes (0.48%, measured) */
+    GFT_CHECK(done + stopped == 36 && stopped == 0 && smooth_outlet == 1, "%d of %d stop, %d from the outlet", stopped,
+              done + stopped, smooth_outlet);
     if (big) { /* make check (o2 pass): 300 draws at n 80 */
         done = refined = stopped = 0;
+        smooth_outlet = 0;
         smooth_sample(12345, 300, 80, getenv("GFT_VERBOSE") ? 2 : 0, &done, &refined, &stopped);
-        printf("#   300 draws at n 80: %d with a field, %d finished (%d of them refined), %d stop with the reason; "
-               "true/estimated error (wall, axis) %.3g .. %.3g (both samples)\n", done + stopped, done, refined, stopped, est_lo, est_hi);
+        printf("#   300 draws at n 80: %d with a field, %d finished (%d of them refined, %d from the outlet), %d stop with the "
+               "reason; true/estimated error (wall, axis) %.3g .. %.3g (both samples)\n", done + stopped, done, refined,
+               smooth_outlet, stopped, est_lo, est_hi);
         GFT_CHECK(stopped <= BIG_STOPS, "%d of %d stop (measured %d)", stopped, done + stopped, BIG_STOPS);
     }
     {   /* a real crossing: the switch scene's incompatible top curve as the caller's curve */
