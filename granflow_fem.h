@@ -84,9 +84,9 @@
                              anderson 5; max_passes 10; friction GF_FEM_FRICTION_EXACT;
                              smooth_v 1e-3 m/s; convective on; mc_in_matrix on; bbar on;
                              yield_tol 1e-9 (float 1e-4); noskip 0; clock NULL (no timing);
-                             solver GF_FEM_SOLVER_NEWTON (run: coaxial rule, IMPLICIT, FROZEN
-                             asked for in the plane; the default update runs MODIFIED);
-                             ds_update GF_FEM_DS_FROZEN; monitor NULL
+                             solver GF_FEM_SOLVER_NEWTON (the circular double-shearing
+                             discharge under FROZEN runs MODIFIED); ds_update
+                             GF_FEM_DS_FROZEN; monitor NULL
    The descriptions of a matrix (gf_fem_matrix_params: pattern or n and bandwidth, symmetric)
    and of a graph (gf_fem_rcm_params) have no defaults. Physical parameters have no defaults:
    gf_fem_silo_params_defaults(),
@@ -257,11 +257,12 @@
             gf_fem_q4_stiffness_gp; gf_fem_static.residual_evaluations. The discharge by
             full Newton (gf_fem_discharge_config.solver, ds_update, monitor: the exact
             Jacobian of the step, a line search, an extrapolated first iterate) for the
-            coaxial rule and the IMPLICIT double-shearing update; the FROZEN update (the
-            discharge's default) keeps the modified solver. Full Newton for the
-            axisymmetric static fill and discharge (the r-weighted tangent with the hoop row),
-            and for the plane FROZEN discharge asked for (ds_update FROZEN; the drift return's
-            derivative); DEFAULT keeps the modified solver.
+            coaxial rule, the IMPLICIT double-shearing update and the plane FROZEN one (the
+            discharge's default update; the drift return's derivative): the default solver
+            of the plane double-shearing discharge is now Newton (the former modified
+            solver: solver GF_FEM_SOLVER_MODIFIED). Full Newton for the axisymmetric static
+            fill and discharge (the r-weighted tangent with the hoop row); the circular
+            FROZEN double-shearing discharge keeps the modified solver.
 */
 #ifndef GRANFLOW_FEM_H
 #define GRANFLOW_FEM_H
@@ -1143,15 +1144,15 @@ GFDEF gf_status gf_fem_static_section_centroids(const gf_fem_static *s, int j, g
    sigma_s is returned to the yield surface at plastic points (drift) and at elastic points
    whose trial state leaves the cone; Gv d is the viscous stress of (5.3), so the increment of
    sigma is (5.36)'s Hh d dt + G (d^(n+1) - d^n) + tau dt). Solved by full Newton (config
-   solver NEWTON, the default where it runs: the coaxial rule, the IMPLICIT double-shearing
-   update and the FROZEN one asked for), A = -dPsi/da at the iterate with the returns'
+   solver NEWTON, the default where it runs: the coaxial rule and both double-shearing
+   updates in the plane), A = -dPsi/da at the iterate with the returns'
    tangents (FROZEN: the drift return's derivative gf_mc_return_derivative times the trial's
    h (Hh Bbar - dsw/dw W - N grad sigma^n)), line search, from an extrapolated first iterate;
    or by modified Newton-Raphson
    (5.63) with one matrix per step, A = M/dt + Mc^n + C + dt K_D, C = int B^T Gv B, K_D the
    ELASTIC stiffness (not K from H: H is indefinite, docs/design.md sec. 6), accelerated by
-   Anderson mixing (the double-shearing rule's default update, ds_update DEFAULT, and the
-   axisymmetric FROZEN one); converged on the force residual AND the velocity correction (docs/discharge.md
+   Anderson mixing (solver MODIFIED, and the axisymmetric FROZEN double-shearing update);
+   converged on the force residual AND the velocity correction (docs/discharge.md
    sec. 13).
 
    THE MODEL'S LIMITS (stated, not hidden; the measurements behind each: docs/discharge.md):
@@ -1316,10 +1317,11 @@ typedef enum gf_fem_noskip {
                   runs NEWTON under the coaxial rule and, with ds_update IMPLICIT, the
                   double-shearing rule (its returns are implicit whichever ds_update)
      ds_update    GF_FEM_DS_DEFAULT = GF_FEM_DS_FROZEN: H or D by the step-start loading test,
-                  then the drift return; DEFAULT runs the MODIFIED solver (the former results;
-                  docs/discharge.md sec. 14 says why), FROZEN asked for runs `solver` (Newton:
-                  its Jacobian through the drift's derivative; the axisymmetric discharge
-                  returns with gf_ds_return_axi either way and keeps MODIFIED under FROZEN);
+                  then the drift return, by `solver` (Newton: its Jacobian through the drift's
+                  derivative; the same equations as MODIFIED, so the results agree to the
+                  tolerances; docs/discharge.md sec. 14); the axisymmetric discharge returns
+                  with gf_ds_return_axi either way and keeps MODIFIED under FROZEN (its Newton
+                  cuts back: docs/axisymmetric.md sec. 8);
                   GF_FEM_DS_IMPLICIT: gf_ds_return of the elastic trial (the loading decision at
                   the end of the step) from the advected step-start stress, with Newton
      monitor      NULL, or called after each residual of the iterations with the step count,
@@ -5688,7 +5690,6 @@ GF__PRIVATE gf_status gf__fem_dis_config_resolve(const gf_fem_discharge_config *
                                                  const gf_fem_static *s,
                                                  gf_fem_discharge_config *out, char *why) {
     gf_fem_discharge_config c;
-    int asked;
     if (in)
         c = *in;
     else
@@ -5700,16 +5701,13 @@ GF__PRIVATE gf_status gf__fem_dis_config_resolve(const gf_fem_discharge_config *
     }
     if (c.dt == GF_R(0.0)) c.dt = GF_R(1e-3);
     if (c.dt_min == GF_R(0.0)) c.dt_min = c.dt / GF_R(1024.0);
-    asked = c.ds_update != GF_FEM_DS_DEFAULT;
     if (gf__fem_solver_resolve(c.solver, &c.ds_update, GF_FEM_DS_FROZEN, why) != GF_OK)
         return GF_EINVAL;
-    /* the default update (DEFAULT = FROZEN) keeps the modified solver (docs/discharge.md sec.
-       14: a check of the default scene holds only at the modified solver's tolerance); FROZEN
-       asked for runs the solver asked for. The axisymmetric discharge returns every point
-       implicitly whichever ds_update and keeps the modified solver under FROZEN (Newton cuts
-       back where the double-shearing step fails to converge: docs/axisymmetric.md sec. 8) */
+    /* the axisymmetric discharge returns every point implicitly whichever ds_update and keeps
+       the modified solver under FROZEN (Newton cuts back where the double-shearing step fails
+       to converge: docs/axisymmetric.md sec. 8) */
     if (c.ds_update == GF_FEM_DS_FROZEN && s->par.flow_rule == GF_FEM_FLOW_DOUBLE_SHEARING &&
-        (s->sigma_hoop || !asked))
+        s->sigma_hoop)
         c.solver = GF_FEM_SOLVER_MODIFIED;
     if (c.max_iter == 0) c.max_iter = c.solver == GF_FEM_SOLVER_NEWTON ? 50 : 300;
 #ifdef GRANFLOW_REAL_FLOAT /* precision-aware (see the defaults table in the manual) */

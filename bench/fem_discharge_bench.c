@@ -19,10 +19,13 @@
       ratios of successive probe differences; 2 would be first order); the coaxial rows run
       full Newton (the default solver), and again with the modified solver (elastic A +
       Anderson) against the same reference: the two solve the same step equations, so their
-      errors agree and the processor seconds compare the solvers at each error level.
+      errors agree and the processor seconds compare the solvers at each error level; the
+      double-shearing rows likewise: full Newton (the default solver of its FROZEN update)
+      and the modified solver (case plastic_modified) against the Newton rows' reference.
    3. skips: what each skip saves (same scene, same steps, default vs the skip turned off):
       closed outlet at rest, plastic tangents only at plastic points, no friction iteration on
-      a frictionless wall, no history/VTK without --out (the CLI driver), Anderson on/off.
+      a frictionless wall, no history/VTK without --out (the CLI driver), Anderson on/off (the
+      modified solver's).
    Writes DIR/fem_discharge_bench.csv, .md, .svg (log error vs log dt and vs log seconds) and
    fem_discharge_bench_cost.svg (ms per step and its linear-solver part vs DOF). */
 #define _POSIX_C_SOURCE 199309L /* clock_gettime for gfio_cpu_seconds */
@@ -117,10 +120,12 @@ int main(int argc, char **argv) {
     gf_fem_discharge_config dc;
     /* for the plots: dt, error of the two probes and time per dt run (problem k); cost per
        step and its linear-solver part per storage */
-    double pdt[4][8], pe0[4][8], pe1[4][8], ptm[4][8], cdof[3][4], cstep[3][4], clin[3][4];
-    double cref[2] = {0.0, 0.0}; /* the coaxial (Newton) reference, used by the modified rows */
+    double pdt[5][8], pe0[5][8], pe1[5][8], ptm[5][8], cdof[3][4], cstep[3][4], clin[3][4];
+    /* the Newton references of the coaxial and the double-shearing rows, used by the modified
+       rows of each */
+    double cref[2] = {0.0, 0.0}, dref[2] = {0.0, 0.0};
     double cratio[2][6]; /* coaxial: successive difference ratios of the two probes */
-    int nd[4] = {0, 0, 0, 0}, nc[3] = {0, 0, 0}, ncr = 0;
+    int nd[5] = {0, 0, 0, 0, 0}, nc[3] = {0, 0, 0}, ncr = 0;
     for (i = 1; i < argc; i++) {
         r = gfio_arg_string(argc, argv, &i, "--out-dir", &dir);
         if (!r) r = gfio_arg_flag(argv, i, "--quick", &quick);
@@ -178,8 +183,9 @@ int main(int argc, char **argv) {
     /* k = 0 elastic-viscous, 1 plastic (double shearing, the thesis), 2 the same plastic scene
        with the coaxial flow rule (full Newton, the default), 3 the same with the modified solver
        (elastic A + Anderson, the former default) against the Newton rows' reference (the two
-       solve the same step equations) */
-    for (k = 0; k < 4; k++) {
+       solve the same step equations), 4 the double-shearing scene of k = 1 (full Newton, the
+       default) with the modified solver against k = 1's reference */
+    for (k = 0; k < 5; k++) {
         double dts[7] = {8e-3, 4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4}, pr[7][2], tm[7], ref[2];
         int n = quick ? 5 : 7, j;
         gf_fem_static_params pk = p;
@@ -190,7 +196,7 @@ int main(int argc, char **argv) {
            first-order range for dt >= 1.25e-4 here (ratios 0.86 1.69 4.65 -0.85 0.78 measured;
            1.51, 1.97 only for dt 1.25e-4 -> 3.125e-5): the smallest-dt run, no order assumed */
         int rich = k == 0;
-        if (k >= 2) pk.flow_rule = GF_FEM_FLOW_COAXIAL; /* the static filling's rule too */
+        if (k == 2 || k == 3) pk.flow_rule = GF_FEM_FLOW_COAXIAL; /* the filling's rule too */
         if (k == 0) {
             pk.elastic = 1;
             pk.E = 1e6;
@@ -201,7 +207,7 @@ int main(int argc, char **argv) {
             scene sc;
             memset(&dc, 0, sizeof dc);
             dc.dt = (gf_real)dts[j];
-            if (k == 3) dc.solver = GF_FEM_SOLVER_MODIFIED;
+            if (k >= 3) dc.solver = GF_FEM_SOLVER_MODIFIED;
             if (k == 0) {
                 dc.rtol = 1e-10;
                 dc.vtol = 1e-10;
@@ -216,25 +222,33 @@ int main(int argc, char **argv) {
             unmake(&sc);
         }
         for (j = 0; j < 2; j++)
-            ref[j] = rich ? 2 * pr[n - 1][j] - pr[n - 2][j] : k == 3 ? cref[j] : pr[n - 1][j];
+            ref[j] = rich ? 2 * pr[n - 1][j] - pr[n - 2][j]
+                     : k == 3 ? cref[j]
+                     : k == 4 ? dref[j]
+                              : pr[n - 1][j];
         if (k == 2) cref[0] = ref[0], cref[1] = ref[1];
+        if (k == 1) dref[0] = ref[0], dref[1] = ref[1];
         if (k == 2)
             for (j = 0; j + 2 < n && ncr < 6; j++, ncr++) {
                 cratio[0][ncr] = (pr[j][0] - pr[j + 1][0]) / (pr[j + 1][0] - pr[j + 2][0]);
                 cratio[1][ncr] = (pr[j][1] - pr[j + 1][1]) / (pr[j + 1][1] - pr[j + 2][1]);
             }
-        for (j = 0; j < n - (!rich && k != 3); j++) {
+        for (j = 0; j < n - (!rich && k < 3); j++) {
             double e0 = fabs(pr[j][0] - ref[0]), e1 = fabs(pr[j][1] - ref[1]);
             fprintf(csv, "dt,%s,banded,4,,,%.6g,,,,,,,,,%.6g,%.6g,%.6g\n",
-                    k == 0 ? "elastic_viscous" : k == 1 ? "plastic" : k == 2 ? "coaxial"
-                                                                            : "coaxial_modified",
+                    k == 0   ? "elastic_viscous"
+                    : k == 1 ? "plastic"
+                    : k == 2 ? "coaxial"
+                    : k == 3 ? "coaxial_modified"
+                             : "plastic_modified",
                     tm[j], dts[j], e0,
                     e1);
             fprintf(md, "| %s%g) | %g | %.3f | %.4g | %.4g |\n",
                     k == 0   ? "elastic-viscous (Richardson ref. from dt "
-                    : k == 1 ? "plastic flow (ref. dt "
+                    : k == 1 ? "plastic flow, Newton (ref. dt "
                     : k == 2 ? "plastic flow, coaxial rule, Newton (ref. dt "
-                             : "plastic flow, coaxial rule, modified solver (ref. Newton dt ",
+                    : k == 3 ? "plastic flow, coaxial rule, modified solver (ref. Newton dt "
+                             : "plastic flow, modified solver (ref. Newton dt ",
                     dts[n - 1], dts[j], tm[j], e0, e1);
             if (nd[k] < 8) {
                 pdt[k][nd[k]] = dts[j];
@@ -276,6 +290,7 @@ int main(int argc, char **argv) {
             pk.mu_w = (gf_real)cases[k].mu;
             dk.keep_closed = cases[k].closed;
             memset(&dc, 0, sizeof dc);
+            if (cases[k].anderson_off) dc.solver = GF_FEM_SOLVER_MODIFIED; /* its Anderson */
             ta = timed(6, &pk, GF_FEM_BANDED, &dk, &dc, cases[k].t_end, &a);
             dc.noskip = cases[k].noskip;
             if (cases[k].anderson_off) {
@@ -335,37 +350,41 @@ int main(int argc, char **argv) {
     svgf = gfio_open(dir, "fem_discharge_bench.svg");
     if (svgf) {
         gfio_svg g;
-        gfio_series sr[9];
-        static const char *const lab[8] = {"visc. transition", "visc. outlet", "plastic transition",
-                                           "plastic outlet", "coaxial transition (Newton)",
-                                           "coaxial outlet (Newton)", "coaxial transition (modified)",
-                                           "coaxial outlet (modified)"};
+        gfio_series sr[11];
+        static const char *const lab[10] = {
+            "visc. transition",           "visc. outlet",
+            "plastic transition (Newton)", "plastic outlet (Newton)",
+            "coaxial transition (Newton)", "coaxial outlet (Newton)",
+            "coaxial transition (modified)", "coaxial outlet (modified)",
+            "plastic transition (modified)", "plastic outlet (modified)"};
         double ref_x[2], ref_y[2];
         memset(sr, 0, sizeof sr);
-        for (k = 0; k < 8; k++) {
+        for (k = 0; k < 10; k++) {
             sr[k].n = nd[k / 2];
             sr[k].x = pdt[k / 2];
             sr[k].y = k % 2 ? pe1[k / 2] : pe0[k / 2];
             sr[k].label = lab[k];
-            sr[k].dashed = k == 2 || k == 3 || k >= 6;
-            sr[k].color = 1 + k;
+            /* dashed: the double-shearing rows and the coaxial modified rows; dotted: the
+               double-shearing modified rows, in the colours of their Newton rows */
+            sr[k].dashed = k >= 8 ? 2 : k == 2 || k == 3 || k >= 6;
+            sr[k].color = k >= 8 ? k - 5 : 1 + k;
         }
         /* slope-1 guide through the first elastic-viscous transition point */
         ref_x[0] = nd[0] ? pdt[0][0] : 1e-3;
         ref_x[1] = nd[0] ? pdt[0][nd[0] - 1] : 1e-4;
         ref_y[0] = nd[0] ? pe0[0][0] : 1;
         ref_y[1] = ref_y[0] * ref_x[1] / ref_x[0];
-        sr[8].n = 2;
-        sr[8].x = ref_x;
-        sr[8].y = ref_y;
-        sr[8].label = "slope 1 (first order)";
-        sr[8].dashed = 1;
-        sr[8].color = 9;
+        sr[10].n = 2;
+        sr[10].x = ref_x;
+        sr[10].y = ref_y;
+        sr[10].label = "slope 1 (first order)";
+        sr[10].dashed = 1;
+        sr[10].color = 9;
         gfio_svg_open(&g, svgf, 1200, 520);
-        gfio_svg_loglog(&g, 0, 0, 600, 520, 9, sr, 3, "discharge: probe pressure error vs dt",
+        gfio_svg_loglog(&g, 0, 0, 600, 520, 11, sr, 3, "discharge: probe pressure error vs dt",
                         "log10 dt (s)", "log10 |error| (Pa)");
-        for (k = 0; k < 8; k++) sr[k].x = ptm[k / 2];
-        gfio_svg_loglog(&g, 600, 0, 600, 520, 8, sr, 2, "discharge: probe error vs processor time",
+        for (k = 0; k < 10; k++) sr[k].x = ptm[k / 2];
+        gfio_svg_loglog(&g, 600, 0, 600, 520, 10, sr, 2, "discharge: probe error vs processor time",
                         "log10 processor seconds (whole run)", "log10 |error| (Pa)");
         gfio_svg_close(&g);
         gfio_close(svgf);

@@ -79,8 +79,8 @@ static void usage(FILE *f) {
             "                         of each step) | frozen (H or D decided at the start of\n"
             "                         each step, the former update, by --solver; a circular\n"
             "                         discharge uses the modified solver); the double-shearing\n"
-            "                         rule only; default: implicit in the fill, in the\n"
-            "                         discharge frozen with the modified solver\n"
+            "                         rule only; default: implicit in the fill, frozen in the\n"
+            "                         discharge\n"
             "  --anderson N           Anderson acceleration depth of the modified Newton-\n"
             "                         Raphson iterations, 1..10; -1 = off (default 5)\n");
     fprintf(f,

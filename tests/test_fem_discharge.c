@@ -299,8 +299,9 @@ static void test_steady_flow_and_ramp(void) {
     double q[2][2], pt[2], top[2], ratio_min = 2, x_worst = 0, mean_ratio[2] = {0, 0};
     int r, axis_bad = 0;
     /* float: runs at the float default rtol 3.45e-3 (with the old 1e-4 the flow stopped with
-       GF_ENOCONV at t = 0.6 s, residual 1.1e-3 of the load); measured window means 0.3125 /
-       0.3084 (ramp 0.1 s), 0.3062 / 0.3166 (ramp 0.2 s), ramps within 2.6% */
+       GF_ENOCONV at t = 0.6 s, residual 1.1e-3 of the load); measured window means 0.3070 /
+       0.3091 (ramp 0.1 s), 0.3002 / 0.3059 (ramp 0.2 s), ramps within 1.0% (full Newton, the
+       default solver of this update) */
     for (r = 0; r < 2; r++) {
         silo_case g = geo(6);
         gf_fem_static_params p = gf_fem_static_params_defaults();
@@ -391,8 +392,8 @@ static void test_steady_flow_and_ramp(void) {
         GFT_SKIP("per-step axis-fastest on this coarse 6-wide test scene with the double-shearing "
                  "rule: not a property of that rule here (docs/discharge.md); shown at every step "
                  "with the coaxial rule (test_fem_discharge_coaxial.c, on the 4-wide scene; on "
-                 "this one too, measured) and on the "
-                 "thesis scene by tests/check_silo_discharge_cli.sh (%d of 400 steps; worst "
+                 "this one too, measured); on the thesis scene tests/check_silo_discharge_cli.sh "
+                 "checks it to within the time discretisation's estimate (%d of 400 steps; worst "
                  "axis/fastest %.4f, fastest node x = %.3f m)",
                  axis_bad, ratio_min, x_worst);
 }

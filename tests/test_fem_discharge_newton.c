@@ -17,6 +17,7 @@
 #endif
 #include "granflow_fem.h"
 #include "gf_test.h"
+#include "discharge_fixtures.h"
 #include <string.h>
 
 typedef struct record {
@@ -174,9 +175,10 @@ static void test_coaxial_newton(void) {
     coaxial_case(GF_GEOMETRY_PLANE, 1.0, "coaxial");
 }
 
-/* The double-shearing rule with the discharge's default update asked for (ds_update FROZEN:
+/* The double-shearing rule with the discharge's default update (ds_update DEFAULT = FROZEN:
    s^n + h (H d - sw - cv) with the step-start H or D, then the drift return where the point
-   leaves the cone; DEFAULT, the same update, keeps the modified solver) by Newton, the Jacobian the drift's derivative (gf_mc_return_derivative, tests/
+   leaves the cone) and the default solver, Newton, against FROZEN by the modified solver: the
+   Jacobian the drift's derivative (gf_mc_return_derivative, tests/
    test_return_tangent.c) times h (H Bbar - dsw/dw W - N grad s^n): at most 5 iterations in
    every developed step and 3 on average (the issue's target; measured 2.58 mean, 4 the most,
    where the modified solver needs 20.4), the probes and outflow equal to the modified solver's
@@ -185,7 +187,7 @@ static void test_coaxial_newton(void) {
    f crossing the yield tolerance, is not). */
 static void test_frozen_newton(void) {
     static record rec;
-    run a = discharge(0, GF_FEM_SOLVER_NEWTON, GF_FEM_DS_FROZEN, &rec, 300);
+    run a = discharge(0, GF_FEM_SOLVER_NEWTON, GF_FEM_DS_DEFAULT, &rec, 300);
     run b = discharge(0, GF_FEM_SOLVER_MODIFIED, GF_FEM_DS_FROZEN, NULL, 300);
     int bad, pairs;
     double worst;
@@ -265,6 +267,46 @@ static void test_circular_newton(void) {
            e.mid_probe1, c.mid_flow, e.mid_flow, e.iterations, e.steps);
 }
 
+/* Which solver a double-shearing discharge runs (the config as resolved, d.cfg): a NULL config
+   in the plane is FROZEN by Newton; --solver modified is kept; the circular silo keeps the
+   modified solver under FROZEN (its Newton cuts back: docs/axisymmetric.md sec. 8) and runs
+   Newton with IMPLICIT asked for. */
+static void test_default_solver(void) {
+    static const struct {
+        gf_geometry geometry;
+        int null_cfg;
+        gf_fem_solver solver, want;
+        gf_fem_ds_update upd;
+    } cases[] = {
+        {GF_GEOMETRY_PLANE, 1, GF_FEM_SOLVER_NEWTON, GF_FEM_SOLVER_NEWTON, GF_FEM_DS_DEFAULT},
+        {GF_GEOMETRY_PLANE, 0, GF_FEM_SOLVER_MODIFIED, GF_FEM_SOLVER_MODIFIED, GF_FEM_DS_DEFAULT},
+        {GF_GEOMETRY_PLANE, 0, GF_FEM_SOLVER_NEWTON, GF_FEM_SOLVER_NEWTON, GF_FEM_DS_IMPLICIT},
+        {GF_GEOMETRY_AXISYMMETRIC, 1, GF_FEM_SOLVER_NEWTON, GF_FEM_SOLVER_MODIFIED,
+         GF_FEM_DS_DEFAULT},
+        {GF_GEOMETRY_AXISYMMETRIC, 0, GF_FEM_SOLVER_NEWTON, GF_FEM_SOLVER_NEWTON,
+         GF_FEM_DS_IMPLICIT}};
+    int k;
+    for (k = 0; k < (int)(sizeof cases / sizeof cases[0]); k++) {
+        silo_case g = geo(2);
+        gf_fem_static_params p = gf_fem_static_params_defaults();
+        gf_fem_discharge_params dp = gf_fem_discharge_params_defaults();
+        gf_fem_discharge_config dc;
+        scene sc;
+        p.geometry = cases[k].geometry;
+        memset(&dc, 0, sizeof dc);
+        dc.solver = cases[k].solver;
+        dc.ds_update = cases[k].upd;
+        if (scene_make(&sc, &g, &p, &dp, cases[k].null_cfg ? NULL : &dc))
+            GFT_CHECK(sc.d.cfg.solver == cases[k].want &&
+                          sc.d.cfg.ds_update == (cases[k].upd == GF_FEM_DS_DEFAULT
+                                                     ? GF_FEM_DS_FROZEN
+                                                     : cases[k].upd),
+                      "case %d: solver %d (want %d), ds_update %d", k, (int)sc.d.cfg.solver,
+                      (int)cases[k].want, (int)sc.d.cfg.ds_update);
+        scene_free(&sc);
+    }
+}
+
 static void test_bad_config(void) {
     gf_fem_silo_params g = gf_fem_silo_params_defaults();
     gf_fem_silo_config mc;
@@ -302,6 +344,7 @@ int main(void) {
     GFT_RUN(test_double_shearing_newton);
     GFT_RUN(test_frozen_newton);
     GFT_RUN(test_circular_newton);
+    GFT_RUN(test_default_solver);
     GFT_RUN(test_bad_config);
     return gft_summary("test_fem_discharge_newton");
 }
