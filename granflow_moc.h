@@ -180,7 +180,8 @@
    downward the outlet start's often decay): on K = 1, 2, 4 ... times the nodes within the same
    bounds, returned (moc.cfg.start = GF_MOC_START_OUTLET, moc.refine K >= 2) once two successive
    marches finish and moc.est_rel_err_p, the finer one's Richardson estimate, is <= 1e-2
-   (docs/moc.md sec. 13). Else GF_EMESH / GF_EDOMAIN say that the march loses the smooth field,
+   (docs/moc.md sec. 13); not with the VELOCITY output (marched up, the velocity of these
+   scenes diverges or is off by 10-1e9 x at N 80). Else GF_EMESH / GF_EDOMAIN say that the march loses the smooth field,
    the why naming both starts. A
    crossing on a caller's curve is its data's (a discontinuity: GF_EMESH saying so). Coarse meshes
    with many thin regions (theta_w <= 10 deg, N <= 5) can put a node outside the hopper:
@@ -2884,8 +2885,14 @@ GFDEF gf_status gf_moc_init(const gf_moc_params *par, const gf_moc_config *cfg, 
     if ((st == GF_EMESH || st == GF_EDOMAIN) && L.refine_max >= 2) { /* on smooth data: the march's errors */
         double work = 0;
         st = gf__moc_init_refine(moc, &L, base, &k, prsf, r0, &run, st, &work);
-        if ((st == GF_EMESH || st == GF_EDOMAIN) && moc->cfg.start == GF_MOC_START_TOP && moc->r_bottom > GF_R(0.0))
-            st = gf__moc_init_outlet(moc, &L, base, &k, prsf, &run, work, st);
+        if ((st == GF_EMESH || st == GF_EDOMAIN) && moc->cfg.start == GF_MOC_START_TOP && moc->r_bottom > GF_R(0.0)) {
+            if (!(moc->cfg.outputs & GF_MOC_OUT_VELOCITY))
+                st = gf__moc_init_outlet(moc, &L, base, &k, prsf, &run, work, st);
+            else /* marched up, the velocity diverges on these scenes (docs/moc.md sec. 13) */
+                gf__why(moc->why, "top: %s at region %d of %d (%d x nodes); no outlet try with velocity; the march loses "
+                        "the smooth radial field", st == GF_EMESH ? "cross" : "a node leaves", moc->fail_region,
+                        moc->regions, moc->refine);
+        }
     }
     if (st == GF_EMESH && moc->cfg.init_x) /* a real crossing: the caller's data */
         gf__why(moc->why, "characteristics cross at region %d, row %d, node %d: the caller's initial curve is "

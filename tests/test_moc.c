@@ -683,6 +683,20 @@ static void test_smooth_data_refined(void) {
        outlet it finishes on 4 x the nodes (0.48%, measured) */
     GFT_CHECK(done + stopped == 36 && stopped == 0 && smooth_outlet == 1, "%d of %d stop, %d from the outlet", stopped,
               done + stopped, smooth_outlet);
+    {   /* the same narrowest hopper with the velocity asked for: marched up, its velocity diverges
+           (docs/moc.md sec. 13; at n 80 and 320 the outlet start's velocity is off by 570 and 38 x),
+           so the top start's stop is returned, saying why, not an outlet march's velocity */
+        moc_case v = moc_case_defaults();
+        gf_moc m;
+        gf_status st;
+        v.par.theta_w = gf_rad(2.0513); v.par.phi = gf_rad(13.3398); v.par.phi_w = gf_rad(6.32);
+        v.cfg.n = 40;
+        v.cfg.outputs = GF_MOC_OUT_WALL | GF_MOC_OUT_VELOCITY;
+        st = gf_moc_create(&v.par, &v.cfg, NULL, &m);
+        GFT_CHECK(st == GF_EMESH && strstr(m.why, "with velocity") && strstr(m.why, "loses the smooth radial field") &&
+                  m.cfg.start == GF_MOC_START_TOP, "with the velocity: %s (%s)", gf_status_name(st), m.why);
+        gf_moc_destroy(&m);
+    }
     if (big) { /* make check (o2 pass): 300 draws at n 80 */
         done = refined = stopped = 0;
         smooth_outlet = 0;
