@@ -77,7 +77,7 @@
                              2000 modified; rtol 1e-10 (float 1e-3); max_passes 20;
                              substeps 8; yield_tol 1e-9 (float 1e-4); anderson 5;
                              solver GF_FEM_SOLVER_NEWTON; ds_update GF_FEM_DS_IMPLICIT;
-                             monitor NULL
+                             monitor NULL; start GF_FEM_START_EXTRAPOLATED
      gf_fem_discharge_config storage = the static solver's; dt 1e-3 s; dt_min dt/1024;
                              max_iter 50 Newton, 300 modified; rtol 1e-6 (float 3.45e-3);
                              vtol 1e-6 (float 1e-4); vabs 1e-12 m/s (float 1.19e-5);
@@ -262,7 +262,9 @@
             of the plane double-shearing discharge is now Newton (the former modified
             solver: solver GF_FEM_SOLVER_MODIFIED). Full Newton for the axisymmetric static
             fill and discharge (the r-weighted tangent with the hoop row); the circular
-            FROZEN double-shearing discharge keeps the modified solver.
+            FROZEN double-shearing discharge keeps the modified solver. Each load step of
+            the static fill starts from the previous state extrapolated along the load
+            (gf_fem_static_config.start, gf_fem_start; GF_FEM_START_STEP the former start).
 */
 #ifndef GRANFLOW_FEM_H
 #define GRANFLOW_FEM_H
@@ -981,6 +983,15 @@ typedef enum gf_fem_ds_update {
                                discharge's step-start loading test (the kit before 0.2) */
 } gf_fem_ds_update;
 
+/* Where the iteration of a load step of the static filling starts (config field `start`). */
+typedef enum gf_fem_start {
+    GF_FEM_START_EXTRAPOLATED = 0, /* the previous step's state extrapolated along the load,
+                                      u = (k / (k - 1)) u_(k-1), stuck wall nodes at their
+                                      start; where that does not converge, the step's start
+                                      u_(k-1) (default; docs/discharge.md sec. 12) */
+    GF_FEM_START_STEP = 1          /* the step's start u_(k-1) only (the former start) */
+} gf_fem_start;
+
 /* The implicit per-point update with its consistent tangent: sig = the return of the trial
    sig0 + D deps by the material's rule (COAXIAL: gf_mc_return_tangent; DOUBLE_SHEARING:
    gf_ds_return(sig0, trial, spin 0)), c = dsig/ddeps (3x3 row-major, NULL allowed: D on the
@@ -1013,6 +1024,9 @@ GFDEF int gf_fem_stress_return(const gf_fem_static_params *par, const gf_real d[
                   (`substeps` H sub-increments); the double-shearing rule only. FROZEN has no
                   consistent tangent: it runs the MODIFIED solver (Newton with the elastic
                   matrix stalled at 50 iterations)
+     start        GF_FEM_START_EXTRAPOLATED (each load step from the previous state scaled
+                  by the load ratio, an exact solution of the step wherever the returns are
+                  homogeneous along it; else from the step's start) or GF_FEM_START_STEP
      monitor      NULL, or called after each residual of the iterations with the load step,
                   the contact pass, the iteration and ||residual||_inf / ||f_ext||_inf (the
                   library never prints; a caller may) */
@@ -1031,6 +1045,7 @@ typedef struct gf_fem_static_config {
     gf_fem_ds_update ds_update;
     void (*monitor)(void *user, int step, int pass, int iteration, gf_real residual);
     void *monitor_user;
+    gf_fem_start start;
 } gf_fem_static_config;
 
 /* Wall node contact states. */
@@ -4295,6 +4310,10 @@ GF__PRIVATE gf_status gf__fem_static_config_resolve(const gf_fem_static_config *
         return GF_EINVAL;
     }
     if (c.load_steps == 0) c.load_steps = par->elastic ? 1 : 10;
+    if (c.start != GF_FEM_START_EXTRAPOLATED && c.start != GF_FEM_START_STEP) {
+        gf__why(why, "config: start %d unknown", (int)c.start);
+        return GF_EINVAL;
+    }
     if (gf__fem_solver_resolve(c.solver, &c.ds_update, GF_FEM_DS_IMPLICIT, why) != GF_OK)
         return GF_EINVAL;
     if (c.ds_update == GF_FEM_DS_FROZEN && par->flow_rule == GF_FEM_FLOW_DOUBLE_SHEARING)
@@ -5481,6 +5500,20 @@ GF__PRIVATE gf_status gf__fem_static_newton(gf_fem_static *s, const gf_real dmat
     }
 }
 
+/* The start of a load step's retry: the previous step's state extrapolated along the load,
+   u = (step / (step - 1)) u0, stuck wall nodes at their start (docs/discharge.md sec. 12). */
+GF__PRIVATE void gf__fem_static_extrapolate(gf_fem_static *s, int step) {
+    gf_real ratio = (gf_real)step / (gf_real)(step - 1);
+    int i, w;
+    for (i = 0; i < 2 * s->mesh->nnodes; i++) s->u[i] = ratio * s->u0_[i];
+    for (w = 0; w < s->nwall; w++)
+        if (s->wall_state[w] == GF_FEM_WALL_STICK) {
+            int n = s->wall_node[w];
+            s->u[2 * n] = s->u0_[2 * n];
+            s->u[2 * n + 1] = s->u0_[2 * n + 1];
+        }
+}
+
 GFDEF gf_status gf_fem_static_solve(gf_fem_static *s) {
     const gf_fem_mesh *m;
     gf_real dmat[9], fnorm = GF_R(0.0), res = GF_R(0.0);
@@ -5512,7 +5545,7 @@ GFDEF gf_status gf_fem_static_solve(gf_fem_static *s) {
     if (!(fnorm > GF_R(0.0))) fnorm = GF_R(1.0);
     for (step = 1; step <= s->cfg.load_steps; step++) {
         gf_real lambda = (gf_real)step / (gf_real)s->cfg.load_steps;
-        int pass, settled = 0;
+        int pass, retry, settled = 0;
         for (i = 0; i < nn2; i++) s->u0_[i] = s->u[i];
         for (i = 0; i < 27 * m->nelems; i++) s->sigma0_[i] = s->sigma[i];
         for (i = 0; i < 9 * m->nelems; i++) s->plastic0_[i] = s->plastic[i];
@@ -5520,13 +5553,22 @@ GFDEF gf_status gf_fem_static_solve(gf_fem_static *s) {
             for (i = 0; i < 9 * m->nelems; i++) s->sigma_hoop0_[i] = s->sigma_hoop[i];
         for (pass = 1; pass <= s->cfg.max_passes && !settled; pass++) {
             s->contact_passes++;
-            /* every pass from the load step's start (a stuck node must keep its start position;
+            /* every pass from the load step's start state extrapolated along the load (the
+               proportional state, an exact solution of the step wherever the returns are
+               homogeneous along it), and where that does not converge from the step's start
+               itself; never from the previous pass (a stuck node must keep its start position;
                warm starts from the previous pass stalled at 0.48 of the load on a steep, rough
                (mu_w 0.6), dilatant (nu 20 deg) scene of tests/discharge_fixtures.h) */
-            for (i = 0; i < nn2; i++) s->u[i] = s->u0_[i];
-            st = newton ? gf__fem_static_newton(s, dmat, step, pass, lambda, fnorm, &res)
-                        : gf__fem_static_modified(s, dmat, step, pass, lambda, fnorm,
-                                                  &need_factor, &res);
+            for (retry = step == 1 || s->cfg.start == GF_FEM_START_STEP; retry < 2; retry++) {
+                if (!retry)
+                    gf__fem_static_extrapolate(s, step);
+                else
+                    for (i = 0; i < nn2; i++) s->u[i] = s->u0_[i];
+                st = newton ? gf__fem_static_newton(s, dmat, step, pass, lambda, fnorm, &res)
+                            : gf__fem_static_modified(s, dmat, step, pass, lambda, fnorm,
+                                                      &need_factor, &res);
+                if (st != GF_ENOCONV) break;
+            }
             s->residual = res / (fnorm * lambda);
             if (st == GF_ENOCONV) {
                 gf__why(s->why, "load step %d, contact pass %d: residual %g of the load after "

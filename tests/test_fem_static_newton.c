@@ -36,12 +36,13 @@ static void record(void *user, int step, int pass, int it, gf_real res) {
 }
 
 static gf_status fill(const gf_fem_silo_params *g, const gf_fem_silo_config *mc,
-                      const gf_fem_static_params *p, gf_fem_solver solver, history *h,
-                      gf_fem_mesh *m, gf_fem_static *s) {
+                      const gf_fem_static_params *p, gf_fem_solver solver, gf_fem_start start,
+                      history *h, gf_fem_mesh *m, gf_fem_static *s) {
     gf_fem_static_config c;
     gf_status st;
     memset(&c, 0, sizeof c);
     c.solver = solver;
+    c.start = start;
     if (h) {
         h->n = 0;
         c.monitor = record;
@@ -61,7 +62,8 @@ static void release(gf_fem_mesh *m, gf_fem_static *s) {
 
 /* The default silo (thesis Fig. 5.8, Table 5.2) under both rules and in both geometries (the
    circular silo: the same mesh as the meridian half-plane, the r-weighted K_T with the hoop
-   row): at most 100 Newton iterations (the modified solver needs 497 / 272 plane, 410 / 226
+   row), every load step started from the previous state (GF_FEM_START_STEP, the former start,
+   so that both solvers iterate in every step): at most 100 Newton iterations (the modified solver needs 497 / 272 plane, 410 / 226
    circular), wall pressures equal to the modified solver's within 1e-7 of the largest (both
    converge the residual to 1e-10 of the load), quadratic convergence. */
 static void test_default_fill(void) {
@@ -78,8 +80,8 @@ static void test_default_fill(void) {
         double dmax = 0.0, smax = 0.0, worst = 0.0;
         p.flow_rule = rule ? GF_FEM_FLOW_COAXIAL : GF_FEM_FLOW_DOUBLE_SHEARING;
         p.geometry = geo ? GF_GEOMETRY_AXISYMMETRIC : GF_GEOMETRY_PLANE;
-        s1 = fill(&g, NULL, &p, GF_FEM_SOLVER_NEWTON, &h, &m1, &a);
-        s2 = fill(&g, NULL, &p, GF_FEM_SOLVER_MODIFIED, NULL, &m2, &b);
+        s1 = fill(&g, NULL, &p, GF_FEM_SOLVER_NEWTON, GF_FEM_START_STEP, &h, &m1, &a);
+        s2 = fill(&g, NULL, &p, GF_FEM_SOLVER_MODIFIED, GF_FEM_START_STEP, NULL, &m2, &b);
         GFT_CHECK(s1 == GF_OK && s2 == GF_OK, "geometry %d, rule %d: Newton %d (%s), modified %d "
                   "(%s)", geo, rule, (int)s1, a.why, (int)s2, b.why);
         GFT_CHECK(a.iterations <= 100, "geometry %d, rule %d: %d Newton iterations > 100", geo, rule,
@@ -123,6 +125,58 @@ static void test_default_fill(void) {
     }
 }
 
+/* The default start (GF_FEM_START_EXTRAPOLATED) on the default silo. Reference: the fill is
+   homogeneous in the load (cohesionless, gravity ramped linearly, the first load step from
+   zero stress, where both rules' returns are the coaxial one), so the state of step k - 1
+   scaled by k / (k - 1) solves step k wherever the return maps the scaled trial to the scaled
+   stress: the plane returns of both rules (the trial keeps the principal axes of the stress,
+   so the double-shearing step does not turn them) and the circular coaxial return: there
+   steps 2-10 must converge at their first residual. The circular double-shearing update (the
+   operator split of docs/axisymmetric.md) is not homogeneous along that ray, so there only
+   the next two checks: the same state as the former start (wall pressures within 1e-7 of
+   the largest; both converge to 1e-10 of the load) in fewer iterations (measured 6 vs 50
+   plane, 24 vs 43 circular double shearing, 6 vs 45 circular coaxial). */
+static void test_default_start(void) {
+    int rule, geo;
+    for (geo = 0; geo < 2; geo++)
+    for (rule = 0; rule < 2; rule++) {
+        gf_fem_silo_params g = gf_fem_silo_params_defaults();
+        gf_fem_static_params p = gf_fem_static_params_defaults();
+        gf_fem_mesh m1, m2;
+        gf_fem_static a, b;
+        history h;
+        gf_status s1, s2;
+        int w, k, late = 0, homogeneous = !geo || rule;
+        double dmax = 0.0, smax = 0.0;
+        p.flow_rule = rule ? GF_FEM_FLOW_COAXIAL : GF_FEM_FLOW_DOUBLE_SHEARING;
+        p.geometry = geo ? GF_GEOMETRY_AXISYMMETRIC : GF_GEOMETRY_PLANE;
+        s1 = fill(&g, NULL, &p, GF_FEM_SOLVER_NEWTON, GF_FEM_START_EXTRAPOLATED, &h, &m1, &a);
+        s2 = fill(&g, NULL, &p, GF_FEM_SOLVER_NEWTON, GF_FEM_START_STEP, NULL, &m2, &b);
+        GFT_CHECK(s1 == GF_OK && s2 == GF_OK && a.iterations < b.iterations,
+                  "geometry %d, rule %d: extrapolated start %d (%d iterations, %s), step start "
+                  "%d (%d)", geo, rule, (int)s1, a.iterations, a.why, (int)s2, b.iterations);
+        for (w = 0; s1 == GF_OK && s2 == GF_OK && w < a.nwall; w++) {
+            double d = fabs((double)a.wall_sigma_n[w] - (double)b.wall_sigma_n[w]);
+            if (d > dmax) dmax = d;
+            if (fabs((double)b.wall_sigma_n[w]) > smax) smax = fabs((double)b.wall_sigma_n[w]);
+        }
+        GFT_CHECK(dmax <= GFT_TOL(1e-7, 1e-3) * smax, "geometry %d, rule %d: wall pressure "
+                  "differs by %g Pa (of %g) between the starts", geo, rule, dmax, smax);
+        for (k = 0; k < h.n; k++)
+            if (h.step[k] >= 2 && (k == 0 || h.step[k - 1] == h.step[k])) late++;
+        /* float: the tolerance is the rounding floor of the residual itself */
+        GFT_CHECK(!homogeneous || GFT_IS_FLOAT || late == 0, "geometry %d, rule %d: %d "
+                  "iterations after load step 1 from the exact extrapolated start", geo, rule,
+                  late);
+        printf("#   %s, %s: extrapolated start %d iterations (%d after step 1), step start %d; "
+               "wall pressures within %.2g Pa of %.0f\n",
+               geo ? "circular" : "plane", rule ? "coaxial" : "double shearing", a.iterations,
+               late, b.iterations, dmax, smax);
+        release(&m1, &a);
+        release(&m2, &b);
+    }
+}
+
 /* The issue's example of a silo the former default did not fill (residual creeping at ~1e-9 of
    the load after 2000 iterations): flat bottom, b 2.636 m, bin 20.409 m, mu_w 0.508, phi
    29.54 deg, outlet 0.577 m. Both rules fill it with Newton. */
@@ -141,7 +195,7 @@ static void test_example_silo_fills(void) {
         p.mu_w = GF_R(0.508);
         p.phi = (gf_real)(29.54 * GF_PI / 180.0);
         p.flow_rule = rule ? GF_FEM_FLOW_COAXIAL : GF_FEM_FLOW_DOUBLE_SHEARING;
-        st = fill(&g, NULL, &p, GF_FEM_SOLVER_NEWTON, NULL, &m, &s);
+        st = fill(&g, NULL, &p, GF_FEM_SOLVER_NEWTON, GF_FEM_START_EXTRAPOLATED, NULL, &m, &s);
         GFT_CHECK(st == GF_OK && s.iterations <= 100, "rule %d: status %d, %d iterations (%s)",
                   rule, (int)st, s.iterations, s.why);
         printf("#   rule %d: %d iterations, residual %.2g\n", rule, s.iterations,
@@ -160,12 +214,13 @@ static double urand(double a, double b) {
     return a + (b - a) * (double)((x * 2685821657736338717ULL) >> 11) * (1.0 / 9007199254740992.0);
 }
 
-/* The seeded sweep. Known: under the double-shearing rule three of the 60 silos (k 25, 50, 53:
-   phi 21.5-25.4 deg, plastic zones of 25-57 % of the points) have no static state that either
-   solver reaches (Newton stalls at 1.7e-4, 4.3e-3, 3.2e-5 of the load, the modified solver creeps
-   to 3e-5, 1.4e-6, 3e-10 after 2000 iterations; more load steps, dilatancy 2-10 deg or the
-   material spin in the increment do not help; docs/discharge.md): those are reported as a
-   visible skip, any other failure fails the test. On the nx 4 x ny 20 mesh only k 50 stalls. */
+/* The seeded sweep: every silo must fill under both rules; `known` lists silos whose failure
+   is reported as a visible skip instead (the circular double-shearing update only, below).
+   Plane silos: all 60 fill on both meshes under both rules since each load step starts from
+   the extrapolated state (from the step's start, GF_FEM_START_STEP, three plane silos did not
+   fill under the double-shearing rule on 8 x 40, k 25, 50, 53, and k 50 on 4 x 20: Newton
+   stalled at 1.7e-4 ... 4.3e-3 of the load on a non-proportional branch of the step equations;
+   docs/discharge.md sec. 12). */
 static void sweep(int nx, int ny, gf_geometry geo, const int *known, int nknown) {
     int rule, k, fails[2] = {0, 0}, its[2] = {0, 0}, maxit[2] = {0, 0}, skipped = 0;
     char list[256] = "";
@@ -193,7 +248,7 @@ static void sweep(int nx, int ny, gf_geometry geo, const int *known, int nknown)
             gf_status st;
             int j, is_known = 0;
             p.flow_rule = rule ? GF_FEM_FLOW_COAXIAL : GF_FEM_FLOW_DOUBLE_SHEARING;
-            st = fill(&g, &mc, &p, GF_FEM_SOLVER_NEWTON, NULL, &m, &s);
+            st = fill(&g, &mc, &p, GF_FEM_SOLVER_NEWTON, GF_FEM_START_EXTRAPOLATED, NULL, &m, &s);
             for (j = 0; j < nknown; j++)
                 if (rule == 0 && known[j] == k) is_known = 1;
             if (st == GF_OK) {
@@ -228,17 +283,15 @@ static void sweep(int nx, int ny, gf_geometry geo, const int *known, int nknown)
 }
 
 static void test_sweep_coarse(void) {
-    static const int known[] = {50};
     if (GFT_IS_FLOAT) GFT_SKIP("float: the fill's rtol 1e-3 (the rounding floor) is another test");
-    sweep(4, 20, GF_GEOMETRY_PLANE, known, 1);
+    sweep(4, 20, GF_GEOMETRY_PLANE, NULL, 0);
 }
 
 static void test_sweep_default_mesh(void) {
-    static const int known[] = {25, 50, 53};
     const char *tier = getenv("GF_TEST_TIER");
     if (!tier || strcmp(tier, "check") != 0) GFT_SKIP("the default 8 x 40 mesh runs in make check");
     if (GFT_IS_FLOAT) GFT_SKIP("float: the fill's rtol 1e-3 (the rounding floor) is another test");
-    sweep(8, 40, GF_GEOMETRY_PLANE, known, 3);
+    sweep(8, 40, GF_GEOMETRY_PLANE, NULL, 0);
 }
 
 /* The same 60 silos as circular silos (radius b, conical hopper; make check): the coaxial rule
@@ -247,8 +300,8 @@ static void test_sweep_default_mesh(void) {
    0.88 tan phi) does not: residual 0.029 of the load after the first load step's 50 Newton
    iterations, the modified solver 0.011 after 2000 (the plane silo fills; so does the circular
    one at mu_w 0.5 or under the coaxial rule); it is reported as a visible skip, any other
-   failure fails the test. Measured on the 8 x 40 mesh (a driver of this sweep, Newton / modified):
-   5 of 60 each (Newton k 1, 20, 25, 34, 50; modified k 1, 25, 32, 34, 53). */
+   failure fails the test. Measured on the 8 x 40 mesh (a driver of this sweep, Newton): 56 of
+   60 (k 1, 20, 25, 34; from the step's start 55: k 1, 20, 25, 34, 50). */
 static void test_sweep_circular(void) {
     static const int known[] = {34};
     const char *tier = getenv("GF_TEST_TIER");
@@ -282,6 +335,7 @@ static void test_bad_config(void) {
 int main(void) {
     GFT_RUN(test_default_fill);
     GFT_RUN(test_example_silo_fills);
+    GFT_RUN(test_default_start);
     GFT_RUN(test_sweep_coarse);
     GFT_RUN(test_sweep_default_mesh);
     GFT_RUN(test_sweep_circular);
