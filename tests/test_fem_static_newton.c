@@ -10,8 +10,9 @@
    issue (the default fill in at most 100 iterations under either rule); and a seeded sweep of
    realistic silos (b 0.5-5 m, bin 2-30 m, flat or 10-60 deg hopper, phi 20-45 deg,
    mu_w <= 0.9 tan phi, outlet 5-40 % of b) that must fill.
-   Cost: 3.4 CPU s at -O2 (the circular default fills add 0.8: 1.3 -> 2.1 s, one run each) (the sweep on nx 4 x ny 20 meshes); GF_TEST_TIER=check runs the sweep
-   on the default 8 x 40 mesh too (13 CPU s more). */
+   Cost: 2.0 CPU s at -O2, build included (build/tests/test_fem_static_newton.cpu; the sweep on
+   nx 4 x ny 20 meshes); GF_TEST_TIER=check runs the sweep on the default 8 x 40 mesh and the
+   circular sweep too (the run 3.8 CPU s in all). */
 #ifndef GFT_SHARED_IMPL /* tests/run_job.sh links the implementation built once */
 #define GRANFLOW_IMPLEMENTATION
 #endif
@@ -60,6 +61,19 @@ static void release(gf_fem_mesh *m, gf_fem_static *s) {
     gf_fem_mesh_destroy(m);
 }
 
+/* The largest |a - b| of two fills' wall pressures, the largest |b| in *smax. */
+static double wall_diff(const gf_fem_static *a, const gf_fem_static *b, double *smax) {
+    double dmax = 0.0;
+    int w;
+    *smax = 0.0;
+    for (w = 0; w < a->nwall; w++) {
+        double d = fabs((double)a->wall_sigma_n[w] - (double)b->wall_sigma_n[w]);
+        if (d > dmax) dmax = d;
+        if (fabs((double)b->wall_sigma_n[w]) > *smax) *smax = fabs((double)b->wall_sigma_n[w]);
+    }
+    return dmax;
+}
+
 /* The default silo (thesis Fig. 5.8, Table 5.2) under both rules and in both geometries (the
    circular silo: the same mesh as the meridian half-plane, the r-weighted K_T with the hoop
    row), every load step started from the previous state (GF_FEM_START_STEP, the former start,
@@ -76,7 +90,7 @@ static void test_default_fill(void) {
         gf_fem_static a, b;
         history h;
         gf_status s1, s2;
-        int w, k, pairs = 0, bad = 0;
+        int k, pairs = 0, bad = 0;
         double dmax = 0.0, smax = 0.0, worst = 0.0;
         p.flow_rule = rule ? GF_FEM_FLOW_COAXIAL : GF_FEM_FLOW_DOUBLE_SHEARING;
         p.geometry = geo ? GF_GEOMETRY_AXISYMMETRIC : GF_GEOMETRY_PLANE;
@@ -94,11 +108,7 @@ static void test_default_fill(void) {
                        4 * a.residual_evaluations <= b.residual_evaluations),
                   "geometry %d, rule %d: Newton %d solves / %d residuals, modified %d / %d", geo,
                   rule, a.iterations, a.residual_evaluations, b.iterations, b.residual_evaluations);
-        for (w = 0; s1 == GF_OK && s2 == GF_OK && w < a.nwall; w++) {
-            double d = fabs((double)a.wall_sigma_n[w] - (double)b.wall_sigma_n[w]);
-            if (d > dmax) dmax = d;
-            if (fabs((double)b.wall_sigma_n[w]) > smax) smax = fabs((double)b.wall_sigma_n[w]);
-        }
+        if (s1 == GF_OK && s2 == GF_OK) dmax = wall_diff(&a, &b, &smax);
         GFT_CHECK(dmax <= GFT_TOL(1e-7, 1e-3) * smax, "geometry %d, rule %d: wall pressure differs "
                   "by %g Pa (of %g)", geo, rule, dmax, smax);
         /* quadratic: r_k+1 <= cq r_k^2 (units of the load), cq 1 plane; circular cq 10: its
@@ -137,29 +147,25 @@ static void test_default_fill(void) {
    the largest; both converge to 1e-10 of the load) in fewer iterations (measured 6 vs 50
    plane, 24 vs 43 circular double shearing, 6 vs 45 circular coaxial). */
 static void test_default_start(void) {
-    int rule, geo;
-    for (geo = 0; geo < 2; geo++)
-    for (rule = 0; rule < 2; rule++) {
+    int c;
+    for (c = 0; c < 4; c++) {
+        const int geo = c / 2, rule = c % 2, homogeneous = !geo || rule;
+        history h;
+        gf_fem_static a, b;
+        gf_fem_mesh m1, m2;
+        gf_status s1, s2;
         gf_fem_silo_params g = gf_fem_silo_params_defaults();
         gf_fem_static_params p = gf_fem_static_params_defaults();
-        gf_fem_mesh m1, m2;
-        gf_fem_static a, b;
-        history h;
-        gf_status s1, s2;
-        int w, k, late = 0, homogeneous = !geo || rule;
+        int k, late = 0;
         double dmax = 0.0, smax = 0.0;
-        p.flow_rule = rule ? GF_FEM_FLOW_COAXIAL : GF_FEM_FLOW_DOUBLE_SHEARING;
         p.geometry = geo ? GF_GEOMETRY_AXISYMMETRIC : GF_GEOMETRY_PLANE;
+        p.flow_rule = rule ? GF_FEM_FLOW_COAXIAL : GF_FEM_FLOW_DOUBLE_SHEARING;
         s1 = fill(&g, NULL, &p, GF_FEM_SOLVER_NEWTON, GF_FEM_START_EXTRAPOLATED, &h, &m1, &a);
         s2 = fill(&g, NULL, &p, GF_FEM_SOLVER_NEWTON, GF_FEM_START_STEP, NULL, &m2, &b);
         GFT_CHECK(s1 == GF_OK && s2 == GF_OK && a.iterations < b.iterations,
                   "geometry %d, rule %d: extrapolated start %d (%d iterations, %s), step start "
                   "%d (%d)", geo, rule, (int)s1, a.iterations, a.why, (int)s2, b.iterations);
-        for (w = 0; s1 == GF_OK && s2 == GF_OK && w < a.nwall; w++) {
-            double d = fabs((double)a.wall_sigma_n[w] - (double)b.wall_sigma_n[w]);
-            if (d > dmax) dmax = d;
-            if (fabs((double)b.wall_sigma_n[w]) > smax) smax = fabs((double)b.wall_sigma_n[w]);
-        }
+        if (s1 == GF_OK && s2 == GF_OK) dmax = wall_diff(&a, &b, &smax);
         GFT_CHECK(dmax <= GFT_TOL(1e-7, 1e-3) * smax, "geometry %d, rule %d: wall pressure "
                   "differs by %g Pa (of %g) between the starts", geo, rule, dmax, smax);
         for (k = 0; k < h.n; k++)
