@@ -5338,7 +5338,8 @@ GF__PRIVATE void gf__fem_static_monitor(const gf_fem_static *s, int step, int pa
 }
 
 /* One contact pass of modified NR (5.63): the elastic matrix A kept, Anderson mixing of the
-   fixed point x -> x + A^-1 (f_ext - f_int(x)), from the current u (the load step's start or its extrapolation). */
+   fixed point x -> x + A^-1 (f_ext - f_int(x)), from the current u (the load step's start or
+   its extrapolation). */
 GF__PRIVATE gf_status gf__fem_static_modified(gf_fem_static *s, const gf_real dmat[9], int step,
                                              int pass, gf_real lambda, gf_real fnorm,
                                              int *need_factor, gf_real *res_out) {
