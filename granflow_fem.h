@@ -4377,7 +4377,7 @@ GF__PRIVATE gf_status gf__fem_static_counts(const gf_fem_mesh *m, const gf_fem_s
         if (2 * (hi - lo) + 1 > bw) bw = 2 * (hi - lo) + 1;
     }
     if (bw < 2) bw = 2;
-    if (bw > nd) bw = nd;
+    if (bw > nd - 1) bw = nd - 1; /* a half bandwidth: below the order (the matrix's bound) */
     *ndof = nd;
     *nwall = nw;
     *band = bw;
@@ -5814,7 +5814,7 @@ GF__PRIVATE void gf__fem_dis_counts(const gf_fem_mesh *m, const int *order, int 
         if (2 * (hi - lo) + 1 > bw) bw = 2 * (hi - lo) + 1;
     }
     if (bw < 2) bw = 2;
-    if (bw > nd) bw = nd;
+    if (bw > nd - 1) bw = nd - 1; /* a half bandwidth: below the order (the matrix's bound) */
     *ndof = nd;
     *nwall = nw;
     *band = bw;

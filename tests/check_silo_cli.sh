@@ -89,4 +89,20 @@ d=$(sed -n 2p $B/st_dense.out | cut -d, -f5); bd=$(sed -n 2p $B/st_banded.out | 
 if awk -v a="$d" -v b="$bd" -v c="$sk" 'BEGIN { e = 1e-9 * a; exit !((a - b < e && b - a < e) && (a - c < e && c - a < e)) }'; then
   ok "dense, banded, skyline agree ($d Pa)"
 else nok "storages disagree: $d $bd $sk"; fi
+
+# the smallest meshes (one element across, one row in the bin and in the hopper: 2 elements, 4
+# equations) in every storage and both geometries: the banded one's half bandwidth is capped below
+# the order (it was capped AT the order, which the matrix refuses: GF_EINVAL "workspace size
+# overflows size_t"), and all three give the same largest wall pressure as the dense LU
+for g in plane axisymmetric; do
+  for s in dense banded skyline; do
+    $EXE --nx 1 --ny 1 --nh 1 --geometry $g --storage $s > $B/tiny_$s.out 2> $B/tiny_$s.err ||
+      { nok "--nx 1 --ny 1 --nh 1 --geometry $g --storage $s fails: $(cat $B/tiny_$s.err)"; continue; }
+  done
+  d=$(sed -n 2p $B/tiny_dense.out | cut -d, -f5); bd=$(sed -n 2p $B/tiny_banded.out | cut -d, -f5)
+  sk=$(sed -n 2p $B/tiny_skyline.out | cut -d, -f5)
+  if [ -n "$d" ] && awk -v a="$d" -v b="$bd" -v c="$sk" 'BEGIN { e = 1e-9 * a; exit !(a > 0 && (a - b < e && b - a < e) && (a - c < e && c - a < e)) }'; then
+    ok "2-element $g silo: dense, banded, skyline agree ($d Pa)"
+  else nok "2-element $g silo: storages disagree: '$d' '$bd' '$sk'"; fi
+done
 exit 0
