@@ -137,19 +137,27 @@ GFIO_FN double silo_wedge_nodal(int cone, double r, double a, double b) {
     return i2 / i1;
 }
 
+/* Is node n a wall node of the middle third of the wall (r_out + (r_top - r_out) / 3 to r_out +
+   2 (r_top - r_out) / 3) with a wall node below and above it (where fe_ and err_ are measured)? */
+GFIO_FN int silo_wedge_in_third(const gf_fem_mesh *m, int n, double r_out, double r_top) {
+    double r = hypot((double)m->x[n], (double)m->y[n]);
+    int step = m->nx + 1;
+    return r >= r_out + (r_top - r_out) / 3 && r <= r_out + 2 * (r_top - r_out) / 3 && n - step >= 0 &&
+           n + step < m->nnodes;
+}
+
 /* |sigma_n / sigma_n,field - 1| over the wall nodes of the middle third: mean and largest (the
    field's value at a node: silo_wedge_nodal, ratio rho g times it). */
 GFIO_FN void silo_wedge_error(const gf_fem_mesh *m, const gf_fem_discharge *d, const double *sn,
                               double ratio, double rho_g, double r_out, double r_top,
                               double *mean, double *max, double *fe_ratio) {
     int cone = d->par.geometry == GF_GEOMETRY_AXISYMMETRIC;
-    double lo = r_out + (r_top - r_out) / 3, hi = r_out + 2 * (r_top - r_out) / 3, s = 0, mx = 0;
-    double fr = 0;
+    double s = 0, mx = 0, fr = 0;
     int w, c = 0, step = m->nx + 1;
     for (w = 0; w < d->nwall; w++) {
         int n = d->wall_node[w];
         double r = hypot((double)m->x[n], (double)m->y[n]), a, b, e;
-        if (r < lo || r > hi || n - step < 0 || n + step >= m->nnodes) continue;
+        if (!silo_wedge_in_third(m, n, r_out, r_top)) continue;
         a = r - hypot((double)m->x[n - step], (double)m->y[n - step]);
         b = hypot((double)m->x[n + step], (double)m->y[n + step]) - r;
         e = fabs(sn[w] / (ratio * rho_g * silo_wedge_nodal(cone, r, a, b)) - 1);
@@ -164,7 +172,8 @@ GFIO_FN void silo_wedge_error(const gf_fem_mesh *m, const gf_fem_discharge *d, c
 }
 
 /* The scene: field, mesh, loads, static filling with the feeder shut, then the feeder. Returns 0,
-   1 on a computation error (message on stderr). */
+   1 on a computation error, 2 for a mesh without a wall node in the middle third (message on
+   stderr). */
 GFIO_FN int silo_wedge_run(const silo_wedge_opts *w, const gf_fem_static_params *par_in,
                            const gf_fem_static_config *scfg, const silo_dis_opts *dis_in,
                            const gf_fem_silo_config *mesh, int argc, char **argv,
@@ -205,6 +214,14 @@ GFIO_FN int silo_wedge_run(const silo_wedge_opts *w, const gf_fem_static_params 
     st = gf_fem_mesh_wedge_create(&g, &gc, NULL, &m);
     if (st != GF_OK) {
         fprintf(stderr, "error: mesh: %s: %s\n", gf_status_string(st), m.why);
+        goto done;
+    }
+    for (k = 0, i = 0; k <= m.nrows; k++) /* the wall node of node line k: k (nx + 1) + nx */
+        i += silo_wedge_in_third(&m, k * (m.nx + 1) + m.nx, w->r_out, w->r_top);
+    if (i == 0) {
+        fprintf(stderr, "error: --scene wedge: no wall node of the %d-row mesh lies in the middle third of "
+                        "the wall, where fe_ and err_ are measured (more rows: --ny)\n", m.nrows);
+        rc = 2;
         goto done;
     }
     load = (gf_real *)calloc((size_t)(3 * m.nnodes), sizeof(gf_real));

@@ -56,6 +56,10 @@ bad --discharge --scene wedge --phi-w 31 --phi 30
 bad --discharge --scene wedge --r-out 5 --r-top 5
 bad --discharge --scene cone
 bad --discharge --scene wedge --feeder-velocity 0
+# meshes with no wall node in the middle third of the wall, where fe_ and err_ are measured (they
+# printed fe_ 0 and err_ 0, a perfect agreement, with exit 0): 1 and 2 rows from r 1 to 5 m
+bad --discharge --scene wedge --nx 2 --ny 1 --t-end 0.001
+bad --discharge --scene wedge --nx 2 --ny 2 --t-end 0.001
 $EXE --help | grep -q -- '--feeder-velocity' && $EXE --help | grep -q -- '--theta-w' &&
   ok "--help documents the scene's flags" || nok "--help"
 
