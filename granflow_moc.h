@@ -4088,9 +4088,10 @@ GF__PRIVATE gf_status gf__disc_tracker_validate(int max_rows, int max_strips, gf
         return GF_EINVAL;
     }
     if (!GF_ISFINITE(step_ratio) || !(step_ratio > GF_R(0.0)) || step_ratio > GF_R(100.0) ||
-        !GF_ISFINITE(corner_size) || !(corner_size > GF_R(0.0)) || corner_size > GF_R(1e-2) ||
+        !GF_ISFINITE(corner_size) || !(corner_size > GF_R(0.0)) || corner_size > GF_R(0.025) ||
         !GF_ISFINITE(disc_tol) || !(disc_tol > GF_R(0.0)) || disc_tol > GF_R(1e-3)) {
-        gf__why(why, "step_ratio, corner_size or disc_tol out of range");
+        gf__why(why, "step_ratio %g (0, 100], corner_size %g (0, 0.025] or disc_tol %g (0, 1e-3] out of range",
+                (double)step_ratio, (double)corner_size, (double)disc_tol);
         return GF_EINVAL;
     }
     return GF_OK;

@@ -104,3 +104,16 @@ done
 # the header and one data line.
 $EXE --switch 2.6351148698607605 --theta-w 44.441416452744555 --phi 43.367845412957735 --phi-w 34.193883181452968 --n 40 > $B/rerun.out 2> $B/rerun.err; rc=$?
 [ $rc -eq 0 ] && [ "$(wc -l < $B/rerun.out)" -eq 2 ] && echo "ok - the half-step scene with the default step: rerun, one data line" || echo "not ok - the half-step scene with the default step: exit $rc"
+# The coarsest documented n (2 and 3; --help: 1 <= N, the tracker 2 .. 20000) in both tracked
+# scenes: the tracker's default corner_size 0.1/n^2 (0.025, 0.011) must pass its own range check
+# (it was refused with GF_EINVAL "step_ratio, corner_size or disc_tol out of range", exit 2, at
+# n 2 and 3 while n 4 ran): exit 0, a header and one data line without nan/inf.
+for a in "--switch 5 --n 2" "--switch 5 --n 3" "--scene transition --n 2" "--scene transition --n 3"; do
+  # shellcheck disable=SC2086
+  $EXE $a > $B/coarse.out 2> $B/coarse.err; rc=$?
+  if [ $rc -eq 0 ] && [ "$(wc -l < $B/coarse.out)" -eq 2 ] && ! grep -qiE '(^|,)[-+]?(nan|inf)' $B/coarse.out; then
+    echo "ok - $a: runs (one data line)"
+  else
+    echo "not ok - $a: exit $rc, $(wc -l < $B/coarse.out) stdout lines: $(head -c 120 $B/coarse.err)"
+  fi
+done
