@@ -127,17 +127,28 @@ static double jump_d(const gf_moc_disc *d) {
     return (double)NAN;
 }
 
+/* The next N of a --sweep list at *p (moved past it and its comma); 0 when it is not an
+   integer 2..2000 followed by a comma or the end. */
+static long sweep_next(const char **p) {
+    char *end;
+    long n = strtol(*p, &end, 10);
+    if (end == *p || n < 2 || n > 2000 || (*end && *end != ',')) return 0;
+    *p = *end ? end + 1 : end;
+    return n;
+}
+
 static int sweep(const char *list, double psi_a) {
     const char *p = list;
     int fails = 0, runs = 0;
-    while (*p) {
-        char *end;
-        long n = strtol(p, &end, 10);
-        int a, b, c;
-        if (end == p || n < 2 || n > 2000 || (*end && *end != ',')) {
+    while (*p) /* the whole list first: a bad entry prints no status line */
+        if (!sweep_next(&p)) {
             fprintf(stderr, "error: --sweep: bad N list '%s' (integers 2..2000, comma-separated)\n", list);
             return 2;
         }
+    p = list;
+    while (*p) {
+        long n = sweep_next(&p);
+        int a, b, c;
         for (a = 0; a < 3; a++)
             for (b = 0; b < 3; b++)
                 for (c = 0; c < 3; c++) {
@@ -152,7 +163,6 @@ static int sweep(const char *list, double psi_a) {
                     runs++;
                     gf_moc_disc_destroy(&d);
                 }
-        p = *end ? end + 1 : end;
     }
     printf("# sweep: %d runs, %d failed\n", runs, fails);
     return fails ? 1 : 0;

@@ -21,4 +21,10 @@ if [ "$rc" -eq 0 ] && [ "$runs" -eq 108 ] && [ "$bad" -eq 0 ]; then
 else
   echo "not ok - sweep: exit $rc, $runs ok, $bad failed"; grep '^not ok' $B/sweep.out | head -5
 fi
-if $EXE --sweep 20,x > /dev/null 2>&1; then echo "not ok - bad --sweep list accepted"; else echo "ok - bad --sweep list rejected"; fi
+# a bad entry anywhere in the list is refused before any run: exit 2, a message, no stdout line
+# (a bad second entry was found only after the first N's 27 status lines had been printed)
+for l in 20,x 4,,6 4,2001; do
+  $EXE --sweep $l > $B/bad.out 2> $B/bad.err; rc=$?
+  if [ $rc -eq 2 ] && [ -s $B/bad.err ] && [ ! -s $B/bad.out ]; then echo "ok - bad --sweep list '$l' rejected, nothing printed"
+  else echo "not ok - bad --sweep list '$l': exit $rc, $(wc -l < $B/bad.out) stdout lines"; fi
+done
