@@ -5913,7 +5913,7 @@ GF__PRIVATE gf_status gf__fem_dis_check_static(const gf_fem_static *s, char *why
         gf__why(why, "static solver is NULL or not initialised");
         return GF_EINVAL;
     }
-    if (s->factorizations < 1) {
+    if (s->contact_passes < 1) { /* (a zero load factorizes nothing: factorizations stays 0) */
         gf__why(why, "static solver not solved (call gf_fem_static_solve first)");
         return GF_EINVAL;
     }

@@ -137,4 +137,14 @@ fi
 $EXE --static --nx 4 --ny 12 --flow-rule coaxial > $B/coax_static.out 2>&1 && [ "$(wc -l < $B/coax_static.out)" -eq 2 ] && ok "--static --flow-rule coaxial runs" || nok "--static --flow-rule coaxial: $(tail -n 1 $B/coax_static.out)"
 $EXE --discharge --flow-rule bogus > $B/bad.out 2> $B/bad.err; rc=$?
 [ $rc -eq 2 ] && grep -q -- "--flow-rule" $B/bad.err && ok "--flow-rule bogus: exit 2, '$(head -n 1 $B/bad.err)'" || nok "--flow-rule bogus: exit $rc, stderr '$(head -n 1 $B/bad.err)'"
+# --g 0 (documented >= 0) with no surcharge: the static fill has no load and factorizes nothing,
+# which the discharge took for "static solver not solved (call gf_fem_static_solve first)" (exit
+# 1); both geometries run: exit 0, one data line, no nan/inf, no flow
+for g in plane axisymmetric; do
+  $EXE --discharge --g 0 --geometry $g --nx 2 --ny 4 --t-end 0.02 --settle 0.005 --ramp 0.005 > $B/g0.out 2> $B/g0.err; rc=$?
+  q=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "outlet_flow_m2_s") k = i } NR == 2 { print $k }' $B/g0.out)
+  if [ $rc -eq 0 ] && [ "$(wc -l < $B/g0.out)" -eq 2 ] && ! grep -qiE '(^|,)[-+]?(nan|inf)' $B/g0.out && [ "$q" = 0 ]; then
+    ok "--g 0 --geometry $g: runs, outlet flow 0"
+  else nok "--g 0 --geometry $g: exit $rc, outlet flow '$q': $(head -c 120 $B/g0.err)"; fi
+done
 exit 0
