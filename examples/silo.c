@@ -264,6 +264,10 @@ static int parse(int argc, char **argv, opts *o) {
         fprintf(stderr, "error: --scene wedge needs --phi-w < --phi (no radial field otherwise)\n");
         return -1;
     }
+    if (o->wedge.on && !(o->par.g > 0)) { /* the field's pressures and the errors are per rho g r */
+        fprintf(stderr, "error: --scene wedge needs --g > 0 (the radial field is a pressure rho g r times its ratio)\n");
+        return -1;
+    }
     return 1;
 }
 

@@ -60,6 +60,8 @@ bad --discharge --scene wedge --feeder-velocity 0
 # printed fe_ 0 and err_ 0, a perfect agreement, with exit 0): 1 and 2 rows from r 1 to 5 m
 bad --discharge --scene wedge --nx 2 --ny 1 --t-end 0.001
 bad --discharge --scene wedge --nx 2 --ny 2 --t-end 0.001
+# no gravity: the field's wall pressure is rho g r times its ratio (the fe_ ratio was 0/0)
+bad --discharge --scene wedge --g 0 --t-end 0.001
 $EXE --help | grep -q -- '--feeder-velocity' && $EXE --help | grep -q -- '--theta-w' &&
   ok "--help documents the scene's flags" || nok "--help"
 
