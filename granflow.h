@@ -1067,8 +1067,9 @@ typedef struct gf_en1991_hopper_point {
 
 /* Checks par (GF_EINVAL with a why naming the parameter: negative or non-finite sizes and
    angles, K <= 0, mu < 0, h_c/d_c < 0.4, a hopper shape that does not fit the plan, K >= 1 with
-   a hopper, mu_h > tan phi_i, z0 <= h0) and fills en. cfg NULL = defaults; en->why names the
-   reason on failure. */
+   a hopper, mu_h > tan phi_i, z0 <= h0, a plan area or a mu > 0 Janssen depth z0 that underflows
+   or overflows gf_real; GF_ENONFINITE when the loads at the transition overflow) and fills en.
+   cfg NULL = defaults; en->why names the reason on failure. */
 GFDEF gf_status gf_en1991_loads(const gf_en1991_params *par, const gf_en1991_config *cfg,
                                 gf_en1991 *en);
 /* The bin loads at depth z. GF_EDOMAIN outside [0, h_c] (64 ulps of h_c are clamped). */
@@ -3914,6 +3915,12 @@ GFDEF gf_status gf_en1991_loads(const gf_en1991_params *par, const gf_en1991_con
     en->par = *par;
     en->cfg = c;
     gf__en_bin(en);
+    if (!(gf__en_pos(en->A) && gf__en_pos(en->U)) ||
+        (par->mu > GF_R(0.0) && !(gf__en_pos(en->z0) && GF_ISFINITE(en->p_h0)))) {
+        gf__why(en->why, "A = %g, U = %g, z0 = A/(K mu U) = %g: outside the range of gf_real (d_c, K, mu)",
+                (double)en->A, (double)en->U, (double)en->z0); /* a mu > 0 z0 of 0 would read as mu = 0 */
+        return GF_EINVAL;
+    }
     if (en->slenderness != GF_EN1991_SLENDER && en->z0 > GF_R(0.0) && !(en->z0 > en->h0)) {
         gf__why(en->why, "z0 = %g <= h0 = %g: the modified depth function (5.75) is undefined",
                 (double)en->z0, (double)en->h0);
@@ -3927,6 +3934,12 @@ GFDEF gf_status gf_en1991_loads(const gf_en1991_params *par, const gf_en1991_con
     en->p_hf_t = pt.p_hf;
     en->p_vf_t = pt.p_vf;
     if (par->hopper != GF_EN1991_HOPPER_NONE) gf__en_hopper(en);
+    if (!(GF_ISFINITE(pt.p_he) && GF_ISFINITE(pt.p_we) && GF_ISFINITE(pt.p_vf) && GF_ISFINITE(pt.n_zsk) &&
+          GF_ISFINITE(en->p_vft))) {
+        gf__why(en->why, "the loads at the transition overflow (p_he %g, p_vf %g, C_b p_vf %g Pa)", (double)pt.p_he,
+                (double)pt.p_vf, (double)en->p_vft);
+        return GF_ENONFINITE;
+    }
     return GF_OK;
 }
 

@@ -73,6 +73,10 @@ bad "hopper without beta" --hopper conical --hh 5 --mu-h 0.3 --phi-i 30
 bad "wedge under a circular plan" --hopper wedge --beta 20 --hh 5 --mu-h 0.3 --phi-i 30
 bad "unknown shape" --shape hexagon
 bad "unknown flag" --frobnicate 1
+# out of the range of double (printed a hydrostatic bin, or empty z0/p_h0/p_hf columns, exit 0)
+bad "d_c 1e-170 (the plan area underflows)" --dc 1e-170 --hc 1
+bad "K = mu = 1e-200 (z0 overflows)" --K 1e-200 --mu 1e-200
+bad "gamma = h_c = 1e300 (the loads overflow)" --gamma 1e300 --hc 1e300 --mu 0
 $B/en1991 --help > $B/help.out 2>&1 && grep -q -- '--n-form' $B/help.out && ok "--help" || nok "--help"
 
 exit 0

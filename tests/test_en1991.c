@@ -412,6 +412,37 @@ static void test_bad_input(void) {
     }
 }
 
+/* Inputs whose plan area, Janssen depth or loads leave the range of gf_real: a status, never a
+   silently wrong load. A circular d_c whose area pi d_c^2/4 underflows to 0 made z0 = 0, which
+   reads as mu = 0 (the hydrostatic p_hf = gamma K h_c, 7200 Pa below, instead of ~0); K mu that
+   underflows made z0 = inf (p_h0, p_hf: inf and NaN, GF_OK); gamma h_c that overflows, inf. */
+static void test_out_of_range(void) {
+#ifdef GRANFLOW_REAL_FLOAT
+    const double tiny = 1e-25, big = 1e30;
+#else
+    const double tiny = 1e-170, big = 1e300;
+#endif
+    gf_en1991_params p = circ(tiny, 1, 16000, 0.45, 0.458, 36);
+    gf_en1991 en;
+    gf_status st = gf_en1991_loads(&p, NULL, &en);
+    GFT_CHECK(st == GF_EINVAL && strstr(en.why, "range"), "d_c %g (area underflows): %s, p_hf(h_c) %g Pa: %s", tiny,
+              gf_status_name(st), (double)en.p_hf_t, en.why);
+    p = circ(5, 8, 16000, tiny, tiny, 36);
+    st = gf_en1991_loads(&p, NULL, &en);
+    GFT_CHECK(st == GF_EINVAL && strstr(en.why, "range"), "K = mu = %g (z0 overflows): %s, p_hf(h_c) %g Pa: %s", tiny,
+              gf_status_name(st), (double)en.p_hf_t, en.why);
+    p = circ(5, big, big, 0.45, 0, 36);
+    st = gf_en1991_loads(&p, NULL, &en);
+    GFT_CHECK(st == GF_ENONFINITE && strstr(en.why, "overflow"), "gamma = h_c = %g, mu 0 (p_vf overflows): %s: %s", big,
+              gf_status_name(st), en.why);
+    p = circ(tiny, 1, 16000, 0.45, 0, 36); /* mu = 0: z0 = 0 means infinite, but the area is 0 */
+    st = gf_en1991_loads(&p, NULL, &en);
+    GFT_CHECK(st == GF_EINVAL, "d_c %g, mu 0 (area underflows): %s: %s", tiny, gf_status_name(st), en.why);
+    p = circ(5, 8, 16000, 0.45, tiny, 36); /* a tiny mu alone is the mu -> 0 limit: it runs */
+    GFT_CHECK(gf_en1991_loads(&p, NULL, &en) == GF_OK && GF_ISFINITE(en.z0) && GF_ISFINITE(en.p_hf_t),
+              "mu = %g: %s", tiny, en.why);
+}
+
 int main(void) {
     GFT_RUN(test_worked_example);
     GFT_RUN(test_silo_calcs);
@@ -422,5 +453,6 @@ int main(void) {
     GFT_RUN(test_fe_against_field);
     GFT_RUN(test_limits);
     GFT_RUN(test_bad_input);
+    GFT_RUN(test_out_of_range);
     return gft_summary("test_en1991");
 }
