@@ -828,7 +828,12 @@ typedef enum gf_rsf_method {
      max_shoot_iter   200                      same              Brent iterations after the scan
      scan_points      200                      same              gamma(0) values of the scan
      scan_gamma_min   1e-4                     same              scan range of gamma(0),
-     scan_gamma_max   1e4                      same              log-spaced, upward
+     scan_gamma_max   1e4                      same              log-spaced, upward; a
+                                                                 default scan without a
+                                                                 bracket at theta_w < 1 deg
+                                                                 scans [1e-4 theta_w/1 deg,
+                                                                 1e-4] next (gamma(0) ~
+                                                                 theta_w in a narrow hopper)
      max_step         theta_w / 16             same              DOPRI5 step limit (rad)
    The knot arrays hold steps + 1 knots (workspace = 5 (steps + 1) sizeof(gf_real) + slack).
    DOPRI5 needing more than `steps` accepted steps fails with GF_ENOCONV (raise steps or loosen
@@ -2464,6 +2469,8 @@ typedef struct gf__rsf_num {
     gf_rsf_method method;
     int steps, max_shoot_iter, scan_points;
     gf_real rtol, atol, shoot_tol, scan_gamma_min, scan_gamma_max, max_step;
+    gf_real scan_below; /* > 0: where a default scan without a bracket scans again, up to
+                           scan_gamma_min (theta_w < 1 deg: gamma(0) ~ theta_w); 0: no rescan */
 } gf__rsf_num;
 
 GF__PRIVATE gf_status gf__rsf_config_resolve(const gf_rsf_config *cfg, gf_real theta_w,
@@ -2506,6 +2513,9 @@ GF__PRIVATE gf_status gf__rsf_config_resolve(const gf_rsf_config *cfg, gf_real t
 #endif
     nm->scan_gamma_min = cfg->scan_gamma_min > GF_R(0.0) ? cfg->scan_gamma_min : GF_R(1e-4);
     nm->scan_gamma_max = cfg->scan_gamma_max > GF_R(0.0) ? cfg->scan_gamma_max : GF_R(1e4);
+    nm->scan_below = cfg->scan_gamma_min > GF_R(0.0) || !(theta_w < GF_PI / GF_R(180.0))
+                         ? GF_R(0.0)
+                         : GF_R(1e-4) * theta_w / (GF_PI / GF_R(180.0));
     nm->max_step =
         cfg->max_step > GF_R(0.0) ? cfg->max_step : theta_w / (gf_real)GF__RSF_MAX_STEP_DIV;
     if (!(nm->scan_gamma_min < nm->scan_gamma_max)) {
@@ -3258,6 +3268,16 @@ GF__PRIVATE gf_status gf__rsf_shoot(const gf__rsf_phys *c, const gf__rsf_num *nm
     gf_real ga = GF_R(0.0), fa = GF_R(0.0), gb = GF_R(0.0), fb = GF_R(0.0);
     gf_status st = c->cone ? gf__rsf_bracket_cone(c, nm, rsf, &ga, &fa, &gb, &fb)
                            : gf__rsf_bracket_plane(c, nm, rsf, &ga, &fa, &gb, &fb);
+    if (st == GF_ENOSOLUTION && nm->scan_below > GF_R(0.0)) { /* a narrow hopper: below the scan */
+        gf__rsf_num low = *nm;
+        char first[GF_WHY_SIZE];
+        memcpy(first, rsf->why, sizeof first);
+        low.scan_gamma_min = nm->scan_below;
+        low.scan_gamma_max = nm->scan_gamma_min;
+        st = c->cone ? gf__rsf_bracket_cone(c, &low, rsf, &ga, &fa, &gb, &fb)
+                     : gf__rsf_bracket_plane(c, &low, rsf, &ga, &fa, &gb, &fb);
+        if (st == GF_ENOSOLUTION) memcpy(rsf->why, first, sizeof first); /* the default range's why */
+    }
     if (st != GF_OK) return st;
     return gf__rsf_brent(c, nm, rsf, ga, fa, gb, fb, root, slope);
 }

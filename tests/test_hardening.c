@@ -250,7 +250,10 @@ static void test_rsf_subnormal_theta_w(void) {
    0.25 s, 3x the 0.08 s measured, which a slower machine could miss): the integrations of
    the coarse RK4 scan, the scan with the chosen integrator, the edge walk's own scan (each
    scan_points = 200 at the default) and its bisection budget (scan_points), plus the two
-   confirmations of a bracket: at most 4 scan_points + 2 = 802 (measured 800). */
+   confirmations of a bracket: at most 4 scan_points + 2 = 802 per scanned range (measured 800).
+   The default config scans a second range below gamma(0) = 1e-4 when theta_w < 1 deg finds no
+   bracket (a narrow hopper's gamma(0) ~ theta_w: test_rsf test_narrow_hopper), so this scene
+   scans two: at most 2 (4 scan_points + 2) = 1604 (measured 1600). */
 static void test_rsf_tiny_angles_edge_search(void) {
     gf_rsf_params p = gf_rsf_params_defaults();
     gf_rsf r;
@@ -260,8 +263,9 @@ static void test_rsf_tiny_angles_edge_search(void) {
     p.phi_w = GF_R(0.0);
     st = gf_rsf_create(&p, NULL, NULL, &r);
     GFT_CHECK(st == GF_ENOSOLUTION, "status %s %s", gf_status_name(st), r.why);
-    GFT_CHECK(r.integrations > 0 && r.integrations <= 4 * 200 + 2,
-              "%d integrations (at most 4 scan_points + 2 = 802; before the fix 3549)", r.integrations);
+    GFT_CHECK(r.integrations > 0 && r.integrations <= 2 * (4 * 200 + 2),
+              "%d integrations (two ranges of at most 4 scan_points + 2 = 802; before the fix 3549)",
+              r.integrations);
     printf("# theta_w = phi = 1e-30: %s after %d integrations\n", gf_status_name(st), r.integrations);
     gf_rsf_destroy(&r);
 }

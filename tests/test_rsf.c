@@ -166,6 +166,37 @@ static void test_wall_ratio_is_tan_phi_w(void) {
     }
 }
 
+/* Narrow hoppers (theta_w 1e-3 and 1e-4 deg, wedge and cone, case 1's phi and phi_w): gamma(0)
+   lies below the default scan's 1e-4 (a sliver of width 2 r theta_w carries the weight, so the
+   stress scale gamma(0) is proportional to theta_w as theta_w -> 0: the two ratios 10 to 1e-3);
+   the default config rescans below it. Before: GF_ENOSOLUTION, "no sign change ... in [0.0001,
+   10000]" for the wedge and "theta_w beyond the mass-flow limit" for the cone. The wall check
+   (2.24) holds. */
+static void test_narrow_hopper(void) {
+    int g;
+    for (g = 0; g < 2; g++) {
+        gf_real g0[2] = {0, 0};
+        int k;
+        for (k = 0; k < 2; k++) {
+            gf_rsf_params p = case_params(k ? 1e-4 : 1e-3, 11.5, 30);
+            gf_rsf r;
+            gf_real t = 0, sn = 0;
+            gf_status st;
+            p.geometry = g ? GF_GEOMETRY_AXISYMMETRIC : GF_GEOMETRY_PLANE;
+            st = gf_rsf_create(&p, NULL, NULL, &r);
+            GFT_CHECK(st == GF_OK, "%s theta_w %g deg: %s %s", g ? "cone" : "wedge", k ? 1e-4 : 1e-3,
+                      gf_status_name(st), r.why);
+            if (st != GF_OK) continue;
+            g0[k] = r.gamma0;
+            GFT_CHECK(gf_rsf_wall_ratios(&r, &t, &sn) == GF_OK, "wall ratios");
+            GFT_NEAR(t, tan((double)p.phi_w), tol(1e-12, 32), "narrow hopper: |s_rt/s_tt| = tan phi_w");
+            gf_rsf_destroy(&r);
+        }
+        if (g0[1] > 0)
+            GFT_NEAR((double)(g0[0] / g0[1]), 10.0, 1e-3, g ? "cone: gamma(0) ~ theta_w" : "wedge: gamma(0) ~ theta_w");
+    }
+}
+
 static void test_case2_solves(void) {
     gf_rsf_params p;
     gf_rsf_config c = cfg_zero();
@@ -733,6 +764,7 @@ int main(void) {
     GFT_RUN(test_case1_gamma0_and_boundary_values);
     GFT_RUN(test_wall_ratio_is_tan_phi_w);
     GFT_RUN(test_case2_solves);
+    GFT_RUN(test_narrow_hopper);
     GFT_RUN(test_no_spurious_root);
     GFT_RUN(test_root_at_the_edge_of_the_admissible_set);
     GFT_RUN(test_dense_output_accuracy);
