@@ -2741,7 +2741,7 @@ GF__PRIVATE gf_status gf__moc_init_refine(gf_moc *moc, const gf__moc_layout *L, 
     return st;
 }
 
-#define GF__MOC_OUTLET_EST 1e-2 /* the outlet fallback's accepted error estimate (relative p) */
+#define GF__MOC_OUTLET_EST GF_R(1e-2) /* the outlet fallback's accepted error estimate (relative p) */
 
 /* Phase 4c (only where the top start lost the smooth field, phase 4b's stop on the radial
    field's own data, and the regions end on a beta-line): the same field marched up from the
@@ -2779,7 +2779,7 @@ GF__PRIVATE gf_status gf__moc_init_outlet(gf_moc *moc, const gf__moc_layout *L, 
         if (have) {
             est = gf__moc_max(gf__moc_profile_change(wprev, nw, run->wall, run->n_wall),
                               gf__moc_profile_change(wprev + 2 * nw, na, run->axis, run->n_axis)) / GF_R(3.0);
-            if (est <= GF_R(GF__MOC_OUTLET_EST)) {
+            if (est <= GF__MOC_OUTLET_EST) {
                 moc->est_rel_err_p = est;
                 return GF_OK;
             }
