@@ -745,7 +745,8 @@ GFDEF void gf_moc_disc_tractions(gf_real p, gf_real psi, gf_real phi, gf_real et
    Crossings are statuses (GF_EMESH: from the Cauchy march, or from the plain march below, why
    names where), never a field. COMPATIBLE shear (par.shear = GF_MOC_TRANS_COMPATIBLE) keeps
    sigma_v and the linear profile but takes tau_w from psi-(L_N) = psi_w, tau_w = -sigma_v
-   sin phi sin 2psi_w/(sin phi cos 2psi_w - 1); it needs psi_w < pi/4 - phi/2, and more: psi-
+   sin phi sin 2psi_w/(sin phi cos 2psi_w - 1); it needs psi_w < pi/4 - phi/2 (else
+   GF_EUNSUPPORTED before the plane), and more: psi-
    grows from 0 on the axis to psi_w at the corner, which makes the beta-lines from the plane
    converge, so only small theta_w and phi_w run (which: docs/moc.md sec. 8). The compatible
    tests use theta_w 5, phi 30, phi_w = phi_wb = 0 deg.
@@ -4815,6 +4816,13 @@ GF__PRIVATE gf_status gf__trans_validate(const gf_moc_trans_params *s, const gf_
     if (s->shear != GF_MOC_TRANS_JANSSEN && s->shear != GF_MOC_TRANS_COMPATIBLE) {
         gf__why(why, "shear = %d is not a gf_moc_trans_shear", (int)s->shear);
         return GF_EINVAL;
+    }
+    if (s->shear == GF_MOC_TRANS_COMPATIBLE &&
+        !(gf__trans_psi_w(&s->base) < GF_PI / GF_R(4.0) - s->base.phi / GF_R(2.0))) {
+        gf__why(why, "compatible shear needs psi_w = %.4g deg < 45 - phi/2 = %.4g deg (the plane's passive psi- "
+                "stays below it)", (double)gf_deg(gf__trans_psi_w(&s->base)),
+                (double)gf_deg(GF_PI / GF_R(4.0) - s->base.phi / GF_R(2.0)));
+        return GF_EUNSUPPORTED;
     }
     if (c->regions < 1 || c->regions > 10000) {
         gf__why(why, "regions = %d must be in [1, 10000]", c->regions);

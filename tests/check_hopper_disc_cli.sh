@@ -117,3 +117,12 @@ for a in "--switch 5 --n 2" "--switch 5 --n 3" "--scene transition --n 2" "--sce
     echo "not ok - $a: exit $rc, $(wc -l < $B/coarse.out) stdout lines: $(head -c 120 $B/coarse.err)"
   fi
 done
+# --shear compatible on the default hopper (psi_w 40.5 deg above 45 - phi/2 = 30 deg): refused
+# before the march with that reason (it was refused as a corner discontinuity "would leave at
+# eta = 6.36e-15 deg >= 0, up into the bin", a discontinuity this shear does not have)
+$EXE --scene transition --shear compatible --n 10 > $B/cmp.out 2> $B/cmp.err; rc=$?
+if [ $rc -eq 2 ] && [ ! -s $B/cmp.out ] && grep -q 'compatible shear needs psi_w' $B/cmp.err; then
+  echo "ok - --scene transition --shear compatible (default hopper): refused, psi_w above 45 - phi/2"
+else
+  echo "not ok - --scene transition --shear compatible (default hopper): exit $rc: $(head -c 120 $B/cmp.err)"
+fi
