@@ -63,8 +63,9 @@ GFIO_FN void silo_dis_usage(FILE *f) {
             "  last 10%% of the steps (the plastic flow is noisy step to step); the probes are the\n"
             "  hopper wall just below the transition (mean over the top 10%% of the hopper wall\n"
             "  length: the node next to the corner carries the static corner force) and the\n"
-            "  hopper wall node next to the outlet, at t-end (_max: largest after the opening);\n"
-            "  max_wall_sigma_n_Pa = the largest wall pressure over the whole run.\n"
+            "  hopper wall node next to the outlet, at t-end (_max: largest after the opening;\n"
+            "  empty, also in probes.csv, where the mesh has no such node: a flat-bottomed bin,\n"
+            "  one hopper row); max_wall_sigma_n_Pa = the largest wall pressure over the run.\n"
             "discharge --out DIR: wall.csv (y_m,sigma_n_Pa at t-end,en_fill_Pa,en_discharge_Pa:\n"
             "  the EN 1991-4 pressures as in --static, sigma_n_static_Pa; silo only),\n"
             "  wall_t.csv (t_s,y_m,x_m,sigma_n_Pa,sigma_t_Pa,v_t_m_s,state at\n"
@@ -174,6 +175,12 @@ GFIO_FN void silo_dis_geometry(const gf_fem_silo_params *g, gf_fem_silo_config *
         double n = ceil((double)c->nx * hh / (2.0 * (double)g->outlet_half_width));
         c->nh = n < 1 ? 1 : n > 20000 ? 20000 : (int)n;
     }
+}
+
+/* A probe's pressure, NaN (an empty CSV field) when the mesh has no hopper wall node for it (a
+   flat-bottomed bin, a single hopper row): a probe that does not exist reads no 0 Pa. */
+GFIO_FN double silo_dis_probe(const gf_fem_discharge *d, int k) {
+    return d->probe_nodes[k] > 0 ? (double)d->probe_sigma_n[k] : (double)NAN;
 }
 
 typedef struct silo_dis_result {
@@ -323,8 +330,8 @@ GFIO_FN int silo_dis_run(const gf_fem_silo_params *geo, const gf_fem_silo_config
     r->elements = m.nelems;
     r->dofs = d.ndof;
     r->nwall = d.nwall;
-    r->p_tr0 = (double)d.probe_sigma_n[0];
-    r->p_out0 = (double)d.probe_sigma_n[1];
+    r->p_tr0 = silo_dis_probe(&d, 0);
+    r->p_out0 = silo_dis_probe(&d, 1);
     vout = (double *)calloc((size_t)m.nnodes, sizeof(double)); /* tail sums of |v| */
     if (!vout) {
         fprintf(stderr, "error: out of memory\n");
@@ -380,7 +387,7 @@ GFIO_FN int silo_dis_run(const gf_fem_silo_params *geo, const gf_fem_silo_config
                         gf_status_string(st), d.why);
                 goto done;
             }
-            if ((double)d.probe_sigma_n[0] > r->p_tr_max) r->p_tr_max = (double)d.probe_sigma_n[0];
+            if (silo_dis_probe(&d, 0) > r->p_tr_max) r->p_tr_max = silo_dis_probe(&d, 0);
             for (w = 0; w < d.nwall; w++)
                 if ((double)d.wall_sigma_n[w] > r->max_sigma_n)
                     r->max_sigma_n = (double)d.wall_sigma_n[w];
@@ -399,8 +406,8 @@ GFIO_FN int silo_dis_run(const gf_fem_silo_params *geo, const gf_fem_silo_config
         if (record && (k % o->probe_every == 0 || k == nstep) && r->nrow < r->caprow) {
             double *row = r->row + 5 * r->nrow++;
             row[0] = (double)d.t;
-            row[1] = (double)d.probe_sigma_n[0];
-            row[2] = (double)d.probe_sigma_n[1];
+            row[1] = silo_dis_probe(&d, 0);
+            row[2] = silo_dis_probe(&d, 1);
             row[3] = (double)d.outlet_flow;
             row[4] = (double)d.top_flow;
             if (probes) {
@@ -432,8 +439,9 @@ GFIO_FN int silo_dis_run(const gf_fem_silo_params *geo, const gf_fem_silo_config
         else if (vout[w] / tail > r->v_other)
             r->v_other = vout[w] / tail;
     }
-    r->p_tr = (double)d.probe_sigma_n[0];
-    r->p_out = (double)d.probe_sigma_n[1];
+    r->p_tr = silo_dis_probe(&d, 0);
+    r->p_out = silo_dis_probe(&d, 1);
+    if (d.probe_nodes[0] == 0) r->p_tr_max = (double)NAN;
     r->residual = (double)d.residual;
     rc = 0;
 done:
@@ -473,7 +481,7 @@ GFIO_FN void silo_dis_line(FILE *f, const silo_dis_result *r) {
     gfio_csv_num(f, r->residual);
     fprintf(f, ",%d", r->unsettled);
     gfio_csv_num(f, r->p_tr_max);
-    gfio_csv_num(f, r->p_tr0 > 0 ? r->p_tr_max / r->p_tr0 : 0);
+    gfio_csv_num(f, r->p_tr0 > 0 ? r->p_tr_max / r->p_tr0 : (double)NAN);
     gfio_csv_num(f, r->v_axis);
     gfio_csv_num(f, r->v_other);
     gfio_csv_num(f, r->axis_ratio_min);

@@ -162,7 +162,7 @@ int main(int argc, char **argv) {
         gfio_csv_num(stdout, res[k].p_out);
         gfio_csv_num(stdout, res[k].p_tr0);
         gfio_csv_num(stdout, res[k].p_out0);
-        gfio_csv_num(stdout, res[k].p_tr0 > 0 ? pmax / res[k].p_tr0 : 0);
+        gfio_csv_num(stdout, res[k].p_tr0 > 0 ? pmax / res[k].p_tr0 : (double)NAN);
         printf("\n");
         fflush(stdout);
         rp[k] = &res[k];

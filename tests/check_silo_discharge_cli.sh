@@ -147,4 +147,11 @@ for g in plane axisymmetric; do
     ok "--g 0 --geometry $g: runs, outlet flow 0"
   else nok "--g 0 --geometry $g: exit $rc, outlet flow '$q': $(head -c 120 $B/g0.err)"; fi
 done
+# a flat-bottomed bin (--hopper-angle 0) has no hopper wall node for the two probes: their columns
+# (and the ratio) are empty, not a 0 Pa the run never measured; the other columns are filled
+$EXE --discharge --hopper-angle 0 --nx 2 --ny 4 --t-end 0.02 --settle 0.005 --ramp 0.005 > $B/flat.out 2> $B/flat.err; rc=$?
+pr=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i ~ /^sigma_n_(transition|outlet)/ || $i == "transition_max_over_static") k[i] = 1 }
+              NR == 2 { for (i in k) if ($i != "") bad = bad " " i; print (bad == "" ? "empty" : "filled:" bad) }' $B/flat.out)
+if [ $rc -eq 0 ] && [ "$(wc -l < $B/flat.out)" -eq 2 ] && [ "$pr" = empty ]; then ok "flat-bottomed bin: probe columns empty (no hopper wall)"
+else nok "flat-bottomed bin: exit $rc, probe columns $pr"; fi
 exit 0
