@@ -126,3 +126,19 @@ if [ $rc -eq 2 ] && [ ! -s $B/cmp.out ] && grep -q 'compatible shear needs psi_w
 else
   echo "not ok - --scene transition --shear compatible (default hopper): exit $rc: $(head -c 120 $B/cmp.err)"
 fi
+# A flag another scene reads is refused (exit 2, no data line), not silently ignored: each of
+# these ran with exit 0 and the flag had no effect (the switch scene's --start outlet printed
+# the same line as the top start)
+for a in "--switch 5 --scene transition" "--switch 5 --start outlet" "--switch 5 --richardson" \
+         "--switch 5 --velocity" "--switch 5 --h-bin 5" "--scene transition --no-exact" \
+         "--scene transition --regions 3" "--h-bin 5" "--step-ratio 2" "--shear compatible"; do
+  # shellcheck disable=SC2086
+  $EXE $a --n 10 > $B/flag.out 2> $B/flag.err; rc=$?
+  if [ $rc -eq 2 ] && [ ! -s $B/flag.out ] && grep -q '^error: ' $B/flag.err; then echo "ok - $a: refused ($(head -c 80 $B/flag.err))"
+  else echo "not ok - $a: exit $rc, $(wc -l < $B/flag.out) stdout lines"; fi
+done
+# --solver reaches the tracked scenes' node solvers (it was dropped): fixed-point changes the
+# switch scene's iterations per discontinuity node
+a=$($EXE --switch 5 --n 10 | awk -F, 'NR == 2 { print $11 }'); b=$($EXE --switch 5 --n 10 --solver fixed-point | awk -F, 'NR == 2 { print $11 }')
+[ -n "$a" ] && [ -n "$b" ] && [ "$a" != "$b" ] && echo "ok - --switch with --solver fixed-point: $b iterations per node (newton $a)" ||
+  echo "not ok - --switch --solver fixed-point: iterations per node '$b' vs newton '$a'"
