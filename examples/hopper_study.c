@@ -65,7 +65,8 @@ static void usage(FILE *f) {
                "Columns: theta_w_deg, phi_deg, phi_w_deg, status, discontinuity_nodes, corners,\n"
                "x_D_m, y_D_m (first wall reflection), wall_sigma_nn_6m_Pa (wall normal pressure at\n"
                "height x = 6 m), jump_D_Pa (drop of the wall normal pressure at D), seconds.\n"
-               "Errors: message on stderr, exit status 2 for bad flags, 1 for a failed case.\n");
+               "Errors: message on stderr, exit status 2 for bad flags (also --n or --out with --sweep LIST,\n"
+               "--psi-a with --seed: they have no effect there), 1 for a failed case.\n");
 }
 
 static double pn(const gf_moc_disc *d, const gf_moc_node *o, double eta) {
@@ -424,7 +425,7 @@ static int random_sweep(const char *count_s, long seed, int n, const char *out) 
 
 int main(int argc, char **argv) {
     const char *out = NULL, *list = NULL;
-    int n = 40, have_seed = 0, seed = 0;
+    int n = 40, have_seed = 0, seed = 0, have_n = 0, have_psi_a = 0;
     double psi_a = 5;
     int i, a, b, c, failed = 0;
     FILE *fw = NULL, *fa = NULL;
@@ -436,8 +437,8 @@ int main(int argc, char **argv) {
             usage(stdout);
             return 0;
         }
-        if (!r) r = gfio_arg_int(argc, argv, &i, "--n", 2, 2000, &n);
-        if (!r) r = gfio_arg_double(argc, argv, &i, "--psi-a", 0.0, 1, 45.0, 1, &psi_a);
+        if (!r && (r = gfio_arg_int(argc, argv, &i, "--n", 2, 2000, &n)) == 1) have_n = 1;
+        if (!r && (r = gfio_arg_double(argc, argv, &i, "--psi-a", 0.0, 1, 45.0, 1, &psi_a)) == 1) have_psi_a = 1;
         if (!r) r = gfio_arg_string(argc, argv, &i, "--out", &out);
         if (!r) r = gfio_arg_string(argc, argv, &i, "--sweep", &list);
         if (!r && (r = gfio_arg_int(argc, argv, &i, "--seed", 0, 2147483647L, &seed)) == 1) have_seed = 1;
@@ -449,6 +450,15 @@ int main(int argc, char **argv) {
     }
     if (have_seed && !list) {
         fprintf(stderr, "error: --seed needs --sweep N (the number of random hoppers)\n");
+        return 2;
+    }
+    if (list && have_seed && have_psi_a) { /* refused, not ignored */
+        fprintf(stderr, "error: --psi-a has no effect with --seed (each random hopper draws its psi_A)\n");
+        return 2;
+    }
+    if (list && !have_seed && (have_n || out)) {
+        fprintf(stderr, "error: %s has no effect with --sweep N1,N2,... (the list gives the N; no files)\n",
+                have_n ? "--n" : "--out");
         return 2;
     }
     if (list && have_seed) return random_sweep(list, seed, n, out);

@@ -28,3 +28,12 @@ for l in 20,x 4,,6 4,2001; do
   if [ $rc -eq 2 ] && [ -s $B/bad.err ] && [ ! -s $B/bad.out ]; then echo "ok - bad --sweep list '$l' rejected, nothing printed"
   else echo "not ok - bad --sweep list '$l': exit $rc, $(wc -l < $B/bad.out) stdout lines"; fi
 done
+# a flag the mode does not read is refused (exit 2, nothing printed), not ignored: --n and --out
+# with a list of N (the list gives the N, the list mode writes no files), --psi-a with --seed
+# (each random hopper draws its psi_A); all three ran with exit 0 and no effect
+for a in "--sweep 4 --n 10" "--sweep 4 --out $B/none" "--sweep 1 --seed 1 --n 4 --psi-a 3"; do
+  # shellcheck disable=SC2086
+  $EXE $a > $B/bad.out 2> $B/bad.err; rc=$?
+  if [ $rc -eq 2 ] && [ -s $B/bad.err ] && [ ! -s $B/bad.out ]; then echo "ok - hopper_study $a: refused"
+  else echo "not ok - hopper_study $a: exit $rc, $(wc -l < $B/bad.out) stdout lines"; fi
+done
