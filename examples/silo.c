@@ -110,7 +110,10 @@ static void usage(FILE *f) {
             "  --discharge the flow columns (outlet_flow_m2_s, top_inflow_m2_s, flow.csv) are per\n"
             "  radian, m^3/(s rad) (the silo discharges 2 pi times).\n"
             "seconds = processor time of mesh + assembly + solve. Errors: stderr, exit status 1\n"
-            "(bad computation) or 2 (bad command line), no data line.\n");
+            "(bad computation) or 2 (bad command line, also a flag of another mode: a discharge\n"
+            "flag without --discharge, a wedge flag outside --scene wedge, --half-width, --bin-height,\n"
+            "--hopper-angle, --outlet-half-width, --nh, --grade-x, --en-K, --snapshots, --no-vtk,\n"
+            "--probe-every in it, --static with --discharge), no data line.\n");
     silo_dis_usage(f);
     silo_wedge_usage(f);
 }
@@ -127,6 +130,40 @@ typedef struct opts {
 } opts;
 
 /* 1 = go on, 0 = --help printed, -1 = error */
+/* Flags a mode does not read are refused (exit 2), not silently ignored: the discharge's in the
+   static fill, the wedge scene's outside it, the silo geometry's and the discharge output's in
+   the wedge scene, --static with --discharge. 1 (message on stderr) or 0. */
+static int silo_refuse_flags(const opts *o, int argc, char **argv) {
+    static const char *const dis[] = {"--dt", "--t-end", "--ramp", "--settle", "--viscosity", "--friction",
+                                      "--smooth-v", "--probe-every", "--snapshots", "--no-vtk", "--full-b", NULL};
+    static const char *const wedge[] = {"--theta-w", "--phi-w", "--r-top", "--r-out", "--feeder-velocity",
+                                        "--uniform-feeder", NULL};
+    static const char *const silo[] = {"--half-width", "--bin-height", "--hopper-angle", "--outlet-half-width",
+                                       "--nh", "--grade-x", "--en-K", "--probe-every", "--snapshots", "--no-vtk",
+                                       NULL};
+    int k;
+    if (o->dis.on && silo_wedge_given(argc, argv, "--static")) {
+        fprintf(stderr, "error: --static and --discharge are two modes: give one\n");
+        return 1;
+    }
+    for (k = 0; !o->dis.on && dis[k]; k++)
+        if (silo_wedge_given(argc, argv, dis[k])) {
+            fprintf(stderr, "error: %s is a --discharge flag (no effect on the static fill)\n", dis[k]);
+            return 1;
+        }
+    for (k = 0; !o->wedge.on && wedge[k]; k++)
+        if (silo_wedge_given(argc, argv, wedge[k])) {
+            fprintf(stderr, "error: %s is a --scene wedge flag (no effect on the silo)\n", wedge[k]);
+            return 1;
+        }
+    for (k = 0; o->wedge.on && silo[k]; k++)
+        if (silo_wedge_given(argc, argv, silo[k])) {
+            fprintf(stderr, "error: %s has no effect in --scene wedge (see --help)\n", silo[k]);
+            return 1;
+        }
+    return 0;
+}
+
 static int parse(int argc, char **argv, opts *o) {
     static const char *const storages[] = {"dense", "banded", "skyline", NULL};
     static const char *const rules[] = {"double-shearing", "coaxial", NULL};
@@ -264,6 +301,7 @@ static int parse(int argc, char **argv, opts *o) {
         fprintf(stderr, "error: --scene wedge needs --phi-w < --phi (no radial field otherwise)\n");
         return -1;
     }
+    if (silo_refuse_flags(o, argc, argv)) return -1;
     if (o->wedge.on && !(o->par.g > 0)) { /* the field's pressures and the errors are per rho g r */
         fprintf(stderr, "error: --scene wedge needs --g > 0 (the radial field is a pressure rho g r times its ratio)\n");
         return -1;

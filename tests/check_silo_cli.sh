@@ -68,7 +68,10 @@ done
 
 # bad input: non-zero exit, message on stderr, nothing on stdout
 for args in "--mu-w -0.1" "--E 0" "--poisson 0.5" "--outlet-half-width 3" "--nx 0" "--rho nan" \
-            "--hopper-angle 95" "--discharge --dt 0" "--bogus" "--nx" "--storage lu" "--phi 30 --dilatancy 40" "--anderson 0"; do
+            "--hopper-angle 95" "--discharge --dt 0" "--bogus" "--nx" "--storage lu" "--phi 30 --dilatancy 40" "--anderson 0" \
+            "--dt 0.01" "--theta-w 20" "--static --discharge" "--discharge --feeder-velocity 0.1" \
+            "--discharge --scene wedge --hopper-angle 10" "--discharge --scene wedge --snapshots 3"; do
+  # (the last six: a flag of another mode, which ran with exit 0 and no effect)
   # shellcheck disable=SC2086
   $EXE $args > $B/bad.out 2> $B/bad.err; rc=$?
   if [ $rc -ne 0 ] && [ ! -s $B/bad.out ] && [ -s $B/bad.err ]; then ok "rejects '$args'"
