@@ -118,6 +118,16 @@ static int parse(int argc, char **argv, options *o) {
         fprintf(stderr, "error: --hopper needs --beta, --hh, --mu-h and --phi-i\n");
         return -1;
     }
+    {
+        static const char *const hopper[] = {"--beta", "--hh", "--mu-h", "--phi-i", "--Cb", "--n-form", NULL};
+        static const char *const rect[] = {"--b", NULL};
+        if (o->par.hopper == GF_EN1991_HOPPER_NONE &&
+            gfio_refuse_flags(argc, argv, hopper, "is a hopper flag (no effect without --hopper)"))
+            return -1;
+        if (o->par.shape != GF_EN1991_RECTANGULAR &&
+            gfio_refuse_flags(argc, argv, rect, "is the rect plan's longer side (no effect without --shape rect)"))
+            return -1;
+    }
     return 0;
 }
 

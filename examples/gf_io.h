@@ -174,6 +174,25 @@ GFIO_FN int gfio_parse_long(const char *s, long *out) {
 /* Is argv[i] the flag `name`? */
 GFIO_FN int gfio_is(const char *arg, const char *name) { return strcmp(arg, name) == 0; }
 
+/* Was flag given on the command line? */
+GFIO_FN int gfio_given(int argc, char **argv, const char *flag) {
+    int i;
+    for (i = 1; i < argc; i++)
+        if (gfio_is(argv[i], flag)) return 1;
+    return 0;
+}
+
+/* A flag the chosen mode does not read is refused, not silently ignored: -1 with "error: FLAG
+   WHY" on stderr when one of the NULL-terminated flags was given, else 0. */
+GFIO_FN int gfio_refuse_flags(int argc, char **argv, const char *const *flags, const char *why) {
+    for (; *flags; flags++)
+        if (gfio_given(argc, argv, *flags)) {
+            fprintf(stderr, "error: %s %s\n", *flags, why);
+            return -1;
+        }
+    return 0;
+}
+
 /* --flag VALUE with VALUE a number in the interval (lo, hi) or [lo, hi]:
    open_lo/open_hi != 0 exclude the end. Returns 0 (not this flag), 1 (parsed) or -1 (error). */
 GFIO_FN int gfio_arg_double(int argc, char **argv, int *i, const char *flag, double lo, int open_lo,

@@ -104,6 +104,14 @@ static int parse(int argc, char **argv, options *o) {
         fprintf(stderr, "error: --ff-a and --ff-b go together\n");
         return -1;
     }
+    {
+        static const char *const outlet[] = {"--rho", "--g", NULL};
+        static const char *const chart[] = {"--chart-step", "--chart-delta", NULL};
+        if (!o->have_a && gfio_refuse_flags(argc, argv, outlet, "is for the critical outlet (no effect without --ff-a, --ff-b)"))
+            return -1;
+        if (!o->out && gfio_refuse_flags(argc, argv, chart, "shapes the chart of --out (no effect without it)"))
+            return -1;
+    }
     return 0;
 }
 

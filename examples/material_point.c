@@ -109,6 +109,11 @@ static int parse(int argc, char **argv, options *o) {
             return -1;
         }
     }
+    if (o->path == 0) {
+        static const char *const biaxial[] = {"--rotation-rate", "--compression", NULL};
+        if (gfio_refuse_flags(argc, argv, biaxial, "is the rotating-biaxial path's (no effect in simple shear)"))
+            return -1;
+    }
     if (!(nu <= phi)) {
         fprintf(stderr, "error: --dilatancy %g must not exceed --phi %g\n", nu, phi);
         return -1;

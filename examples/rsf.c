@@ -83,6 +83,10 @@ static int parse(int argc, char **argv, options *o) {
                 o->phi_w, o->phi);
         return -1;
     }
+    if (o->method == 1) {
+        static const char *const dopri5_only[] = {"--rtol", NULL};
+        return gfio_refuse_flags(argc, argv, dopri5_only, "is the dopri5 method's tolerance (no effect with --method rk4)");
+    }
     return 0;
 }
 

@@ -104,12 +104,7 @@ GFIO_FN int silo_wedge_parse(int argc, char **argv, int *i, silo_wedge_opts *w) 
 }
 
 /* Was flag given on the command line (its default then not the scene's)? */
-GFIO_FN int silo_wedge_given(int argc, char **argv, const char *flag) {
-    int i;
-    for (i = 1; i < argc; i++)
-        if (gfio_is(argv[i], flag)) return 1;
-    return 0;
-}
+GFIO_FN int silo_wedge_given(int argc, char **argv, const char *flag) { return gfio_given(argc, argv, flag); }
 
 typedef struct silo_wedge_result {
     int flow_rule, elements, dofs, steps, iterations, nwall, cone;

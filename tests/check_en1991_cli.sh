@@ -77,6 +77,9 @@ bad "unknown flag" --frobnicate 1
 bad "d_c 1e-170 (the plan area underflows)" --dc 1e-170 --hc 1
 bad "K = mu = 1e-200 (z0 overflows)" --K 1e-200 --mu 1e-200
 bad "gamma = h_c = 1e300 (the loads overflow)" --gamma 1e300 --hc 1e300 --mu 0
+# flags with no effect in the run asked for (they were ignored with exit 0)
+bad "hopper flag without --hopper" --phi-i 36
+bad "--b without --shape rect" --b 7
 $B/en1991 --help > $B/help.out 2>&1 && grep -q -- '--n-form' $B/help.out && ok "--help" || nok "--help"
 
 exit 0

@@ -82,5 +82,8 @@ bad "a wedge without a chart (delta 20) and no --theta-w" --geometry plane --phi
 bad "chart step 0" --chart-step 0 --out $B/out0
 bad "chart delta 35 (not a charted delta)" --chart-delta 35 --out $B/out0
 bad "unknown flag" --frobnicate 1
+# flags with no effect in the run asked for (they were ignored with exit 0)
+bad "--rho without --ff-a/--ff-b" --rho 100
+bad "--chart-step without --out" --chart-step 5
 $EXE --help > $B/help.out 2>&1 && grep -q -- '--geometry' $B/help.out && ok "--help" || nok "--help"
 exit 0

@@ -60,6 +60,7 @@ bad "--phi-w -1" --phi-w -1
 bad "--phi-w > --phi" --phi-w 35 --phi 30
 bad "--phi-w = --phi" --phi-w 30 --phi 30
 bad "a non-number" --phi abc
+bad "--rtol with --method rk4 (no effect: was ignored)" --method rk4 --rtol 1e-3
 bad "nan" --theta-w nan
 bad "inf" --phi inf
 bad "an unknown flag" --frobnicate 3
