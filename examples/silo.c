@@ -141,27 +141,13 @@ static int silo_refuse_flags(const opts *o, int argc, char **argv) {
     static const char *const silo[] = {"--half-width", "--bin-height", "--hopper-angle", "--outlet-half-width",
                                        "--nh", "--grade-x", "--en-K", "--probe-every", "--snapshots", "--no-vtk",
                                        NULL};
-    int k;
-    if (o->dis.on && silo_wedge_given(argc, argv, "--static")) {
+    if (o->dis.on && gfio_given(argc, argv, "--static")) {
         fprintf(stderr, "error: --static and --discharge are two modes: give one\n");
         return 1;
     }
-    for (k = 0; !o->dis.on && dis[k]; k++)
-        if (silo_wedge_given(argc, argv, dis[k])) {
-            fprintf(stderr, "error: %s is a --discharge flag (no effect on the static fill)\n", dis[k]);
-            return 1;
-        }
-    for (k = 0; !o->wedge.on && wedge[k]; k++)
-        if (silo_wedge_given(argc, argv, wedge[k])) {
-            fprintf(stderr, "error: %s is a --scene wedge flag (no effect on the silo)\n", wedge[k]);
-            return 1;
-        }
-    for (k = 0; o->wedge.on && silo[k]; k++)
-        if (silo_wedge_given(argc, argv, silo[k])) {
-            fprintf(stderr, "error: %s has no effect in --scene wedge (see --help)\n", silo[k]);
-            return 1;
-        }
-    return 0;
+    return (!o->dis.on && gfio_refuse_flags(argc, argv, dis, "is a --discharge flag (no effect on the static fill)")) ||
+           (!o->wedge.on && gfio_refuse_flags(argc, argv, wedge, "is a --scene wedge flag (no effect on the silo)")) ||
+           (o->wedge.on && gfio_refuse_flags(argc, argv, silo, "has no effect in --scene wedge (see --help)"));
 }
 
 static int parse(int argc, char **argv, opts *o) {
