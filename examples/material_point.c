@@ -46,7 +46,8 @@ static void usage(FILE *f) {
             "  --compression K     k of the biaxial path, 0 <= K <= 10 (default 0.05)\n"
             "  --phi DEG           friction angle, 0 < DEG < 90 (default 30)\n"
             "  --dilatancy DEG     dilatancy angle nu, 0 <= DEG <= phi (default 0)\n"
-            "  --E PA              Young's modulus, > 0 (default 5e7)\n"
+            "  --E PA              Young's modulus, > 0 (default 5e7); E rate t_end / n_min at most\n"
+            "                      1e12 sigma_v (else the stress is lost to rounding)\n"
             "  --poisson X         Poisson's ratio, 0 <= X < 0.5 (default 0.3)\n"
             "  --sigma-v PA        vertical stress of the static start, > 0 (default 1e4)\n"
             "  --k0 X              s_xx / s_yy of the static start, 0 < X <= 1 (default 0.5)\n"
@@ -128,6 +129,15 @@ static int parse(int argc, char **argv, options *o) {
     o->par.nu = nu * GF_PI / 180.0;
     o->par.rotation_rate = rot * GF_PI / 180.0;
     o->par.t_end = o->t_set ? t_end : mp_params_defaults(o->par.path).t_end;
+    /* the elastic trial of the coarsest step, E rate dt, beside the stress scale sigma_v: above
+       1e12 of it the start state is rounded away in double precision (E 1e30 returned every
+       step to the apex: zero stress with exit 0) */
+    if (o->par.E * o->par.rate * o->par.t_end / (double)o->n_min > 1e12 * o->par.sigma_v) {
+        fprintf(stderr, "error: --E %g x --rate %g x the coarsest step %g s exceeds 1e12 x --sigma-v %g: the "
+                        "stress would be lost to rounding\n",
+                o->par.E, o->par.rate, o->par.t_end / (double)o->n_min, o->par.sigma_v);
+        return -1;
+    }
     return 0;
 }
 
