@@ -5501,8 +5501,9 @@ GF__PRIVATE gf_status gf__fem_static_newton(gf_fem_static *s, const gf_real dmat
     }
 }
 
-/* The start of a load step's retry: the previous step's state extrapolated along the load,
-   u = (step / (step - 1)) u0, stuck wall nodes at their start (docs/discharge.md sec. 12). */
+/* The first start of a load step (GF_FEM_START_EXTRAPOLATED, steps >= 2): the previous step's
+   state extrapolated along the load, u = (step / (step - 1)) u0, stuck wall nodes at their
+   start (docs/discharge.md sec. 12); the retry starts from u0 itself. */
 GF__PRIVATE void gf__fem_static_extrapolate(gf_fem_static *s, int step) {
     gf_real ratio = (gf_real)step / (gf_real)(step - 1);
     int i, w;

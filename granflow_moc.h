@@ -2610,6 +2610,28 @@ GF__PRIVATE gf_real gf__moc_profile_change(const gf_real *xp, int m, const gf_mo
     return e;
 }
 
+/* A march's wall and axis profiles kept as (x, p) pairs in xp (the wall's n_wall first, then
+   the axis's), to be compared with the next march's (gf__moc_profile_est). */
+GF__PRIVATE void gf__moc_keep_profiles(const gf__moc_run *run, gf_real *xp) {
+    int i, nw = run->n_wall;
+    for (i = 0; i < nw; i++) {
+        xp[2 * i] = run->wall[i].x;
+        xp[2 * i + 1] = run->wall[i].p;
+    }
+    for (i = 0; i < run->n_axis; i++) {
+        xp[2 * (nw + i)] = run->axis[i].x;
+        xp[2 * (nw + i) + 1] = run->axis[i].p;
+    }
+}
+
+/* The Richardson estimate of the finer march's relative error in p on the wall and the axis,
+   max |p_fine - p_coarse| / (3 p_fine), the coarse march's profiles in xp (nw wall and na axis
+   entries, gf__moc_keep_profiles). */
+GF__PRIVATE gf_real gf__moc_profile_est(const gf_real *xp, int nw, int na, const gf__moc_run *fine) {
+    return gf__moc_max(gf__moc_profile_change(xp, nw, fine->wall, fine->n_wall),
+                       gf__moc_profile_change(xp + 2 * nw, na, fine->axis, fine->n_axis)) / GF_R(3.0);
+}
+
 /* the nodes of a march on K n nodes (initial curve included) */
 GF__PRIVATE double gf__moc_refine_nodes(const gf_moc *moc, int K) {
     double nf = (double)K * (double)moc->cfg.n;
@@ -2673,7 +2695,7 @@ GF__PRIVATE gf_status gf__moc_init_refine(gf_moc *moc, const gf__moc_layout *L, 
                                           gf_status st, double *spent) {
     const gf_moc_config *c = &moc->cfg;
     int K, n = c->n, fr = moc->fail_region, fj = moc->fail_row, fk = moc->fail_node, last = 1, kmax = 1, stop = 0;
-    int stuck = 0, dbl = 0, first = moc->fail_region, i;
+    int stuck = 0, dbl = 0, first = moc->fail_region;
     gf_real *wprev = (gf_real *)(base + L->wprev);
     double pos = (double)fr + (double)fj / (double)n; /* where the last run crossed, in regions */
     /* max_nodes bounds the work of all the marches together (the N run's planned nodes first) */
@@ -2694,19 +2716,10 @@ GF__PRIVATE gf_status gf__moc_init_refine(gf_moc *moc, const gf__moc_layout *L, 
             work + gf__moc_refine_nodes(moc, 2 * K) + gf__moc_refine_nodes(moc, K) <= (double)c->max_nodes) {
             /* the check on 2K (and, should it cross, K once more) within the bounds */
             int nw = run->n_wall, na = run->n_axis;
-            gf_real *aprev = wprev + 2 * nw;
-            for (i = 0; i < nw; i++) {
-                wprev[2 * i] = run->wall[i].x;
-                wprev[2 * i + 1] = run->wall[i].p;
-            }
-            for (i = 0; i < na; i++) {
-                aprev[2 * i] = run->axis[i].x;
-                aprev[2 * i + 1] = run->axis[i].p;
-            }
+            gf__moc_keep_profiles(run, wprev);
             st = gf__moc_refine_run(moc, L, base, k, prsf, r0, run, 2 * K, &fine);
             if (st == GF_OK) {
-                moc->est_rel_err_p = gf__moc_max(gf__moc_profile_change(wprev, nw, run->wall, run->n_wall),
-                                                 gf__moc_profile_change(aprev, na, run->axis, run->n_axis)) / GF_R(3.0);
+                moc->est_rel_err_p = gf__moc_profile_est(wprev, nw, na, run);
                 return GF_OK;
             }
             st = gf__moc_refine_run(moc, L, base, k, prsf, r0, run, K, &fine);
@@ -2751,17 +2764,23 @@ GF__PRIVATE gf_status gf__moc_init_refine(gf_moc *moc, const gf__moc_layout *L, 
    estimate of the finer one's error, max |p_2K - p_K| / (3 p_2K) along the wall and the axis,
    is at most GF__MOC_OUTLET_EST; that run is returned (moc.cfg.start = GF_MOC_START_OUTLET,
    moc.refine, moc.est_rel_err_p). The top-start problem amplifies the march's error downward
-   where the outlet start's decays (narrow hoppers, phi_w near phi; docs/moc.md sec. 13). Else
-   the top start's stop is returned, its why naming both. st: the top start's status. */
+   where the outlet start's decays (narrow hoppers, phi_w near phi; docs/moc.md sec. 13). Not
+   with the VELOCITY output (marched up, the velocity of these scenes diverges). Else the top
+   start's stop is returned, its why naming both. st: the top start's status. */
 GF__PRIVATE gf_status gf__moc_init_outlet(gf_moc *moc, const gf__moc_layout *L, unsigned char *base,
                                           const gf__moc_k *k, const gf_rsf *prsf, gf__moc_run *run, double work,
                                           gf_status st) {
     gf_moc_config *c = &moc->cfg;
     gf_real *wprev = (gf_real *)(base + L->wprev), est = GF_R(-1.0);
-    int K, i, have = 0, nw = 0, na = 0, last = 0, fr = moc->fail_region, top_k = moc->refine;
+    int K, have = 0, nw = 0, na = 0, last = 0, fr = moc->fail_region, top_k = moc->refine;
     int fj = moc->fail_row, fk = moc->fail_node, ofr = -1;
     gf_status so = st;
     const char *tk = st == GF_EMESH ? "cross" : "a node leaves";
+    if (c->outputs & GF_MOC_OUT_VELOCITY) { /* marched up, the velocity of these scenes diverges */
+        gf__why(moc->why, "top: %s at region %d of %d (%d x nodes); no outlet try with velocity; the march loses the "
+                "smooth radial field", tk, fr, moc->regions, top_k);
+        return st;
+    }
     c->start = GF_MOC_START_OUTLET;
     for (K = 1; K <= L->refine_max; K *= 2) {
         double nd = gf__moc_refine_nodes(moc, K);
@@ -2778,8 +2797,7 @@ GF__PRIVATE gf_status gf__moc_init_outlet(gf_moc *moc, const gf__moc_layout *L, 
         }
         if (so != GF_OK) break;
         if (have) {
-            est = gf__moc_max(gf__moc_profile_change(wprev, nw, run->wall, run->n_wall),
-                              gf__moc_profile_change(wprev + 2 * nw, na, run->axis, run->n_axis)) / GF_R(3.0);
+            est = gf__moc_profile_est(wprev, nw, na, run);
             if (est <= GF__MOC_OUTLET_EST) {
                 moc->est_rel_err_p = est;
                 return GF_OK;
@@ -2787,14 +2805,7 @@ GF__PRIVATE gf_status gf__moc_init_outlet(gf_moc *moc, const gf__moc_layout *L, 
         }
         nw = run->n_wall;
         na = run->n_axis;
-        for (i = 0; i < nw; i++) {
-            wprev[2 * i] = run->wall[i].x;
-            wprev[2 * i + 1] = run->wall[i].p;
-        }
-        for (i = 0; i < na; i++) {
-            wprev[2 * nw + 2 * i] = run->axis[i].x;
-            wprev[2 * nw + 2 * i + 1] = run->axis[i].p;
-        }
+        gf__moc_keep_profiles(run, wprev);
         have = 1;
     }
     c->start = GF_MOC_START_TOP; /* the top start's stop, as phase 4b left it */
@@ -2886,14 +2897,8 @@ GFDEF gf_status gf_moc_init(const gf_moc_params *par, const gf_moc_config *cfg, 
     if ((st == GF_EMESH || st == GF_EDOMAIN) && L.refine_max >= 2) { /* on smooth data: the march's errors */
         double work = 0;
         st = gf__moc_init_refine(moc, &L, base, &k, prsf, r0, &run, st, &work);
-        if ((st == GF_EMESH || st == GF_EDOMAIN) && moc->cfg.start == GF_MOC_START_TOP && moc->r_bottom > GF_R(0.0)) {
-            if (!(moc->cfg.outputs & GF_MOC_OUT_VELOCITY))
-                st = gf__moc_init_outlet(moc, &L, base, &k, prsf, &run, work, st);
-            else /* marched up, the velocity diverges on these scenes (docs/moc.md sec. 13) */
-                gf__why(moc->why, "top: %s at region %d of %d (%d x nodes); no outlet try with velocity; the march loses "
-                        "the smooth radial field", st == GF_EMESH ? "cross" : "a node leaves", moc->fail_region,
-                        moc->regions, moc->refine);
-        }
+        if ((st == GF_EMESH || st == GF_EDOMAIN) && moc->cfg.start == GF_MOC_START_TOP && moc->r_bottom > GF_R(0.0))
+            st = gf__moc_init_outlet(moc, &L, base, &k, prsf, &run, work, st);
     }
     if (st == GF_EMESH && moc->cfg.init_x) /* a real crossing: the caller's data */
         gf__why(moc->why, "characteristics cross at region %d, row %d, node %d: the caller's initial curve is "
