@@ -105,25 +105,26 @@ typedef struct options {
     int geometry;             /* --geometry: 0 plane, 1 axisymmetric */
     double h_bin;             /* --h-bin */
     double step_ratio;        /* --step-ratio (0: the tracker's default, with its reruns) */
-    unsigned given;           /* OPT_* bits of the scene-specific flags on the command line */
 } options;
 
 /* Scene-specific flags: each scene refuses the ones it does not read (not silently ignored). */
-enum { OPT_START = 1, OPT_RICHARDSON = 2, OPT_NO_EXACT = 4, OPT_VELOCITY = 8, OPT_SCHEME = 16,
-       OPT_SHEAR = 32, OPT_H_BIN = 64, OPT_REGIONS = 128, OPT_STEP_RATIO = 256 };
-static const char *const opt_names[] = {"--start", "--richardson", "--no-exact", "--velocity",
-                                        "--velocity-scheme", "--shear", "--h-bin", "--regions",
-                                        "--step-ratio"};
-
-/* 0, or -1 with a message when a flag of `given` is outside the bits `reads` of the scene. */
-static int scene_reads(const options *o, unsigned reads, const char *scene) {
-    unsigned k;
-    for (k = 0; k < sizeof opt_names / sizeof opt_names[0]; k++)
-        if ((o->given & ~reads) & (1u << k)) {
-            fprintf(stderr, "error: %s has no effect in %s (see --help)\n", opt_names[k], scene);
-            return -1;
-        }
-    return 0;
+static int scene_reads(int argc, char **argv, const options *o) {
+    static const char *const radial[] = {"--start", "--richardson", "--no-exact", "--velocity",
+                                         "--velocity-scheme", NULL};
+    static const char *const trans[] = {"--shear", "--h-bin", "--regions", NULL};
+    static const char *const regions[] = {"--regions", NULL};
+    static const char *const step[] = {"--step-ratio", NULL};
+    const char *why = o->transition ? "has no effect in the transition scene (see --help)"
+                      : o->have_switch ? "has no effect in the switch scene (--switch) (see --help)"
+                                       : "has no effect in the radial scene (no --switch, --scene radial) (see --help)";
+    if (o->transition) /* --regions: the plain march below a compatible corner */
+        return gfio_refuse_flags(argc, argv, radial, why) ||
+                       (!o->shear && gfio_refuse_flags(argc, argv, regions,
+                                                       "has no effect with --shear janssen (see --help)"))
+                   ? -1 : 0;
+    if (o->have_switch)
+        return gfio_refuse_flags(argc, argv, radial, why) || gfio_refuse_flags(argc, argv, trans, why) ? -1 : 0;
+    return gfio_refuse_flags(argc, argv, trans, why) || gfio_refuse_flags(argc, argv, step, why) ? -1 : 0;
 }
 
 static int parse(int argc, char **argv, options *o) {
@@ -136,31 +137,26 @@ static int parse(int argc, char **argv, options *o) {
     for (i = 1; i < argc; i++) {
         int r = 0;
         if (gfio_is(argv[i], "--help") || gfio_is(argv[i], "-h")) return 1;
-        if (gfio_is(argv[i], "--velocity")) { o->velocity = 1; o->given |= OPT_VELOCITY; continue; }
-        if (gfio_is(argv[i], "--richardson")) { o->richardson = 1; o->given |= OPT_RICHARDSON; continue; }
-        if (gfio_is(argv[i], "--no-exact")) { o->exact = 0; o->given |= OPT_NO_EXACT; continue; }
+        if (gfio_is(argv[i], "--velocity")) { o->velocity = 1; continue; }
+        if (gfio_is(argv[i], "--richardson")) { o->richardson = 1; continue; }
+        if (gfio_is(argv[i], "--no-exact")) { o->exact = 0; continue; }
         if (!r) r = gfio_arg_geometry(argc, argv, &i, &o->geometry);
         if (!r) r = gfio_arg_double(argc, argv, &i, "--theta-w", 0.0, 1, 90.0, 1, &o->theta_w);
         if (!r) r = gfio_arg_double(argc, argv, &i, "--phi-w", 0.0, 0, 90.0, 1, &o->phi_w);
         if (!r) r = gfio_arg_double(argc, argv, &i, "--phi", 0.0, 1, 90.0, 1, &o->phi);
         if (!r) r = gfio_arg_int(argc, argv, &i, "--n", 1, 100000, &o->n);
-        if (!r && (r = gfio_arg_choice(argc, argv, &i, "--start", starts, &o->start)) == 1) o->given |= OPT_START;
+        if (!r) r = gfio_arg_choice(argc, argv, &i, "--start", starts, &o->start);
         if (!r) r = gfio_arg_choice(argc, argv, &i, "--solver", solvers, &o->solver);
-        if (!r && (r = gfio_arg_choice(argc, argv, &i, "--velocity-scheme", schemes, &o->scheme)) == 1) {
-            o->velocity = 1;
-            o->given |= OPT_SCHEME;
-        }
+        if (!r && (r = gfio_arg_choice(argc, argv, &i, "--velocity-scheme", schemes, &o->scheme)) == 1) o->velocity = 1;
         if (!r) r = gfio_arg_double(argc, argv, &i, "--r-top", 0.0, 1, 1e6, 0, &o->r_top);
         if (!r) r = gfio_arg_double(argc, argv, &i, "--r-out", 0.0, 1, 1e6, 0, &o->r_out);
         if (!r) r = gfio_arg_string(argc, argv, &i, "--out", &o->out);
         if (!r && (r = gfio_arg_double(argc, argv, &i, "--switch", -45.0, 1, 45.0, 1, &o->switch_deg)) == 1) o->have_switch = 1;
         if (!r) r = gfio_arg_choice(argc, argv, &i, "--scene", scenes, &o->transition);
-        if (!r && (r = gfio_arg_choice(argc, argv, &i, "--shear", shears, &o->shear)) == 1) o->given |= OPT_SHEAR;
-        if (!r && (r = gfio_arg_double(argc, argv, &i, "--h-bin", 0.0, 1, 1e6, 0, &o->h_bin)) == 1) o->given |= OPT_H_BIN;
-        if (!r && (r = gfio_arg_int(argc, argv, &i, "--regions", 1, 10000, &o->trans_regions)) == 1)
-            o->given |= OPT_REGIONS;
-        if (!r && (r = gfio_arg_double(argc, argv, &i, "--step-ratio", 0.0, 0, 100.0, 0, &o->step_ratio)) == 1)
-            o->given |= OPT_STEP_RATIO;
+        if (!r) r = gfio_arg_choice(argc, argv, &i, "--shear", shears, &o->shear);
+        if (!r) r = gfio_arg_double(argc, argv, &i, "--h-bin", 0.0, 1, 1e6, 0, &o->h_bin);
+        if (!r) r = gfio_arg_int(argc, argv, &i, "--regions", 1, 10000, &o->trans_regions);
+        if (!r) r = gfio_arg_double(argc, argv, &i, "--step-ratio", 0.0, 0, 100.0, 0, &o->step_ratio);
         if (r < 0) return -1;
         if (r == 0) {
             fprintf(stderr, "error: unknown flag '%s' (see --help)\n", argv[i]);
@@ -180,12 +176,7 @@ static int parse(int argc, char **argv, options *o) {
         fprintf(stderr, "error: --switch and --scene transition are two scenes: give one\n");
         return -1;
     }
-    if (o->transition) /* --regions: the plain march below a compatible corner */
-        return scene_reads(o, OPT_SHEAR | OPT_H_BIN | OPT_STEP_RATIO | (o->shear ? OPT_REGIONS : 0u),
-                           o->shear ? "the transition scene" : "the transition scene with --shear janssen");
-    if (o->have_switch) return scene_reads(o, OPT_STEP_RATIO, "the switch scene (--switch)");
-    return scene_reads(o, OPT_START | OPT_RICHARDSON | OPT_NO_EXACT | OPT_VELOCITY | OPT_SCHEME,
-                       "the radial scene (no --switch, --scene radial)");
+    return scene_reads(argc, argv, o);
 }
 
 static double rad(double d) { return d * HOPPER_PI / 180.0; }

@@ -274,7 +274,7 @@ static int parse(int argc, char **argv, opts *o) {
         fprintf(stderr, "error: --scene wedge is a discharge scene (add --discharge)\n");
         return -1;
     }
-    if (o->wedge.on && silo_wedge_given(argc, argv, "--mu-w")) {
+    if (o->wedge.on && gfio_given(argc, argv, "--mu-w")) {
         fprintf(stderr, "error: --scene wedge: the wall friction is mu_w = tan(phi_w) (--phi-w)\n");
         return -1;
     }

@@ -103,9 +103,6 @@ GFIO_FN int silo_wedge_parse(int argc, char **argv, int *i, silo_wedge_opts *w) 
     return 0;
 }
 
-/* Was flag given on the command line (its default then not the scene's)? */
-GFIO_FN int silo_wedge_given(int argc, char **argv, const char *flag) { return gfio_given(argc, argv, flag); }
-
 typedef struct silo_wedge_result {
     int flow_rule, elements, dofs, steps, iterations, nwall, cone;
     double seconds, ratio_rsf, ratio_fe, err_mean, err_max, err_mean_w, err_max_w, plastic;
@@ -204,8 +201,8 @@ GFIO_FN int silo_wedge_run(const silo_wedge_opts *w, const gf_fem_static_params 
     g.theta_w = rp.theta_w;
     g.r_out = (gf_real)w->r_out;
     g.r_top = (gf_real)w->r_top;
-    gc.nx = silo_wedge_given(argc, argv, "--nx") ? mesh->nx : 0;
-    gc.nrows = silo_wedge_given(argc, argv, "--ny") ? mesh->ny : 0;
+    gc.nx = gfio_given(argc, argv, "--nx") ? mesh->nx : 0;
+    gc.nrows = gfio_given(argc, argv, "--ny") ? mesh->ny : 0;
     st = gf_fem_mesh_wedge_create(&g, &gc, NULL, &m);
     if (st != GF_OK) {
         fprintf(stderr, "error: mesh: %s: %s\n", gf_status_string(st), m.why);
@@ -239,13 +236,13 @@ GFIO_FN int silo_wedge_run(const silo_wedge_opts *w, const gf_fem_static_params 
         fprintf(stderr, "error: static filling: %s: %s\n", gf_status_string(st), s.why);
         goto done;
     }
-    dt = silo_wedge_given(argc, argv, "--dt") ? (double)dis_in->cfg.dt
+    dt = gfio_given(argc, argv, "--dt") ? (double)dis_in->cfg.dt
                                               : SILO_WEDGE_STEP_STRAIN * w->r_out / w->feeder_velocity;
-    t_end = silo_wedge_given(argc, argv, "--t-end") ? dis_in->t_end : SILO_WEDGE_STEPS * dt;
+    t_end = gfio_given(argc, argv, "--t-end") ? dis_in->t_end : SILO_WEDGE_STEPS * dt;
     dc.dt = (gf_real)dt;
-    if (!silo_wedge_given(argc, argv, "--ramp")) dp.ramp_time = (gf_real)(100 * dt);
-    if (!silo_wedge_given(argc, argv, "--settle")) dp.settle_time = 0;
-    if (!silo_wedge_given(argc, argv, "--viscosity")) dp.viscosity = (gf_real)SILO_WEDGE_VISCOSITY;
+    if (!gfio_given(argc, argv, "--ramp")) dp.ramp_time = (gf_real)(100 * dt);
+    if (!gfio_given(argc, argv, "--settle")) dp.settle_time = 0;
+    if (!gfio_given(argc, argv, "--viscosity")) dp.viscosity = (gf_real)SILO_WEDGE_VISCOSITY;
     dp.feeder_velocity = (gf_real)w->feeder_velocity;
     dp.feeder_profile = w->uniform_feeder ? NULL : prof;
     st = gf_fem_discharge_create(&s, &dp, &dc, NULL, &d);
